@@ -1,0 +1,5 @@
+"""``python -m egta_core`` runs the ``egta`` command."""
+
+from egta_core.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,294 @@
+"""The ``egta`` command.
+
+Stable forms (scripts depend on them)::
+
+    egta plugins [--format table|json]
+    egta solvers
+    egta domains
+    egta solve GAME [--solver NAME]... [--seed N] [--format table|csv|json]
+    egta convert IN OUT
+
+User errors (a bad file, an unknown name) print one line, ``egta: error: ...``,
+and exit with status 2; no traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import sys
+import warnings
+from collections.abc import Sequence
+
+import numpy as np
+
+from egta_core import __version__
+from egta_core.errors import EgtaError
+from egta_core.formats import SUFFIXES, load_game, save_game
+from egta_core.game import MetaGame
+from egta_core.plugins import BLOCK_VARIABLE, STRICT_VARIABLE, PluginHost, load_plugins
+from egta_core.solver import EQUILIBRIUM_TOLERANCE, SolverResult, run_solver
+
+EXIT_USER_ERROR = 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # argparse's own errors: exit 2, one line + usage
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_USER_ERROR, f"egta: error: {message}\n")
+
+
+def _build_parser() -> argparse.ArgumentParser:
+    formatter = argparse.RawDescriptionHelpFormatter
+    parser = _Parser(
+        prog="egta",
+        description="Empirical game-theoretic analysis: meta-games, solvers, plugins.",
+        epilog="Run 'egta COMMAND --help' for a command's options and an example.",
+        formatter_class=formatter,
+    )
+    parser.add_argument("--version", action="version", version=f"egtakit {__version__}")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    plugins = commands.add_parser(
+        "plugins",
+        help="list installed plugins and their status",
+        description="List every plugin of the 'egta' entry-point group: name, distribution, version, "
+        "what it provides and whether it loaded.",
+        epilog=f"Skip plugins with {BLOCK_VARIABLE}=name1,name2; make any plugin failure an error with "
+        f"{STRICT_VARIABLE}=1.\n\nexample:\n  egta plugins --format json",
+        formatter_class=formatter,
+    )
+    plugins.add_argument("--format", choices=["table", "json"], default="table", help="output format (default: table)")
+
+    commands.add_parser(
+        "solvers",
+        help="list available solvers",
+        description="List every registered solver with a one-line summary.",
+        epilog="example:\n  egta solvers",
+        formatter_class=formatter,
+    )
+    commands.add_parser(
+        "domains",
+        help="list available domains",
+        description="List every registered domain (simulator and roles) with a one-line summary.",
+        epilog="example:\n  egta domains",
+        formatter_class=formatter,
+    )
+
+    solve = commands.add_parser(
+        "solve",
+        help="solve a meta-game with one or more solvers",
+        description="Solve GAME (a .csv, .nfg or .json file) with the chosen solvers, or every solver that "
+        "supports it, and print one row per (solver, equilibrium). Every profile is scored by the same "
+        "regret computation, whatever solver found it.",
+        epilog="examples:\n  egta solve game.nfg\n  egta solve game.csv --solver replicator-dynamics "
+        "--solver vertex-enumeration --format json",
+        formatter_class=formatter,
+    )
+    solve.add_argument("game", metavar="GAME", help="game file: " + ", ".join(SUFFIXES))
+    solve.add_argument(
+        "--solver",
+        action="append",
+        metavar="NAME",
+        help="solver to run (repeatable; default: all that support the game)",
+    )
+    solve.add_argument("--seed", type=int, default=0, help="seed for every random choice (default: 0)")
+    solve.add_argument(
+        "--format", choices=["table", "csv", "json"], default="table", help="output format (default: table)"
+    )
+    solve.add_argument(
+        "--time-limit", type=float, default=60.0, metavar="SECONDS", help="per-solver time limit (default: 60)"
+    )
+    solve.add_argument(
+        "--tolerance",
+        type=float,
+        default=EQUILIBRIUM_TOLERANCE,
+        help=f"regret at or below which a profile is an equilibrium (default: {EQUILIBRIUM_TOLERANCE:g})",
+    )
+
+    convert = commands.add_parser(
+        "convert",
+        help="convert a game between .csv, .nfg and .json",
+        description="Read IN and write OUT, each format chosen by its suffix (.csv, .nfg, .json). Costs are "
+        "negated to payoffs for .nfg (Gambit maximises).",
+        epilog="example:\n  egta convert game.csv game.nfg",
+        formatter_class=formatter,
+    )
+    convert.add_argument("input", metavar="IN")
+    convert.add_argument("output", metavar="OUT")
+    return parser
+
+
+# ------------------------------------------------------------------------ output
+def _table(header: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
+    cells = [[str(h) for h in header]] + [[str(c) for c in row] for row in rows]
+    widths = [max(len(r[k]) for r in cells) for k in range(len(header))]
+    lines = ["  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)).rstrip() for row in cells]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    return "\n".join(lines) + "\n"
+
+
+def _support_text(strategy: np.ndarray, labels: Sequence[str]) -> str:
+    support = [k for k in np.argsort(-strategy, kind="stable") if strategy[k] > 1e-9]
+    if len(support) == 1:
+        return labels[support[0]]
+    return " + ".join(f"{strategy[k]:.4g} {labels[k]}" for k in support)
+
+
+def _command_plugins(host: PluginHost, args: argparse.Namespace) -> int:
+    if args.format == "json":
+        print(json.dumps({"plugins": [p.as_dict() for p in host.plugins]}, indent=1))
+        return 0
+    rows = [(p.name, p.distribution, p.version, ", ".join(p.provides) or "-", p.status) for p in host.plugins]
+    sys.stdout.write(_table(["name", "distribution", "version", "provides", "status"], rows))
+    print(f"\nSkip plugins with {BLOCK_VARIABLE}=name1,name2; make failures errors with {STRICT_VARIABLE}=1.")
+    return 0
+
+
+def _command_list(registry, kind: str) -> int:
+    entries = list(registry)
+    if not entries:
+        print(f"no {kind}s installed (see 'egta plugins')")
+        return 0
+    sys.stdout.write(_table(["name", "summary"], [(e.name, e.summary) for e in entries]))
+    return 0
+
+
+def _game_json(game: MetaGame) -> dict:
+    return {"players": list(game.players), "strategies": [list(s) for s in game.strategies], "shape": list(game.shape)}
+
+
+def _result_json(result: SolverResult) -> dict:
+    return {
+        "solver": result.solver,
+        "equilibria": [
+            {
+                "strategies": [s.tolist() for s in e.strategies],
+                "costs": e.costs.tolist(),
+                "regret": e.regret,
+            }
+            for e in result.equilibria
+        ],
+        "converged": result.converged,
+        "seconds": result.seconds,
+        "status": result.status,
+        "message": result.message,
+        "notes": result.notes,
+    }
+
+
+def _command_solve(host: PluginHost, args: argparse.Namespace) -> int:
+    game = load_game(args.game)
+    game.require_complete("solving")
+    if args.time_limit <= 0:
+        raise EgtaError(f"--time-limit must be positive, got {args.time_limit:g}")
+    if args.solver:
+        solvers = [host.solver(name) for name in args.solver]
+    else:
+        solvers = [host.solver(entry.name) for entry in host.solvers]
+        solvers = [s for s in solvers if s.supports(game)]
+        if not solvers:
+            raise EgtaError(f"{args.game}: no installed solver supports this game (see 'egta solvers')")
+    results = []
+    for solver in solvers:
+        if args.format == "table":
+            print(f"running {solver.name} ...", file=sys.stderr, flush=True)
+        results.append(run_solver(solver, game, seed=args.seed, time_limit=args.time_limit, tolerance=args.tolerance))
+    if args.format == "json":
+        print(json.dumps({"game": _game_json(game), "results": [_result_json(r) for r in results]}, indent=1))
+        return 0
+    players = list(game.players)
+    if args.format == "csv":
+        buffer = io.StringIO()
+        writer = csv.writer(buffer, lineterminator="\n")
+        writer.writerow(
+            ["solver", "equilibrium"]
+            + [f"strategy:{p}" for p in players]
+            + [f"cost:{p}" for p in players]
+            + ["max_regret", "converged", "seconds", "status"]
+        )
+        for r in results:
+            if not r.equilibria:
+                writer.writerow(
+                    [r.solver, ""] + [""] * (2 * len(players)) + ["", r.converged, f"{r.seconds:.6g}", r.status]
+                )
+            for k, e in enumerate(r.equilibria):
+                writer.writerow(
+                    [r.solver, k]
+                    + [" ".join(repr(float(v)) for v in s) for s in e.strategies]
+                    + [repr(float(c)) for c in e.costs]
+                    + [repr(e.regret), r.converged, f"{r.seconds:.6g}", r.status]
+                )
+        sys.stdout.write(buffer.getvalue())
+        return 0
+    rows = []
+    for r in results:
+        if not r.equilibria:
+            rows.append([r.solver, "-"] + ["-"] * (2 * len(players)) + ["-", r.converged, f"{r.seconds:.4f}", r.status])
+        for k, e in enumerate(r.equilibria):
+            rows.append(
+                [r.solver, k]
+                + [_support_text(s, game.strategies[i]) for i, s in enumerate(e.strategies)]
+                + [f"{c:.6g}" for c in e.costs]
+                + [f"{e.regret:.2e}", r.converged, f"{r.seconds:.4f}", r.status]
+            )
+    print(f"{game!r}")
+    sys.stdout.write(
+        _table(
+            ["solver", "eq"]
+            + players
+            + [f"cost:{p}" for p in players]
+            + ["max regret", "converged", "seconds", "status"],
+            rows,
+        )
+    )
+    for r in results:
+        for line in ([r.message] if r.message else []) + r.notes:
+            print(f"note: {r.solver}: {line}")
+    return 0
+
+
+def _command_convert(args: argparse.Namespace) -> int:
+    game = load_game(args.input)
+    save_game(game, args.output)
+    print(f"wrote {args.output} ({game!r})", file=sys.stderr)
+    return 0
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    print(f"egta: warning: {message}", file=sys.stderr)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``egta`` command; returns the exit status."""
+    parser = _build_parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return EXIT_USER_ERROR
+    warnings.showwarning = _show_warning
+    try:
+        if args.command == "convert":
+            return _command_convert(args)
+        host = load_plugins()
+        if args.command == "plugins":
+            return _command_plugins(host, args)
+        if args.command == "solvers":
+            return _command_list(host.solvers, "solver")
+        if args.command == "domains":
+            return _command_list(host.domains, "domain")
+        if args.command == "solve":
+            return _command_solve(host, args)
+    except EgtaError as error:
+        print(f"egta: error: {error}", file=sys.stderr)
+        return EXIT_USER_ERROR
+    except BrokenPipeError:
+        return 0
+    parser.error(f"unknown command {args.command!r}")
+    return EXIT_USER_ERROR
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,125 @@
+"""egtakit's JSON game format.
+
+::
+
+    {
+      "format": "egtakit-metagame",
+      "version": 1,
+      "title": "Prisoner's dilemma",
+      "players": ["P1", "P2"],
+      "strategies": [["C", "D"], ["C", "D"]],
+      "costs": [[[1, 1], [3, 0]], [[0, 3], [2, 2]]]
+    }
+
+``costs`` is the nested list of the cost tensor, shape ``(|S1|, ..., |SN|, N)``:
+``costs[s1]...[sN][i]`` is player ``i``'s cost (lower is better). A missing profile
+is ``null``. Floats are written with Python's shortest round-trip repr, so a game
+reads back bit for bit.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from egta_core.errors import EgtaError, GameFormatError
+from egta_core.game import MetaGame
+
+FORMAT_NAME = "egtakit-metagame"
+FORMAT_VERSION = 1
+
+
+def game_to_dict(game: MetaGame) -> dict[str, Any]:
+    """The JSON-ready dictionary of ``game``."""
+    costs = game.costs.tolist()
+
+    def nullify(value: Any) -> Any:
+        if isinstance(value, list):
+            return [nullify(v) for v in value]
+        return None if value != value else value  # NaN -> null
+
+    return {
+        "format": FORMAT_NAME,
+        "version": FORMAT_VERSION,
+        "title": game.title,
+        "players": list(game.players),
+        "strategies": [list(s) for s in game.strategies],
+        "costs": nullify(costs) if not game.is_complete else costs,
+    }
+
+
+def game_from_dict(data: Any, *, source: str = "<json>") -> MetaGame:
+    """Build a game from :func:`game_to_dict`'s dictionary, validating it."""
+    if not isinstance(data, dict):
+        raise GameFormatError("top level must be a JSON object", source=source)
+    if data.get("format") != FORMAT_NAME:
+        raise GameFormatError(
+            f"not an egtakit game: 'format' must be {FORMAT_NAME!r}, found {data.get('format')!r}",
+            source=source,
+        )
+    if data.get("version") != FORMAT_VERSION:
+        raise GameFormatError(f"unsupported version {data.get('version')!r}", source=source)
+    for key in ("players", "strategies", "costs"):
+        if key not in data:
+            raise GameFormatError(f"missing key {key!r}", source=source)
+    unknown = set(data) - {"format", "version", "title", "players", "strategies", "costs"}
+    if unknown:
+        raise GameFormatError(f"unknown keys {sorted(unknown)}", source=source)
+
+    def denull(value: Any) -> Any:
+        if isinstance(value, list):
+            return [denull(v) for v in value]
+        if value is None:
+            return float("nan")
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise GameFormatError(f"cost {value!r} is not a number", source=source)
+        return value
+
+    try:
+        costs = np.array(denull(data["costs"]), dtype=float)
+    except ValueError:
+        raise GameFormatError("'costs' is not a rectangular nested list of numbers", source=source) from None
+    players = data["players"]
+    strategies = data["strategies"]
+    if not isinstance(players, list) or not all(isinstance(p, str) for p in players):
+        raise GameFormatError("'players' must be a list of strings", source=source)
+    if not isinstance(strategies, list) or not all(
+        isinstance(s, list) and all(isinstance(x, str) for x in s) for s in strategies
+    ):
+        raise GameFormatError("'strategies' must be a list of lists of strings", source=source)
+    expected = tuple(len(s) for s in strategies) + (len(players),)
+    if costs.shape != expected:
+        raise GameFormatError(
+            f"'costs' has shape {costs.shape}; the players and strategies need {expected}", source=source
+        )
+    try:
+        return MetaGame(costs, strategies, players, str(data.get("title", "")))
+    except EgtaError as error:
+        raise GameFormatError(str(error), source=source) from None
+
+
+def dumps_json(game: MetaGame) -> str:
+    """The JSON text of ``game``."""
+    return json.dumps(game_to_dict(game), indent=1) + "\n"
+
+
+def loads_json(text: str, *, source: str = "<json>") -> MetaGame:
+    """Parse egtakit JSON text into a game."""
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as error:
+        raise GameFormatError(f"not valid JSON: {error.msg}", source=source, row=error.lineno) from None
+    return game_from_dict(data, source=source)
+
+
+def read_json(path: str | Path) -> MetaGame:
+    """Read an egtakit JSON game file."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as error:
+        raise GameFormatError(f"cannot read: {error.strerror}", source=str(path)) from None
+    return loads_json(text, source=str(path))

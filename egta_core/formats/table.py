@@ -1,0 +1,261 @@
+"""Long-format payoff tables: one row per pure profile.
+
+Columns, for a game whose players are ``P1`` and ``P2``::
+
+    strategy:P1, strategy:P2, cost:P1, cost:P2
+
+- ``strategy:<player>`` holds that player's strategy label in the profile;
+- ``cost:<player>`` holds that player's cost (lower is better) as a number.
+
+The order of the ``strategy:`` columns gives the player order; each player's
+strategy labels are ordered by first appearance, so a table written by
+:func:`to_dataframe` (rows in row-major order, last player fastest) reads back
+exactly. The reader is strict: a missing or duplicate profile, a cost that is not a
+finite number, an unknown column or an empty table is an error naming the row and
+column at fault.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from egta_core.errors import GameFormatError
+from egta_core.game import MetaGame
+
+STRATEGY_PREFIX = "strategy:"
+COST_PREFIX = "cost:"
+
+
+def format_number(value: float) -> str:
+    """Shortest text that reads back as exactly ``value`` (``repr`` of the float)."""
+    if math.isnan(value):
+        return ""
+    return repr(float(value))
+
+
+def table_rows(game: MetaGame) -> tuple[list[str], list[list[object]]]:
+    """Header and rows of ``game``'s long-format table (costs as floats)."""
+    header = [STRATEGY_PREFIX + p for p in game.players] + [COST_PREFIX + p for p in game.players]
+    rows = []
+    for profile in game.profiles():
+        labels = [game.strategies[i][s] for i, s in enumerate(profile)]
+        rows.append(labels + [float(c) for c in game.costs[profile]])
+    return header, rows
+
+
+def game_from_rows(
+    header: Sequence[str],
+    rows: Iterable[tuple[object, Sequence[object]]],
+    *,
+    source: str,
+    title: str = "",
+    allow_missing: bool = False,
+) -> MetaGame:
+    """Build a game from a header and ``(row_id, values)`` pairs, validating strictly.
+
+    Parameters
+    ----------
+    header : sequence of str
+        Column names.
+    rows : iterable of (row id, values)
+        ``row id`` is what error messages call the row (a line number or index label).
+    source : str
+        File name or ``"DataFrame"``, for error messages.
+    title : str
+        The game's title.
+    allow_missing : bool
+        Accept tables that lack some profiles (they become NaN) instead of refusing them.
+    """
+    header = [str(h) for h in header]
+    if not header:
+        raise GameFormatError("the table is empty: no header", source=source)
+    players, cost_columns = [], {}
+    for position, name in enumerate(header):
+        if name.startswith(STRATEGY_PREFIX):
+            player = name[len(STRATEGY_PREFIX) :]
+            if not player or player in players:
+                raise GameFormatError("empty or repeated player name", source=source, column=name)
+            players.append(player)
+        elif name.startswith(COST_PREFIX):
+            player = name[len(COST_PREFIX) :]
+            if player in cost_columns:
+                raise GameFormatError("repeated cost column", source=source, column=name)
+            cost_columns[player] = position
+        else:
+            raise GameFormatError(
+                f"unknown column; expected '{STRATEGY_PREFIX}<player>' and '{COST_PREFIX}<player>' columns only",
+                source=source,
+                column=name,
+            )
+    if not players:
+        raise GameFormatError(f"no '{STRATEGY_PREFIX}<player>' columns", source=source)
+    for player in players:
+        if player not in cost_columns:
+            raise GameFormatError(
+                f"player {player!r} has a strategy column but no '{COST_PREFIX}{player}' column",
+                source=source,
+            )
+    for player in cost_columns:
+        if player not in players:
+            raise GameFormatError(
+                f"cost column for player {player!r}, who has no '{STRATEGY_PREFIX}{player}' column",
+                source=source,
+                column=COST_PREFIX + player,
+            )
+    strategy_positions = [header.index(STRATEGY_PREFIX + p) for p in players]
+    cost_positions = [cost_columns[p] for p in players]
+    labels: list[dict[str, int]] = [{} for _ in players]
+    entries: dict[tuple[int, ...], tuple[object, list[float]]] = {}
+    count = 0
+    for row_id, values in rows:
+        count += 1
+        if len(values) != len(header):
+            raise GameFormatError(f"has {len(values)} fields, the header has {len(header)}", source=source, row=row_id)
+        profile = []
+        for i, pos in enumerate(strategy_positions):
+            label = values[pos]
+            label = "" if label is None or (isinstance(label, float) and math.isnan(label)) else str(label)
+            if label == "":
+                raise GameFormatError("empty strategy label", source=source, row=row_id, column=header[pos])
+            profile.append(labels[i].setdefault(label, len(labels[i])))
+        costs = []
+        for pos in cost_positions:
+            raw = values[pos]
+            try:
+                if isinstance(raw, str):
+                    if raw.strip() == "":
+                        raise ValueError
+                    value = float(raw)
+                elif isinstance(raw, bool):
+                    raise ValueError
+                else:
+                    value = float(raw)  # type: ignore[arg-type]
+            except (TypeError, ValueError):
+                raise GameFormatError(
+                    f"cost {raw!r} is not a number", source=source, row=row_id, column=header[pos]
+                ) from None
+            if not math.isfinite(value):
+                raise GameFormatError(
+                    f"cost {raw!r} is not finite (NaN and inf are refused)",
+                    source=source,
+                    row=row_id,
+                    column=header[pos],
+                )
+            costs.append(value)
+        key = tuple(profile)
+        if key in entries:
+            first = entries[key][0]
+            raise GameFormatError(
+                f"duplicate profile {_describe(key, labels, players)}, first given at row {first}",
+                source=source,
+                row=row_id,
+            )
+        entries[key] = (row_id, costs)
+    if count == 0:
+        raise GameFormatError("the table has a header but no rows", source=source)
+    shape = tuple(len(d) for d in labels)
+    tensor = np.full(shape + (len(players),), np.nan)
+    for key, (_, costs) in entries.items():
+        tensor[key] = costs
+    strategies = [list(d) for d in labels]
+    if not allow_missing and len(entries) != int(np.prod(shape)):
+        missing = np.argwhere(np.isnan(tensor[..., 0]))
+        first = tuple(int(k) for k in missing[0])
+        raise GameFormatError(
+            f"{len(missing)} of {int(np.prod(shape))} profiles are missing, the first "
+            f"{_describe(first, labels, players)}",
+            source=source,
+        )
+    return MetaGame(tensor, strategies, players, title)
+
+
+def _describe(profile: tuple[int, ...], labels: list[dict[str, int]], players: list[str]) -> str:
+    names = [list(d) for d in labels]
+    return "(" + ", ".join(f"{p}={names[i][s]}" for i, (p, s) in enumerate(zip(players, profile, strict=True))) + ")"
+
+
+# ------------------------------------------------------------------------- CSV
+def read_csv(path: str | Path, *, allow_missing: bool = False) -> MetaGame:
+    """Read a long-format CSV payoff table; see the module docstring for the columns."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except OSError as error:
+        raise GameFormatError(f"cannot read: {error.strerror}", source=str(path)) from None
+    except UnicodeDecodeError:
+        raise GameFormatError("not a UTF-8 text file", source=str(path)) from None
+    return loads_csv(text, source=str(path), title=path.stem, allow_missing=allow_missing)
+
+
+def loads_csv(text: str, *, source: str = "<csv>", title: str = "", allow_missing: bool = False) -> MetaGame:
+    """Parse CSV text; row numbers in errors are file line numbers (header = 1)."""
+    reader = csv.reader(io.StringIO(text))
+    try:
+        header = next(reader)
+    except StopIteration:
+        raise GameFormatError("the file is empty", source=source) from None
+    except csv.Error as error:
+        raise GameFormatError(f"not valid CSV: {error}", source=source, row=1) from None
+
+    def numbered() -> Iterable[tuple[int, list[str]]]:
+        try:
+            for values in reader:
+                if not values or all(v.strip() == "" for v in values):
+                    continue  # blank lines are not profiles
+                yield reader.line_num, values
+        except csv.Error as error:
+            raise GameFormatError(f"not valid CSV: {error}", source=source, row=reader.line_num) from None
+
+    return game_from_rows(header, numbered(), source=source, title=title, allow_missing=allow_missing)
+
+
+def dumps_csv(game: MetaGame) -> str:
+    """The long-format CSV text of ``game`` (costs written so they read back exactly)."""
+    header, rows = table_rows(game)
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(header)
+    n = game.num_players
+    for row in rows:
+        writer.writerow(row[:n] + [format_number(c) for c in row[n:]])
+    return buffer.getvalue()
+
+
+# ------------------------------------------------------------------- DataFrame
+def to_dataframe(game: MetaGame):  # -> pandas.DataFrame (pandas imported lazily)
+    """The long-format table of ``game`` as a pandas DataFrame.
+
+    Strategy columns are strings, cost columns float64; one row per profile in
+    row-major order (last player fastest). Missing profiles have NaN costs.
+    """
+    import pandas as pd
+
+    header, rows = table_rows(game)
+    frame = pd.DataFrame(rows, columns=header)
+    n = game.num_players
+    for column in header[:n]:
+        frame[column] = frame[column].astype(str)
+    for column in header[n:]:
+        frame[column] = frame[column].astype("float64")
+    return frame
+
+
+def from_dataframe(frame, *, title: str = "", allow_missing: bool = False) -> MetaGame:
+    """Read a long-format pandas DataFrame (see the module docstring for the columns).
+
+    Errors name the row by its index label.
+    """
+    header = [str(c) for c in frame.columns]
+    if frame.shape[0] == 0 and not header:
+        raise GameFormatError("the DataFrame is empty", source="DataFrame")
+    rows = (
+        (label, list(values))
+        for label, values in zip(frame.index, frame.itertuples(index=False, name=None), strict=True)
+    )
+    return game_from_rows(header, rows, source="DataFrame", title=title, allow_missing=allow_missing)

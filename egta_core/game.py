@@ -1,0 +1,375 @@
+"""The meta-game: an N-player normal-form game stored as costs.
+
+Array conventions, fixed once for the whole package:
+
+- A game with ``N`` players, player ``i`` having ``|S_i|`` strategies, stores a
+  cost tensor ``costs`` of shape ``(|S1|, ..., |SN|, N)``: ``costs[s1, ..., sN, i]``
+  is player ``i``'s cost when player ``j`` plays its strategy ``sj``. Lower is
+  better. A missing profile holds NaN in every player's entry.
+- A *mixed profile* is a sequence of ``N`` one-dimensional arrays, the ``i``-th of
+  length ``|S_i|``, each non-negative and summing to one.
+- A *pure profile* is a tuple of ``N`` strategy indices.
+
+Every array a :class:`MetaGame` hands out is read-only.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Sequence
+
+import numpy as np
+
+from egta_core.convention import payoffs_from_costs
+from egta_core.errors import IncompleteGameError, InvalidProfileError
+
+MixedProfile = Sequence[np.ndarray]
+PureProfile = tuple[int, ...]
+
+#: Absolute tolerance used when deciding ties between costs.
+DEFAULT_TOLERANCE = 1e-9
+#: How far a mixed strategy's sum may stray from one before it is refused.
+PROFILE_SUM_TOLERANCE = 1e-6
+
+
+def _readonly(array: np.ndarray) -> np.ndarray:
+    array = np.array(array, dtype=float, copy=True)
+    array.flags.writeable = False
+    return array
+
+
+class MetaGame:
+    """An N-player normal-form game whose entries are costs (lower is better).
+
+    Parameters
+    ----------
+    costs : array_like
+        Cost tensor of shape ``(|S1|, ..., |SN|, N)``. NaN marks a missing profile.
+    strategies : sequence of sequence of str, optional
+        Strategy labels per player; defaults to ``"1"``, ``"2"``, ... as Gambit does.
+    players : sequence of str, optional
+        Player names; defaults to ``"P1"``, ``"P2"``, ...
+    title : str
+        A free-text title (written to ``.nfg`` and JSON files).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> pd_costs = np.array([[[1, 1], [3, 0]], [[0, 3], [2, 2]]])
+    >>> game = MetaGame(pd_costs, strategies=[["C", "D"], ["C", "D"]])
+    >>> game.pure_equilibria()
+    [(1, 1)]
+    """
+
+    def __init__(
+        self,
+        costs: np.ndarray,
+        strategies: Sequence[Sequence[str]] | None = None,
+        players: Sequence[str] | None = None,
+        title: str = "",
+    ) -> None:
+        costs = np.asarray(costs, dtype=float)
+        if costs.ndim < 2:
+            raise InvalidProfileError(f"costs must have shape (|S1|, ..., |SN|, N); got shape {costs.shape}")
+        num_players = costs.ndim - 1
+        if costs.shape[-1] != num_players:
+            raise InvalidProfileError(
+                f"costs of shape {costs.shape} describe {num_players} players, so the last "
+                f"axis must have length {num_players} (one cost per player)"
+            )
+        if any(size < 1 for size in costs.shape[:-1]):
+            raise InvalidProfileError(f"every player needs at least one strategy; got {costs.shape}")
+        if np.isinf(costs).any():
+            raise InvalidProfileError("costs must be finite (NaN marks a missing profile; inf is refused)")
+        shape = costs.shape[:-1]
+        if players is None:
+            players = [f"P{i + 1}" for i in range(num_players)]
+        players = tuple(str(p) for p in players)
+        if len(players) != num_players:
+            raise InvalidProfileError(f"{len(players)} player names given for {num_players} players")
+        if len(set(players)) != num_players:
+            raise InvalidProfileError(f"player names must be distinct; got {list(players)}")
+        if strategies is None:
+            strategies = [[str(k + 1) for k in range(size)] for size in shape]
+        strategies = tuple(tuple(str(s) for s in labels) for labels in strategies)
+        if len(strategies) != num_players:
+            raise InvalidProfileError(f"{len(strategies)} strategy lists given for {num_players} players")
+        for player, labels, size in zip(players, strategies, shape, strict=True):
+            if len(labels) != size:
+                raise InvalidProfileError(
+                    f"player {player!r} has {size} strategies in the cost tensor but {len(labels)} labels"
+                )
+            if len(set(labels)) != size:
+                raise InvalidProfileError(f"player {player!r} has repeated strategy labels: {list(labels)}")
+        # A profile is missing when any of its entries is NaN: make all of its entries NaN.
+        missing = np.isnan(costs).any(axis=-1)
+        if missing.any():
+            costs = costs.copy()
+            costs[missing] = np.nan
+        self._costs = _readonly(costs)
+        self._missing = missing
+        self._missing.flags.writeable = False
+        self._complete = not bool(missing.any())
+        self.players: tuple[str, ...] = players
+        self.strategies: tuple[tuple[str, ...], ...] = strategies
+        self.title = str(title)
+
+    # ------------------------------------------------------------------ basics
+    @property
+    def costs(self) -> np.ndarray:
+        """Read-only cost tensor, shape ``(|S1|, ..., |SN|, N)``."""
+        return self._costs
+
+    @property
+    def payoffs(self) -> np.ndarray:
+        """Read-only payoff tensor (``-costs``), for solvers that maximise."""
+        payoffs = payoffs_from_costs(self._costs)
+        payoffs.flags.writeable = False
+        return payoffs
+
+    @property
+    def num_players(self) -> int:
+        """Number of players ``N``."""
+        return len(self.players)
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """Number of strategies of each player, ``(|S1|, ..., |SN|)``."""
+        return self._costs.shape[:-1]
+
+    @property
+    def num_profiles(self) -> int:
+        """Number of pure profiles, ``|S1| * ... * |SN|``."""
+        return int(np.prod(self.shape))
+
+    @property
+    def is_complete(self) -> bool:
+        """Whether every profile has costs (no NaN)."""
+        return self._complete
+
+    def missing_profiles(self) -> list[PureProfile]:
+        """Pure profiles without costs, in row-major order."""
+        return [tuple(int(i) for i in idx) for idx in np.argwhere(self._missing)]
+
+    def require_complete(self, purpose: str = "this operation") -> None:
+        """Raise :class:`IncompleteGameError` if any profile lacks costs."""
+        if not self._complete:
+            missing = self.missing_profiles()
+            shown = ", ".join(self.profile_label(p) for p in missing[:5])
+            more = f" and {len(missing) - 5} more" if len(missing) > 5 else ""
+            raise IncompleteGameError(
+                f"the game is incomplete: {len(missing)} of {self.num_profiles} profiles have "
+                f"no costs ({shown}{more}); {purpose} needs every profile"
+            )
+
+    def profile_label(self, profile: PureProfile) -> str:
+        """Human-readable label of a pure profile, e.g. ``"(C, D)"``."""
+        return "(" + ", ".join(self.strategies[i][s] for i, s in enumerate(profile)) + ")"
+
+    def __repr__(self) -> str:
+        shape = "x".join(str(s) for s in self.shape)
+        state = "" if self._complete else f", {len(self.missing_profiles())} missing"
+        return f"MetaGame({self.num_players} players, {shape}{state}, title={self.title!r})"
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, MetaGame):
+            return NotImplemented
+        return (
+            self.players == other.players
+            and self.strategies == other.strategies
+            and self.title == other.title
+            and np.array_equal(self._costs, other._costs, equal_nan=True)
+        )
+
+    __hash__ = None  # type: ignore[assignment]  # mutable-looking value object
+
+    # --------------------------------------------------------------- profiles
+    def mixed_profile(self, profile: MixedProfile | PureProfile) -> list[np.ndarray]:
+        """Validate ``profile`` and return it as a list of float arrays.
+
+        Accepts a mixed profile (one probability vector per player), a pure
+        profile (one index per player) or a flat vector of all probabilities.
+
+        Raises
+        ------
+        InvalidProfileError
+            When lengths, signs or sums are wrong.
+        """
+        if isinstance(profile, np.ndarray) and profile.ndim == 1 and profile.size == sum(self.shape):
+            splits = np.cumsum(self.shape)[:-1]
+            profile = np.split(profile.astype(float), splits)
+        if len(profile) != self.num_players:
+            raise InvalidProfileError(f"a profile needs one entry per player ({self.num_players}); got {len(profile)}")
+        mixed = []
+        for i, (entry, size) in enumerate(zip(profile, self.shape, strict=True)):
+            if np.ndim(entry) == 0:
+                index = int(entry)
+                if not 0 <= index < size or index != entry:
+                    raise InvalidProfileError(
+                        f"player {self.players[i]!r}: strategy index {entry!r} outside 0..{size - 1}"
+                    )
+                vector = np.zeros(size)
+                vector[index] = 1.0
+            else:
+                vector = np.asarray(entry, dtype=float)
+                if vector.shape != (size,):
+                    raise InvalidProfileError(
+                        f"player {self.players[i]!r}: mixed strategy has shape {vector.shape}, expected ({size},)"
+                    )
+                if not np.isfinite(vector).all() or (vector < -PROFILE_SUM_TOLERANCE).any():
+                    raise InvalidProfileError(
+                        f"player {self.players[i]!r}: probabilities must be finite and >= 0; got {vector}"
+                    )
+                total = vector.sum()
+                if abs(total - 1.0) > PROFILE_SUM_TOLERANCE:
+                    raise InvalidProfileError(f"player {self.players[i]!r}: probabilities sum to {total:.9g}, not 1")
+                vector = np.clip(vector, 0.0, None) / np.clip(vector, 0.0, None).sum()
+            mixed.append(vector)
+        return mixed
+
+    # ----------------------------------------------------------------- costs
+    def deviation_costs(self, profile: MixedProfile | PureProfile) -> list[np.ndarray]:
+        """Each player's cost of each pure strategy against the others' mix.
+
+        Parameters
+        ----------
+        profile : mixed or pure profile
+            The profile the others play (player ``i``'s own entry is ignored).
+
+        Returns
+        -------
+        list of numpy.ndarray
+            Entry ``i`` has shape ``(|S_i|,)``: player ``i``'s expected cost of each of
+            its pure strategies when every other player ``j`` plays ``profile[j]``.
+        """
+        self.require_complete("computing deviation costs")
+        mixed = self.mixed_profile(profile)
+        return deviation_costs(self._costs, mixed)
+
+    def expected_costs(self, profile: MixedProfile | PureProfile) -> np.ndarray:
+        """Each player's expected cost under ``profile``; shape ``(N,)``."""
+        mixed = self.mixed_profile(profile)
+        deviations = self.deviation_costs(mixed)
+        return np.array([d @ m for d, m in zip(deviations, mixed, strict=True)])
+
+    def player_regrets(self, profile: MixedProfile | PureProfile) -> np.ndarray:
+        """How much each player gains by its best deviation; shape ``(N,)``, all >= 0."""
+        mixed = self.mixed_profile(profile)
+        deviations = self.deviation_costs(mixed)
+        regrets = [max(0.0, float(d @ m - d.min())) for d, m in zip(deviations, mixed, strict=True)]
+        return np.array(regrets)
+
+    def regret(self, profile: MixedProfile | PureProfile) -> float:
+        """The most any player gains by deviating unilaterally (0 at a Nash equilibrium)."""
+        return float(self.player_regrets(profile).max())
+
+    def best_responses(
+        self, profile: MixedProfile | PureProfile, tolerance: float = DEFAULT_TOLERANCE
+    ) -> list[np.ndarray]:
+        """Indices of each player's pure best responses to the others' mix.
+
+        A strategy counts as a best response when its cost is within ``tolerance``
+        of the lowest.
+        """
+        deviations = self.deviation_costs(profile)
+        return [np.flatnonzero(d <= d.min() + tolerance) for d in deviations]
+
+    def social_cost(self, profile: MixedProfile | PureProfile | None = None) -> float | np.ndarray:
+        """Sum of all players' costs.
+
+        Without ``profile``, the tensor of social costs of every pure profile,
+        shape ``(|S1|, ..., |SN|)``; with one, the expected social cost.
+        """
+        if profile is None:
+            total = self._costs.sum(axis=-1)
+            total.flags.writeable = False
+            return total
+        return float(self.expected_costs(profile).sum())
+
+    def pure_equilibria(self, tolerance: float = DEFAULT_TOLERANCE) -> list[PureProfile]:
+        """All pure-strategy Nash equilibria, in row-major order.
+
+        A profile is an equilibrium when no player can lower its cost by more than
+        ``tolerance`` by switching strategy. Missing profiles are never equilibria,
+        and a profile none of whose deviations is known is not certified either:
+        the game must be complete.
+        """
+        self.require_complete("finding pure equilibria")
+        return pure_equilibria(self._costs, tolerance)
+
+    def restrict(self, subsets: Sequence[Sequence[int | str]]) -> MetaGame:
+        """The sub-game where player ``i`` may only use the strategies ``subsets[i]``.
+
+        Strategies may be given by index or label; their order is kept as given.
+        """
+        if len(subsets) != self.num_players:
+            raise InvalidProfileError(f"restrict needs one subset per player ({self.num_players})")
+        indices = []
+        for i, subset in enumerate(subsets):
+            chosen = []
+            for s in subset:
+                if isinstance(s, str):
+                    if s not in self.strategies[i]:
+                        raise InvalidProfileError(f"player {self.players[i]!r} has no strategy {s!r}")
+                    chosen.append(self.strategies[i].index(s))
+                else:
+                    if not 0 <= int(s) < self.shape[i]:
+                        raise InvalidProfileError(
+                            f"player {self.players[i]!r}: strategy index {s} outside 0..{self.shape[i] - 1}"
+                        )
+                    chosen.append(int(s))
+            if not chosen:
+                raise InvalidProfileError(f"player {self.players[i]!r} needs at least one strategy")
+            indices.append(chosen)
+        costs = self._costs[np.ix_(*indices, range(self.num_players))]
+        strategies = [[self.strategies[i][k] for k in chosen] for i, chosen in enumerate(indices)]
+        return MetaGame(costs, strategies, self.players, self.title)
+
+    def profiles(self) -> itertools.product:
+        """Iterator over every pure profile, in row-major order (last player fastest)."""
+        return itertools.product(*(range(n) for n in self.shape))
+
+
+# ----------------------------------------------------------------------------------
+# Array-level functions (the MetaGame methods and the solvers' hot loops share these)
+# ----------------------------------------------------------------------------------
+
+
+def deviation_costs(costs: np.ndarray, mixed: Sequence[np.ndarray]) -> list[np.ndarray]:
+    """Deviation costs on raw arrays; see :meth:`MetaGame.deviation_costs`.
+
+    ``mixed`` may also be a batch: entry ``i`` of shape ``(R, |S_i|)`` gives results
+    of shape ``(R, |S_i|)``.
+    """
+    num_players = costs.ndim - 1
+    batched = np.ndim(mixed[0]) == 2
+    if num_players == 2:
+        a, b = costs[..., 0], costs[..., 1]
+        x, y = mixed
+        if batched:
+            return [y @ a.T, x @ b]
+        return [a @ y, x @ b]
+    letters = "abcdefghijklmnopqrstuvwxy"
+    axes = letters[:num_players]
+    out = []
+    for i in range(num_players):
+        if batched:
+            operands = [f"z{axes[j]}" for j in range(num_players) if j != i]
+            spec = f"{axes}," + ",".join(operands) + f"->z{axes[i]}"
+        else:
+            operands = [axes[j] for j in range(num_players) if j != i]
+            spec = f"{axes}," + ",".join(operands) + f"->{axes[i]}"
+        others = [mixed[j] for j in range(num_players) if j != i]
+        out.append(np.einsum(spec, costs[..., i], *others, optimize=num_players > 3))
+    return out
+
+
+def pure_equilibria(costs: np.ndarray, tolerance: float = DEFAULT_TOLERANCE) -> list[PureProfile]:
+    """All pure Nash equilibria of a complete cost tensor, row-major order."""
+    num_players = costs.ndim - 1
+    stable = None
+    for i in range(num_players):
+        own = costs[..., i]
+        ok = own <= own.min(axis=i, keepdims=True) + tolerance
+        stable = ok if stable is None else stable & ok
+    return [tuple(int(k) for k in idx) for idx in np.argwhere(stable)]

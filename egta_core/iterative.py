@@ -1,0 +1,131 @@
+"""One wrapper for every iterative solver: iterations, tolerance, time limit, seed.
+
+An iterative solver subclasses :class:`IterativeSolver` and writes only its update
+rule: :meth:`~IterativeSolver.start` builds the initial state from a seeded
+generator, :meth:`~IterativeSolver.step` advances it, and
+:meth:`~IterativeSolver.current` reads the current profiles (a *batch* of ``R``
+profiles, one per random start). The wrapper owns the loop: it checks regret every
+``check_every`` iterations, stops when every start's regret is at most
+``tolerance``, at ``max_iterations`` or at the deadline, and reports the converged
+profiles, or the single best one with ``converged=False``. Once one start has
+converged (at iteration ``t``), the others get until iteration ``patience * t`` (at
+least ``t + 256``) to follow, so a start that cycles does not hold the rest to
+``max_iterations``.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+
+from egta_core.game import MetaGame, deviation_costs
+from egta_core.solver import SolverOutput
+
+
+def batch_regrets(costs: np.ndarray, batch: list[np.ndarray]) -> np.ndarray:
+    """Regret of each profile in a batch; ``batch[i]`` has shape ``(R, |S_i|)``; returns ``(R,)``."""
+    deviations = deviation_costs(costs, batch)
+    regrets = [np.einsum("rs,rs->r", d, m) - d.min(axis=1) for d, m in zip(deviations, batch, strict=True)]
+    return np.max(regrets, axis=0)
+
+
+class IterativeSolver:
+    """Base class of iterative solvers.
+
+    Parameters
+    ----------
+    max_iterations : int
+        Upper bound on update steps.
+    tolerance : float
+        Stop once each start's regret is at most this.
+    starts : int
+        Number of random starts run side by side (the first is uniform).
+    check_every : int
+        Iterations between convergence checks.
+    """
+
+    name = "iterative"
+    summary = ""
+    requirement = "any complete game"
+    checks_deadline = True
+
+    def __init__(
+        self,
+        *,
+        max_iterations: int = 20000,
+        tolerance: float = 1e-7,
+        starts: int = 8,
+        check_every: int = 16,
+        patience: float = 2.0,
+    ) -> None:
+        if max_iterations < 1:
+            raise ValueError("max_iterations must be at least 1")
+        if starts < 1:
+            raise ValueError("starts must be at least 1")
+        self.max_iterations = max_iterations
+        self.tolerance = tolerance
+        self.starts = starts
+        self.check_every = max(1, check_every)
+        self.patience = patience
+
+    def supports(self, game: MetaGame) -> bool:
+        """Iterative dynamics apply to any complete game with any number of players."""
+        return True
+
+    # -- to be written by subclasses -------------------------------------------------
+    def start(self, game: MetaGame, rng: np.random.Generator) -> Any:
+        """The initial state for ``self.starts`` starts."""
+        raise NotImplementedError
+
+    def step(self, game: MetaGame, state: Any, iteration: int) -> Any:
+        """One update of every start."""
+        raise NotImplementedError
+
+    def current(self, state: Any) -> list[np.ndarray]:
+        """Current profiles: entry ``i`` of shape ``(R, |S_i|)``."""
+        raise NotImplementedError
+
+    # -- the loop ---------------------------------------------------------------------
+    def initial_profiles(self, game: MetaGame, rng: np.random.Generator) -> list[np.ndarray]:
+        """``starts`` seeded initial profiles: the first uniform, the rest Dirichlet(1)."""
+        batch = []
+        for size in game.shape:
+            mixes = rng.dirichlet(np.ones(size), size=self.starts)
+            mixes[0] = 1.0 / size
+            batch.append(mixes)
+        return batch
+
+    def solve(self, game: MetaGame, *, seed: int, deadline: float | None) -> SolverOutput:
+        """Run the dynamics; see the module docstring."""
+        rng = np.random.default_rng(seed)
+        costs = np.ascontiguousarray(game.costs)
+        state = self.start(game, rng)
+        regrets = batch_regrets(costs, self.current(state))
+        iteration = 0
+        stopped_by_clock = False
+        limit = self.max_iterations
+        while iteration < limit and regrets.max() > self.tolerance:
+            for _ in range(min(self.check_every, limit - iteration)):
+                state = self.step(game, state, iteration)
+                iteration += 1
+            regrets = batch_regrets(costs, self.current(state))
+            if limit == self.max_iterations and regrets.min() <= self.tolerance:
+                limit = min(self.max_iterations, max(int(self.patience * iteration), iteration + 256))
+            if deadline is not None and time.monotonic() > deadline:
+                stopped_by_clock = True
+                break
+        profiles = self.current(state)
+        done = np.flatnonzero(regrets <= self.tolerance)
+        notes = []
+        if done.size:
+            chosen = done
+            if done.size < self.starts:
+                notes.append(f"{done.size} of {self.starts} starts converged")
+        else:
+            chosen = np.array([int(np.argmin(regrets))])
+            reason = "time limit" if stopped_by_clock else f"{iteration} iterations"
+            notes.append(f"did not converge within the {reason}; best regret {regrets.min():.3g} > {self.tolerance:g}")
+        output = [[profiles[i][r].copy() for i in range(game.num_players)] for r in chosen]
+        return SolverOutput(output, converged=bool(done.size), notes=notes)

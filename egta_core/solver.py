@@ -1,0 +1,300 @@
+"""The solver contract, and the one place where every solver's answer is judged.
+
+A solver is any object with
+
+- ``name: str`` and ``summary: str`` (one line, shown by ``egta solvers``);
+- ``supports(game) -> bool``: whether it applies (2-player only, say);
+- ``requirement: str``: what ``supports`` demands, in words (for the "unsupported"
+  message);
+- ``solve(game, *, seed, deadline) -> SolverOutput``: candidate mixed profiles;
+- optionally ``prepare()``: one-off set-up (imports), run before the timed call.
+
+``seed`` is an int for every random choice; ``deadline`` is a
+:func:`time.monotonic` value (or ``None``) the solver should stop by. A solver that
+cannot watch the clock itself sets ``checks_deadline = False``; :func:`run_solver`
+then runs it in a child process it can stop.
+
+Solvers never score themselves: :func:`run_solver` computes each profile's regret
+and expected costs on the game, de-duplicates, and returns a :class:`SolverResult`,
+so every solver is compared on the same footing.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import time
+import traceback
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from egta_core.errors import EgtaError, InvalidProfileError
+from egta_core.game import MetaGame
+
+#: Two equilibria closer than this (max-norm over all probabilities) are one.
+DEDUPLICATION_DISTANCE = 1e-6
+#: Default tolerance on regret for calling a profile an equilibrium.
+EQUILIBRIUM_TOLERANCE = 1e-6
+
+
+@dataclass
+class SolverOutput:
+    """What a solver returns: candidate profiles, before the core judges them.
+
+    Attributes
+    ----------
+    profiles : list of mixed profiles
+        Each a list of ``N`` probability vectors.
+    converged : bool
+        Whether the solver met its own stopping criterion (exact solvers: True).
+    notes : list of str
+        Warnings a user should see (non-convergence, degenerate game, ...).
+    """
+
+    profiles: list[list[np.ndarray]]
+    converged: bool = True
+    notes: list[str] = field(default_factory=list)
+
+
+@runtime_checkable
+class Solver(Protocol):
+    """Structural type of a solver plugin; see the module docstring."""
+
+    name: str
+    summary: str
+    requirement: str
+    checks_deadline: bool
+
+    def supports(self, game: MetaGame) -> bool:
+        """Whether this solver can solve ``game``."""
+        ...
+
+    def solve(self, game: MetaGame, *, seed: int, deadline: float | None) -> SolverOutput:
+        """Candidate equilibria of ``game``."""
+        ...
+
+
+@dataclass(frozen=True)
+class Equilibrium:
+    """One mixed profile, scored by the core.
+
+    Attributes
+    ----------
+    strategies : tuple of numpy.ndarray
+        One probability vector per player, in the game's label order.
+    costs : numpy.ndarray
+        Each player's expected cost, shape ``(N,)``.
+    player_regrets : numpy.ndarray
+        Each player's gain from its best deviation, shape ``(N,)``.
+    regret : float
+        ``max(player_regrets)``.
+    """
+
+    strategies: tuple[np.ndarray, ...]
+    costs: np.ndarray
+    player_regrets: np.ndarray
+    regret: float
+
+    @property
+    def is_pure(self) -> bool:
+        """Whether every player puts all its weight on one strategy."""
+        return all(np.isclose(s.max(), 1.0, atol=1e-9) for s in self.strategies)
+
+    def pure_profile(self) -> tuple[int, ...]:
+        """The most likely strategy of each player."""
+        return tuple(int(np.argmax(s)) for s in self.strategies)
+
+
+@dataclass
+class SolverResult:
+    """A solver's judged answer on one game.
+
+    ``status`` is one of ``"ok"``, ``"not-converged"``, ``"timeout"``,
+    ``"unsupported"``, ``"error"``.
+    """
+
+    solver: str
+    equilibria: list[Equilibrium]
+    converged: bool
+    seconds: float
+    status: str = "ok"
+    message: str = ""
+    notes: list[str] = field(default_factory=list)
+
+
+def score_profile(game: MetaGame, profile: Sequence[np.ndarray]) -> Equilibrium:
+    """Validate one profile and compute its expected costs and regrets."""
+    mixed = game.mixed_profile(profile)
+    deviations = game.deviation_costs(mixed)
+    costs = np.array([d @ m for d, m in zip(deviations, mixed, strict=True)])
+    regrets = np.array([max(0.0, float(c - d.min())) for c, d in zip(costs, deviations, strict=True)])
+    for array in (*mixed, costs, regrets):
+        array.flags.writeable = False
+    return Equilibrium(tuple(mixed), costs, regrets, float(regrets.max()))
+
+
+def deduplicate(equilibria: Sequence[Equilibrium], distance: float = DEDUPLICATION_DISTANCE) -> list[Equilibrium]:
+    """Merge profiles closer than ``distance`` (max-norm), keeping the lowest-regret one.
+
+    The survivors keep the order in which their groups first appeared.
+    """
+    ordered = sorted(range(len(equilibria)), key=lambda k: equilibria[k].regret)
+    kept: list[int] = []
+    flat = [np.concatenate(e.strategies) for e in equilibria]
+    for k in ordered:
+        if all(np.max(np.abs(flat[k] - flat[j])) > distance for j in kept):
+            kept.append(k)
+    first_seen = {}
+    for k in range(len(equilibria)):
+        for j in kept:
+            if j not in first_seen and np.max(np.abs(flat[k] - flat[j])) <= distance:
+                first_seen[j] = k
+    return [equilibria[j] for j in sorted(kept, key=lambda j: first_seen.get(j, j))]
+
+
+def _child(solver: Solver, game: MetaGame, seed: int, connection) -> None:
+    try:
+        output = solver.solve(game, seed=seed, deadline=None)
+        connection.send(("ok", output))
+    except EgtaError as error:
+        connection.send(("egta-error", str(error)))
+    except BaseException as error:  # report anything, the parent decides
+        connection.send(("error", f"{type(error).__name__}: {error}\n{traceback.format_exc()}"))
+    finally:
+        connection.close()
+
+
+def _solve_in_child(solver: Solver, game: MetaGame, seed: int, time_limit: float) -> SolverOutput | None:
+    """Run ``solver`` in a forked process; None if it did not finish in ``time_limit``."""
+    context = multiprocessing.get_context("fork")
+    receive, send = context.Pipe(duplex=False)
+    process = context.Process(target=_child, args=(solver, game, seed, send), daemon=True)
+    process.start()
+    send.close()
+    try:
+        if not receive.poll(time_limit):
+            return None
+        try:
+            kind, payload = receive.recv()
+        except EOFError:
+            raise RuntimeError(f"solver {solver.name!r} died (exit code {process.exitcode})") from None
+    finally:
+        if process.is_alive():
+            process.kill()
+        process.join()
+        receive.close()
+    if kind == "ok":
+        return payload
+    if kind == "egta-error":
+        raise EgtaError(payload)
+    raise RuntimeError(payload)
+
+
+def run_solver(
+    solver: Solver,
+    game: MetaGame,
+    *,
+    seed: int = 0,
+    time_limit: float | None = None,
+    tolerance: float = EQUILIBRIUM_TOLERANCE,
+) -> SolverResult:
+    """Run one solver on one game under a time limit and judge its answer.
+
+    Parameters
+    ----------
+    solver : Solver
+        Any object following the :class:`Solver` protocol.
+    game : MetaGame
+        Must be complete.
+    seed : int
+        Seed for every random choice the solver makes.
+    time_limit : float, optional
+        Seconds. Solvers that watch the clock stop themselves and report their best
+        point; the others run in a child process and are stopped (status
+        ``"timeout"``).
+    tolerance : float
+        Regret at or below which a profile counts as an equilibrium; a solver that
+        claims convergence but returns a profile with higher regret is reported as
+        not converged.
+
+    Returns
+    -------
+    SolverResult
+    """
+    game.require_complete(f"solver {solver.name!r}")
+    if not solver.supports(game):
+        return SolverResult(
+            solver.name,
+            [],
+            False,
+            0.0,
+            status="unsupported",
+            message=f"{solver.name} does not support this game ({solver.requirement})",
+        )
+    prepare = getattr(solver, "prepare", None)
+    if callable(prepare):
+        prepare()  # imports and set-up, outside the timed call and before any fork
+    start = time.perf_counter()
+    try:
+        if time_limit is not None and not getattr(solver, "checks_deadline", True):
+            output = _solve_in_child(solver, game, seed, time_limit)
+            if output is None:
+                seconds = time.perf_counter() - start
+                return SolverResult(
+                    solver.name,
+                    [],
+                    False,
+                    seconds,
+                    status="timeout",
+                    message=f"{solver.name} did not return within {time_limit:g} s and was stopped",
+                )
+        else:
+            deadline = None if time_limit is None else time.monotonic() + time_limit
+            output = solver.solve(game, seed=seed, deadline=deadline)
+    except EgtaError as error:
+        return SolverResult(solver.name, [], False, time.perf_counter() - start, status="error", message=str(error))
+    except Exception as error:  # a plugin's bug must not take the other solvers down
+        return SolverResult(
+            solver.name,
+            [],
+            False,
+            time.perf_counter() - start,
+            status="error",
+            message=f"{type(error).__name__}: {error}".strip().splitlines()[0],
+        )
+    seconds = time.perf_counter() - start
+    try:
+        scored = [score_profile(game, profile) for profile in output.profiles]
+    except InvalidProfileError as error:
+        return SolverResult(
+            solver.name,
+            [],
+            False,
+            seconds,
+            status="error",
+            message=f"{solver.name} returned an invalid profile: {error}",
+        )
+    equilibria = deduplicate(scored)
+    converged = bool(output.converged) and all(e.regret <= tolerance for e in equilibria)
+    notes = list(output.notes)
+    if output.converged and not converged:
+        worst = max(e.regret for e in equilibria)
+        notes.append(f"returned a profile with regret {worst:.3g} > {tolerance:g}: not an equilibrium")
+    status = "ok" if converged else "not-converged"
+    if not equilibria:
+        notes.append("found no equilibrium")
+    return SolverResult(solver.name, equilibria, converged, seconds, status=status, notes=notes)
+
+
+def run_solvers(
+    solvers: Sequence[Solver],
+    game: MetaGame,
+    *,
+    seed: int = 0,
+    time_limit: float | None = None,
+    tolerance: float = EQUILIBRIUM_TOLERANCE,
+) -> list[SolverResult]:
+    """:func:`run_solver` for each solver, in order; one solver's failure never stops the rest."""
+    return [run_solver(s, game, seed=seed, time_limit=time_limit, tolerance=tolerance) for s in solvers]

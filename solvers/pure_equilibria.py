@@ -1,0 +1,44 @@
+"""Pure-strategy equilibrium enumeration (N players, exact).
+
+Checks every pure profile at once: a profile is an equilibrium when each player's
+cost there is within ``tolerance`` of the lowest cost along that player's axis
+(its best deviation). Vectorised over the whole cost tensor; no loop over profiles.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from egta_core.game import DEFAULT_TOLERANCE, MetaGame, pure_equilibria
+from egta_core.hookspecs import hookimpl
+from egta_core.solver import SolverOutput
+
+
+class PureEquilibria:
+    """Every pure-strategy Nash equilibrium (N players, exact)."""
+
+    name = "pure-equilibria"
+    summary = "every pure-strategy Nash equilibrium, by checking all profiles at once (N players, exact)"
+    requirement = "any complete game"
+    checks_deadline = True
+
+    def __init__(self, *, tolerance: float = DEFAULT_TOLERANCE) -> None:
+        self.tolerance = tolerance
+
+    def supports(self, game: MetaGame) -> bool:
+        """Applies to every complete game."""
+        return True
+
+    def solve(self, game: MetaGame, *, seed: int = 0, deadline: float | None = None) -> SolverOutput:
+        """All pure equilibria as one-hot mixed profiles (``seed`` is unused)."""
+        found = pure_equilibria(game.costs, self.tolerance)
+        eye = [np.eye(n) for n in game.shape]
+        profiles = [[eye[i][s] for i, s in enumerate(profile)] for profile in found]
+        notes = [] if found else ["the game has no pure-strategy equilibrium"]
+        return SolverOutput(profiles, converged=True, notes=notes)
+
+
+@hookimpl
+def egta_register_solvers(registry) -> None:
+    """Register ``pure-equilibria``."""
+    registry.add("pure-equilibria", PureEquilibria)
