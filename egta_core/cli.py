@@ -21,11 +21,12 @@ import json
 import sys
 import warnings
 from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
 
 from egta_core import __version__
-from egta_core.errors import EgtaError
+from egta_core.errors import EgtaError, GameFormatError
 from egta_core.formats import SUFFIXES, load_game, save_game
 from egta_core.game import MetaGame
 from egta_core.plugins import BLOCK_VARIABLE, STRICT_VARIABLE, PluginHost, load_plugins
@@ -251,6 +252,11 @@ def _command_solve(host: PluginHost, args: argparse.Namespace) -> int:
 
 
 def _command_convert(args: argparse.Namespace) -> int:
+    if Path(args.output).suffix.lower() not in SUFFIXES:  # fail before reading a large input
+        raise GameFormatError(
+            f"unknown file type {Path(args.output).suffix or '(no suffix)'!r}; use one of {', '.join(SUFFIXES)}",
+            source=args.output,
+        )
     game = load_game(args.input)
     save_game(game, args.output)
     print(f"wrote {args.output} ({game!r})", file=sys.stderr)

@@ -7,7 +7,10 @@ generator, :meth:`~IterativeSolver.step` advances it, and
 profiles, one per random start). The wrapper owns the loop: it checks regret every
 ``check_every`` iterations, stops when every start's regret is at most
 ``tolerance``, at ``max_iterations`` or at the deadline, and reports the converged
-profiles, or the single best one with ``converged=False``. Once one start has
+profiles, or the single best one with ``converged=False``. Each start's reported
+point is the lowest-regret point it visited at a check, since dynamics may pass
+near an equilibrium and drift away (discrete replicator dynamics spirals out of
+rock-paper-scissors' uniform equilibrium). Once one start has
 converged (at iteration ``t``), the others get until iteration ``patience * t`` (at
 least ``t + 256``) to follow, so a start that cycles does not hold the rest to
 ``max_iterations``.
@@ -102,7 +105,9 @@ class IterativeSolver:
         rng = np.random.default_rng(seed)
         costs = np.ascontiguousarray(game.costs)
         state = self.start(game, rng)
-        regrets = batch_regrets(costs, self.current(state))
+        # Each start's best point so far: dynamics may pass close to an equilibrium and leave it.
+        profiles = [p.copy() for p in self.current(state)]
+        regrets = batch_regrets(costs, profiles)
         iteration = 0
         stopped_by_clock = False
         limit = self.max_iterations
@@ -110,13 +115,17 @@ class IterativeSolver:
             for _ in range(min(self.check_every, limit - iteration)):
                 state = self.step(game, state, iteration)
                 iteration += 1
-            regrets = batch_regrets(costs, self.current(state))
+            now = self.current(state)
+            now_regrets = batch_regrets(costs, now)
+            better = now_regrets < regrets
+            if better.any():
+                regrets = np.where(better, now_regrets, regrets)
+                profiles = [np.where(better[:, None], n, p) for n, p in zip(now, profiles, strict=True)]
             if limit == self.max_iterations and regrets.min() <= self.tolerance:
                 limit = min(self.max_iterations, max(int(self.patience * iteration), iteration + 256))
             if deadline is not None and time.monotonic() > deadline:
                 stopped_by_clock = True
                 break
-        profiles = self.current(state)
         done = np.flatnonzero(regrets <= self.tolerance)
         notes = []
         if done.size:

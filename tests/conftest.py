@@ -1,0 +1,72 @@
+"""Shared fixtures: the games with known answers."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from egta_core.game import MetaGame
+
+GAMBIT_DIR = Path(__file__).parent / "data" / "gambit"
+GAMBIT_GAMES = sorted(p.stem for p in GAMBIT_DIR.glob("*.nfg"))
+
+
+def gambit_answers(name: str) -> dict:
+    """The JSON record of Gambit's answers for one game."""
+    return json.loads((GAMBIT_DIR / f"{name}.json").read_text())
+
+
+def prisoners_dilemma() -> MetaGame:
+    """Costs (years in prison): unique equilibrium (D, D); a sign error gives (C, C)."""
+    costs = np.array([[[1, 1], [3, 0]], [[0, 3], [2, 2]]], dtype=float)
+    return MetaGame(costs, [["C", "D"], ["C", "D"]], ["Alice", "Bob"], "Prisoner's dilemma")
+
+
+def chicken() -> MetaGame:
+    """Costs: equilibria (swerve, straight), (straight, swerve) and a mixed one.
+
+    A sign error gives (straight, straight).
+    """
+    costs = np.array([[[0, 0], [1, -1]], [[-1, 1], [10, 10]]], dtype=float)
+    return MetaGame(costs, [["swerve", "straight"], ["swerve", "straight"]], title="Chicken")
+
+
+def matching_pennies() -> MetaGame:
+    """Unique equilibrium: both mix 1/2, 1/2."""
+    payoff = np.array([[1, -1], [-1, 1]], dtype=float)
+    costs = np.stack([-payoff, payoff], axis=-1)
+    return MetaGame(costs, [["H", "T"], ["H", "T"]], title="Matching pennies")
+
+
+def rock_paper_scissors() -> MetaGame:
+    """Unique equilibrium: both uniform."""
+    payoff = np.array([[0, -1, 1], [1, 0, -1], [-1, 1, 0]], dtype=float)
+    costs = np.stack([-payoff, payoff], axis=-1)
+    return MetaGame(costs, [["R", "P", "S"], ["R", "P", "S"]], title="Rock-paper-scissors")
+
+
+def battle_of_sexes() -> MetaGame:
+    """Costs = -payoffs of (3, 2), (0, 0), (0, 0), (2, 3): two pure and one mixed equilibrium."""
+    payoffs = np.array([[[3, 2], [0, 0]], [[0, 0], [2, 3]]], dtype=float)
+    return MetaGame(-payoffs, [["opera", "football"], ["opera", "football"]], title="Battle of the sexes")
+
+
+def three_player_coordination() -> MetaGame:
+    """Three players, two strategies: cost 0 if all match, 1 otherwise; pure equilibria (0,0,0) and (1,1,1)."""
+    costs = np.ones((2, 2, 2, 3))
+    costs[0, 0, 0] = 0
+    costs[1, 1, 1] = 0
+    return MetaGame(costs, title="Three-player coordination")
+
+
+@pytest.fixture
+def pd_game() -> MetaGame:
+    return prisoners_dilemma()
+
+
+@pytest.fixture
+def chicken_game() -> MetaGame:
+    return chicken()

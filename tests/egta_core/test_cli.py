@@ -1,0 +1,145 @@
+"""The egta command, run for real (console script) and in-process."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from egta_core.cli import main
+from egta_core.formats import dumps_csv, load_game, save_game
+from tests.conftest import GAMBIT_DIR, prisoners_dilemma, three_player_coordination
+
+EGTA = str(Path(sys.executable).parent / "egta")
+
+
+def run(*args, check=True):
+    completed = subprocess.run([EGTA, *args], capture_output=True, text=True, timeout=300)
+    if check:
+        assert completed.returncode == 0, completed.stderr
+    return completed
+
+
+def test_version():
+    assert run("--version").stdout.startswith("egtakit ")
+
+
+def test_plugins_json_lists_builtins_with_distribution_and_status():
+    data = json.loads(run("plugins", "--format", "json").stdout)
+    names = {p["name"]: p for p in data["plugins"]}
+    assert names["replicator-dynamics"]["distribution"] == "egtakit"
+    assert names["replicator-dynamics"]["status"] == "ok"
+    assert names["nashpy"]["provides"] == [
+        "solver:nashpy-support-enumeration",
+        "solver:nashpy-vertex-enumeration",
+        "solver:nashpy-lemke-howson",
+    ]
+    assert names["replicator-dynamics"]["version"]
+
+
+def test_plugins_table_explains_blocking_and_strict_mode():
+    out = run("plugins").stdout
+    assert "EGTA_BLOCK_PLUGINS" in out and "EGTA_STRICT_PLUGINS" in out
+
+
+def test_solvers_lists_names_and_summaries():
+    out = run("solvers").stdout
+    for name in ("replicator-dynamics", "fictitious-play", "vertex-enumeration", "nashpy-lemke-howson"):
+        assert name in out
+
+
+def test_domains_command_runs():
+    assert run("domains").returncode == 0
+
+
+def test_solve_json_has_the_documented_shape(tmp_path):
+    path = tmp_path / "pd.csv"
+    path.write_text(dumps_csv(prisoners_dilemma()))
+    data = json.loads(run("solve", str(path), "--solver", "vertex-enumeration", "--format", "json").stdout)
+    assert data["game"] == {"players": ["Alice", "Bob"], "strategies": [["C", "D"], ["C", "D"]], "shape": [2, 2]}
+    (result,) = data["results"]
+    assert result["solver"] == "vertex-enumeration" and result["converged"] is True
+    assert result["equilibria"] == [{"strategies": [[0.0, 1.0], [0.0, 1.0]], "costs": [2.0, 2.0], "regret": 0.0}]
+    assert isinstance(result["seconds"], float)
+
+
+def test_solve_without_solver_runs_every_supporting_one(tmp_path):
+    path = tmp_path / "three.json"
+    save_game(three_player_coordination(), path)
+    data = json.loads(run("solve", str(path), "--format", "json", "--seed", "3").stdout)
+    solvers = {r["solver"] for r in data["results"]}
+    assert "pure-equilibria" in solvers and "replicator-dynamics" in solvers
+    assert not any(s.startswith("nashpy") for s in solvers)  # 2-player only: not run
+
+
+def test_solve_csv_one_row_per_solver_and_equilibrium():
+    out = run(
+        "solve",
+        str(GAMBIT_DIR / "bos_2x2.nfg"),
+        "--solver",
+        "pure-equilibria",
+        "--solver",
+        "vertex-enumeration",
+        "--format",
+        "csv",
+    ).stdout.splitlines()
+    assert out[0] == (
+        "solver,equilibrium,strategy:Row,strategy:Column,cost:Row,cost:Column,max_regret,converged,seconds,status"
+    )
+    assert len(out) == 1 + 2 + 3
+
+
+def test_solve_table_is_readable():
+    out = run("solve", str(GAMBIT_DIR / "bos_2x2.nfg"), "--solver", "vertex-enumeration").stdout
+    assert "0.6 1 + 0.4 2" in out and "max regret" in out
+
+
+def test_convert_between_all_formats(tmp_path):
+    source = GAMBIT_DIR / "outcomes_3x5.nfg"
+    run("convert", str(source), str(tmp_path / "g.csv"))
+    run("convert", str(tmp_path / "g.csv"), str(tmp_path / "g.json"))
+    run("convert", str(tmp_path / "g.json"), str(tmp_path / "g.nfg"))
+    assert load_game(tmp_path / "g.nfg").costs.tolist() == load_game(source).costs.tolist()
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["solve", "missing.csv"], "missing.csv: no such file"),
+        (["solve", "game.txt"], "unknown file type '.txt'"),
+        (["solve", "BAD", "--solver", "replicator-dynamic"], "did you mean 'replicator-dynamics'"),
+        (["convert", "BAD", "out.xls"], "unknown file type '.xls'"),
+    ],
+)
+def test_user_errors_exit_2_with_one_line_and_no_traceback(tmp_path, args, message):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("strategy:A,cost:A\nx,1\nx,2\n")
+    good = tmp_path / "good.csv"
+    good.write_text("strategy:A,cost:A\nx,1\n")
+    args = [str(good) if a == "BAD" and "--solver" in args else str(bad) if a == "BAD" else a for a in args]
+    completed = run(*args, check=False)
+    assert completed.returncode == 2
+    assert "Traceback" not in completed.stderr
+    assert message in completed.stderr
+    assert completed.stderr.count("\n") == 1
+
+
+def test_bad_csv_row_is_named(tmp_path):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("strategy:A,cost:A\nx,1\nx,2\n")
+    completed = run("solve", str(bad), check=False)
+    assert completed.returncode == 2
+    assert completed.stderr.strip() == f"egta: error: {bad}, row 3: duplicate profile (A=x), first given at row 2"
+
+
+def test_main_in_process_returns_status(capsys):
+    assert main(["solvers"]) == 0
+    assert "pure-equilibria" in capsys.readouterr().out
+    assert main(["solve", "nope.nfg"]) == 2
+
+
+def test_every_command_has_help_with_an_example():
+    for command in ("plugins", "solvers", "domains", "solve", "convert"):
+        out = run(command, "--help").stdout
+        assert "example" in out, command

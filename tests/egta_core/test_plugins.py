@@ -1,0 +1,164 @@
+"""The plugin host: registering in a test, fake entry points, broken and duplicate plugins."""
+
+import sys
+import types
+import warnings
+from importlib import metadata
+
+import pytest
+
+from egta_core.errors import DuplicateNameError, PluginLoadError, UnknownNameError
+from egta_core.hookspecs import hookimpl
+from egta_core.plugins import PluginHost, PluginWarning, load_plugins
+from solvers.pure_equilibria import PureEquilibria
+
+
+def make_module(name, **functions):
+    module = types.ModuleType(name)
+    for key, value in functions.items():
+        setattr(module, key, value)
+    sys.modules[name] = module
+    return module
+
+
+@pytest.fixture
+def fake_plugins():
+    created = []
+
+    def make(name, body):
+        module = make_module(f"fake_egta_plugin_{name}", **body)
+        created.append(module.__name__)
+        return metadata.EntryPoint(name=name, value=module.__name__, group="egta")
+
+    yield make
+    for name in created:
+        sys.modules.pop(name, None)
+
+
+def register_solver(solver_name):
+    @hookimpl
+    def egta_register_solvers(registry):
+        registry.add(solver_name, PureEquilibria, summary=f"fake {solver_name}")
+
+    return egta_register_solvers
+
+
+def test_a_plugin_registered_inside_a_test():
+    host = PluginHost(strict=True)
+    info = host.register(make_module("in_test", egta_register_solvers=register_solver("in-test")), "in-test")
+    assert info.status == "ok" and info.provides == ["solver:in-test"]
+    assert host.solvers.entry("in-test").plugin == "in-test"
+    assert host.solver("in-test").name == "in-test"
+
+
+def test_fake_entry_points_are_loaded(fake_plugins):
+    host = load_plugins(
+        entry_points=[fake_plugins("one", {"egta_register_solvers": register_solver("one")})], strict=True, blocked=[]
+    )
+    assert host.solvers.names() == ["one"]
+    assert host.plugins[0].hooks == ["egta_register_solvers"]
+
+
+def test_broken_plugin_is_reported_and_the_rest_keep_working(fake_plugins):
+    broken = metadata.EntryPoint(name="broken", value="no_such_module_anywhere", group="egta")
+    good = fake_plugins("good", {"egta_register_solvers": register_solver("good")})
+    with pytest.warns(PluginWarning, match="plugin 'broken' .* failed to load: import of 'no_such_module_anywhere'"):
+        host = load_plugins(entry_points=[broken, good], strict=False, blocked=[])
+    statuses = {p.name: p.status for p in host.plugins}
+    assert statuses["good"] == "ok" and statuses["broken"].startswith("failed: import")
+    assert host.solvers.names() == ["good"]
+
+
+def test_strict_mode_raises_on_a_broken_plugin():
+    broken = metadata.EntryPoint(name="broken", value="no_such_module_anywhere", group="egta")
+    with pytest.raises(PluginLoadError, match="broken"):
+        load_plugins(entry_points=[broken], strict=True, blocked=[])
+
+
+def test_plugin_whose_hook_raises_keeps_nothing(fake_plugins):
+    @hookimpl
+    def egta_register_solvers(registry):
+        registry.add("half-done", PureEquilibria)
+        raise RuntimeError("oops")
+
+    with pytest.warns(PluginWarning, match="egta_register_solvers failed: RuntimeError: oops"):
+        host = load_plugins(
+            entry_points=[fake_plugins("raiser", {"egta_register_solvers": egta_register_solvers})],
+            strict=False,
+            blocked=[],
+        )
+    assert "half-done" not in host.solvers
+
+
+def test_two_plugins_claiming_one_solver_name_is_an_error_naming_both(fake_plugins):
+    first = fake_plugins("first", {"egta_register_solvers": register_solver("same")})
+    second = fake_plugins("second", {"egta_register_solvers": register_solver("same")})
+    with pytest.raises(PluginLoadError) as error:
+        load_plugins(entry_points=[first, second], strict=True, blocked=[])
+    assert "'first'" in str(error.value) and "'second'" in str(error.value)
+    assert isinstance(error.value.__cause__, DuplicateNameError)
+    with pytest.warns(PluginWarning, match="claimed by two plugins: 'first' .* and 'second'"):
+        host = load_plugins(entry_points=[first, second], strict=False, blocked=[])
+    assert host.solvers.entry("same").plugin == "first"
+
+
+def test_two_distributions_with_one_entry_point_name(fake_plugins):
+    a = fake_plugins("dup", {"egta_register_solvers": register_solver("a")})
+    b = metadata.EntryPoint(name="dup", value="another.module", group="egta")
+    with pytest.warns(PluginWarning, match="the plugin name 'dup' is claimed by two distributions"):
+        host = load_plugins(entry_points=[a, b], strict=False, blocked=[])
+    assert host.plugins[0].status.startswith("failed")
+
+
+def test_misspelled_hook_is_an_error_not_silence(fake_plugins):
+    @hookimpl
+    def egta_register_solver(registry):  # missing the final "s"
+        pass
+
+    with pytest.warns(PluginWarning, match="invalid hook"):
+        host = load_plugins(
+            entry_points=[fake_plugins("typo", {"egta_register_solver": egta_register_solver})],
+            strict=False,
+            blocked=[],
+        )
+    assert host.plugins[0].status.startswith("failed: invalid hook")
+
+
+def test_blocked_plugins_are_skipped(fake_plugins, monkeypatch):
+    ep = fake_plugins("blocked-one", {"egta_register_solvers": register_solver("x")})
+    monkeypatch.setenv("EGTA_BLOCK_PLUGINS", "blocked-one")
+    host = load_plugins(entry_points=[ep], strict=True)
+    assert host.plugins[0].status.startswith("blocked")
+    assert len(host.solvers) == 0
+
+
+def test_unknown_solver_suggests_the_nearest_names():
+    host = load_plugins(strict=True)
+    with pytest.raises(UnknownNameError, match="did you mean 'replicator-dynamics'"):
+        host.solver("replicator-dynamic")
+
+
+def test_builtins_come_through_the_same_entry_point_group():
+    host = load_plugins(strict=True)
+    builtin = {p.name: p for p in host.plugins}
+    assert builtin["replicator-dynamics"].distribution == "egtakit"
+    assert "solver:vertex-enumeration" in builtin["vertex-enumeration"].provides
+    eps = {ep.name for ep in metadata.entry_points(group="egta")}
+    assert {"pure-equilibria", "replicator-dynamics", "fictitious-play", "vertex-enumeration", "nashpy"} <= eps
+
+
+def test_bad_registry_names_are_refused():
+    host = PluginHost(strict=True)
+
+    @hookimpl
+    def egta_register_solvers(registry):
+        registry.add("Bad Name", PureEquilibria)
+
+    with pytest.raises(PluginLoadError, match="invalid solver name 'Bad Name'"):
+        host.register(make_module("bad_name", egta_register_solvers=egta_register_solvers), "bad")
+
+
+def test_no_warning_when_all_plugins_load():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        load_plugins(strict=False, blocked=[])

@@ -1,0 +1,102 @@
+import time
+
+import numpy as np
+
+from egta_core.game import MetaGame
+from egta_core.solver import Equilibrium, SolverOutput, deduplicate, run_solver, run_solvers, score_profile
+from tests.conftest import matching_pennies, prisoners_dilemma
+
+
+class FixedAnswer:
+    """A fake solver that returns what it is told to."""
+
+    name = "fixed"
+    summary = "returns fixed profiles"
+    requirement = "any game"
+    checks_deadline = True
+
+    def __init__(self, profiles, converged=True):
+        self.profiles = profiles
+        self.converged = converged
+
+    def supports(self, game):
+        return True
+
+    def solve(self, game, *, seed, deadline):
+        return SolverOutput([[np.array(p, float) for p in prof] for prof in self.profiles], self.converged)
+
+
+class Sleeper(FixedAnswer):
+    name = "sleeper"
+    checks_deadline = False
+
+    def solve(self, game, *, seed, deadline):
+        time.sleep(30)
+
+
+class Crasher(FixedAnswer):
+    name = "crasher"
+
+    def solve(self, game, *, seed, deadline):
+        raise ZeroDivisionError("a bug in a plugin")
+
+
+def test_core_scores_every_profile_itself(pd_game):
+    result = run_solver(FixedAnswer([[[0, 1], [0, 1]]]), pd_game)
+    assert result.status == "ok" and result.converged
+    e = result.equilibria[0]
+    assert e.regret == 0.0 and e.costs.tolist() == [2.0, 2.0]
+
+
+def test_a_claimed_equilibrium_that_is_not_one_is_reported(pd_game):
+    result = run_solver(FixedAnswer([[[1, 0], [1, 0]]]), pd_game)
+    assert not result.converged and result.status == "not-converged"
+    assert result.equilibria[0].regret == 1.0
+    assert "not an equilibrium" in result.notes[-1]
+
+
+def test_invalid_profile_from_a_solver_is_an_error_not_a_crash(pd_game):
+    result = run_solver(FixedAnswer([[[0.7, 0.7], [1, 0]]]), pd_game)
+    assert result.status == "error" and "invalid profile" in result.message
+
+
+def test_solver_that_never_returns_is_stopped_and_reported():
+    start = time.perf_counter()
+    results = run_solvers([Sleeper([]), FixedAnswer([[[0, 1], [0, 1]]])], prisoners_dilemma(), time_limit=0.5)
+    assert time.perf_counter() - start < 10
+    assert results[0].status == "timeout" and "0.5 s" in results[0].message
+    assert results[1].status == "ok"  # the others' results still come back
+
+
+def test_a_crashing_solver_does_not_stop_the_others(pd_game):
+    results = run_solvers([Crasher([]), FixedAnswer([[[0, 1], [0, 1]]])], pd_game)
+    assert results[0].status == "error" and "ZeroDivisionError" in results[0].message
+    assert results[1].status == "ok"
+
+
+def test_unsupported_game_is_declined_with_the_requirement():
+    class TwoPlayerOnly(FixedAnswer):
+        requirement = "2 players"
+
+        def supports(self, game):
+            return game.num_players == 2
+
+    game = MetaGame(np.zeros((2, 2, 2, 3)))
+    result = run_solver(TwoPlayerOnly([]), game)
+    assert result.status == "unsupported" and "2 players" in result.message
+
+
+def test_deduplicate_keeps_the_lowest_regret_member():
+    game = matching_pennies()
+    near = score_profile(game, [[0.5 + 1e-8, 0.5 - 1e-8], [0.5, 0.5]])
+    exact = score_profile(game, [[0.5, 0.5], [0.5, 0.5]])
+    far = score_profile(game, [[1, 0], [1, 0]])
+    kept = deduplicate([near, far, exact])
+    assert len(kept) == 2
+    assert kept[0].regret == 0.0 and isinstance(kept[0], Equilibrium)
+    assert kept[1] is far
+
+
+def test_equilibrium_arrays_are_read_only(pd_game):
+    e = score_profile(pd_game, (1, 1))
+    assert not e.strategies[0].flags.writeable and not e.costs.flags.writeable
