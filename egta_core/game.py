@@ -364,12 +364,25 @@ def deviation_costs(costs: np.ndarray, mixed: Sequence[np.ndarray]) -> list[np.n
     return out
 
 
-def pure_equilibria(costs: np.ndarray, tolerance: float = DEFAULT_TOLERANCE) -> list[PureProfile]:
-    """All pure Nash equilibria of a complete cost tensor, row-major order."""
+def pure_equilibrium_indices(costs: np.ndarray, tolerance: float = DEFAULT_TOLERANCE) -> tuple[np.ndarray, ...]:
+    """Pure Nash equilibria of a complete cost tensor, as :func:`numpy.nonzero` returns them.
+
+    Entry ``i`` holds player ``i``'s strategy in each equilibrium, row-major order.
+    """
     num_players = costs.ndim - 1
+    if num_players == 2:  # the common case, without the generic loop's overhead
+        a, b = costs[..., 0], costs[..., 1]
+        stable = a - a.min(axis=0) <= tolerance
+        stable &= b - b.min(axis=1, keepdims=True) <= tolerance
+        return np.nonzero(stable)
     stable = None
     for i in range(num_players):
         own = costs[..., i]
-        ok = own <= own.min(axis=i, keepdims=True) + tolerance
+        ok = own - own.min(axis=i, keepdims=True) <= tolerance
         stable = ok if stable is None else stable & ok
-    return [tuple(int(k) for k in idx) for idx in np.argwhere(stable)]
+    return np.nonzero(stable)
+
+
+def pure_equilibria(costs: np.ndarray, tolerance: float = DEFAULT_TOLERANCE) -> list[PureProfile]:
+    """All pure Nash equilibria of a complete cost tensor, row-major order."""
+    return list(zip(*(index.tolist() for index in pure_equilibrium_indices(costs, tolerance)), strict=True))

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from egta_core.game import DEFAULT_TOLERANCE, MetaGame, pure_equilibria
+from egta_core.game import DEFAULT_TOLERANCE, MetaGame, pure_equilibrium_indices
 from egta_core.hookspecs import hookimpl
 from egta_core.solver import SolverOutput
 
@@ -31,10 +31,10 @@ class PureEquilibria:
 
     def solve(self, game: MetaGame, *, seed: int = 0, deadline: float | None = None) -> SolverOutput:
         """All pure equilibria as one-hot mixed profiles (``seed`` is unused)."""
-        found = pure_equilibria(game.costs, self.tolerance)
-        eye = [np.eye(n) for n in game.shape]
-        profiles = [[eye[i][s] for i, s in enumerate(profile)] for profile in found]
-        notes = [] if found else ["the game has no pure-strategy equilibrium"]
+        found = pure_equilibrium_indices(game.costs, self.tolerance)
+        eyes = [np.eye(n) for n in game.shape]  # one-hot rows; the core copies what it keeps
+        profiles = [[eyes[i][k] for i, k in enumerate(p)] for p in zip(*found, strict=True)]
+        notes = [] if len(found[0]) else ["the game has no pure-strategy equilibrium"]
         return SolverOutput(profiles, converged=True, notes=notes)
 
 
