@@ -100,3 +100,14 @@ def test_deduplicate_keeps_the_lowest_regret_member():
 def test_equilibrium_arrays_are_read_only(pd_game):
     e = score_profile(pd_game, (1, 1))
     assert not e.strategies[0].flags.writeable and not e.costs.flags.writeable
+
+
+def test_solvers_refuse_an_incomplete_game_clearly():
+    import pytest
+
+    from egta_core.errors import IncompleteGameError
+
+    costs = np.zeros((2, 2, 2))
+    costs[0, 1] = np.nan
+    with pytest.raises(IncompleteGameError, match=r"1 of 4 profiles have no costs \(\(1, 2\)\); solver 'fixed'"):
+        run_solver(FixedAnswer([]), MetaGame(costs))
