@@ -66,7 +66,7 @@ class _NashpySolver:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             raw = list(self._run(_nashpy_game(game)))
-        notes = sorted({str(w.message).strip() for w in caught})
+        notes = sorted({" ".join(str(w.message).split()) for w in caught})  # nashpy wraps its lines
         profiles = [
             [np.asarray(x, dtype=float), np.asarray(y, dtype=float)] for x, y in raw if _valid((x, y), game.shape)
         ]
@@ -77,7 +77,7 @@ class _NashpySolver:
         if self.enumerates_all and len(profiles) % 2 == 0:
             notes.append(
                 f"nashpy found {len(profiles)} equilibria; a nondegenerate game has an odd number, so "
-                f"this game is degenerate{self.degenerate_advice}"
+                f"either this game is degenerate or nashpy missed some{self.degenerate_advice}"
             )
         return SolverOutput(profiles, converged=True, notes=notes)
 
@@ -86,7 +86,7 @@ class NashpySupportEnumeration(_NashpySolver):
     """nashpy's support enumeration (2 players; misses equilibria on degenerate games)."""
 
     summary = "nashpy's support enumeration (2 players; may miss equilibria of degenerate games)"
-    degenerate_advice = " and nashpy's list is probably incomplete (vertex-enumeration finds them all)"
+    degenerate_advice = "; its list is probably incomplete (vertex-enumeration finds every extreme equilibrium)"
 
     def _run(self, nashpy_game):
         return nashpy_game.support_enumeration()
@@ -96,7 +96,7 @@ class NashpyVertexEnumeration(_NashpySolver):
     """nashpy's vertex enumeration (2 players)."""
 
     summary = "nashpy's vertex enumeration (2 players)"
-    degenerate_advice = ": its equilibria form connected sets, and these are extreme points"
+    degenerate_advice = " (in a degenerate game equilibria form connected sets, and these are extreme points)"
 
     def _run(self, nashpy_game):
         return nashpy_game.vertex_enumeration()
