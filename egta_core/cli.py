@@ -7,6 +7,10 @@ Stable forms (scripts depend on them)::
     egta domains
     egta solve GAME [--solver NAME]... [--seed N] [--format table|csv|json]
     egta convert IN OUT
+    egta game DOMAIN [--k K] [--steps-per-role S] [--param name=value]... -o GAME
+    egta plan DOMAIN [--mode open-loop|closed-loop|random] [--solver NAME] [--k K]
+              [--steps-per-role S] [--horizon T] [--seed N] [--param name=value]... --out DIR
+    egta reproduce [--out DIR] [--seeds N]
 
 User errors (a bad file, an unknown name) print one line, ``egta: error: ...``,
 and exit with status 2; no traceback.
@@ -19,6 +23,7 @@ import csv
 import io
 import json
 import sys
+import time
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
@@ -119,6 +124,81 @@ def _build_parser() -> argparse.ArgumentParser:
     )
     convert.add_argument("input", metavar="IN")
     convert.add_argument("output", metavar="OUT")
+
+    def domain_options(sub: argparse.ArgumentParser, k_default: int | None, steps_default: int | None) -> None:
+        sub.add_argument("domain", metavar="DOMAIN", help="a registered domain (see 'egta domains')")
+        sub.add_argument("--k", type=int, default=k_default, help=f"role switches looked ahead (default: {k_default})")
+        sub.add_argument(
+            "--steps-per-role",
+            type=int,
+            default=steps_default,
+            metavar="S",
+            help="steps each role is held, T_rs" + (f" (default: {steps_default})" if steps_default else ""),
+        )
+        sub.add_argument(
+            "--param",
+            action="append",
+            default=[],
+            metavar="NAME=VALUE",
+            help="override a domain parameter (repeatable); see docs/collaborative_transport.md",
+        )
+
+    game = commands.add_parser(
+        "game",
+        help="build the meta-game of role sequences at a domain's initial state",
+        description="Simulate every profile of role sequences (k segments of S steps) from the domain's initial "
+        "state and write the meta-game (costs) to GAME (.csv, .nfg or .json).",
+        epilog="example:\n  egta game collaborative-transport --k 3 --steps-per-role 33 -o game.nfg",
+        formatter_class=formatter,
+    )
+    domain_options(game, 3, 33)
+    game.add_argument("-o", "--output", required=True, metavar="GAME", help="output file: " + ", ".join(SUFFIXES))
+
+    plan = commands.add_parser(
+        "plan",
+        help="run one episode with each robot planning its own role",
+        description="Run one episode of DOMAIN in which each robot has its own receding-horizon planner (own "
+        "cache, no communication) and takes its own role from the selected equilibrium. Writes "
+        "trajectory.csv, summary.json, trajectory.png and trajectory.gif to DIR.",
+        epilog="examples:\n  egta plan collaborative-transport --mode closed-loop --out runs/closed\n"
+        "  egta plan collaborative-transport --mode open-loop --param control_cost=2 --out runs/open",
+        formatter_class=formatter,
+    )
+    domain_options(plan, 3, None)
+    plan.add_argument(
+        "--mode",
+        choices=["closed-loop", "open-loop", "random"],
+        default="closed-loop",
+        help="replan every switch, plan once, or uniform random roles (default: closed-loop)",
+    )
+    plan.add_argument(
+        "--solver", default="replicator-dynamics", metavar="NAME", help="solver (default: replicator-dynamics)"
+    )
+    plan.add_argument("--horizon", type=int, default=100, metavar="T", help="episode length in steps (default: 100)")
+    plan.add_argument("--seed", type=int, default=0, help="seed of the solver and the random baseline (default: 0)")
+    plan.add_argument("--no-gif", action="store_true", help="skip the animation (faster)")
+    plan.add_argument("--out", required=True, type=Path, metavar="DIR", help="output folder")
+
+    reproduce = commands.add_parser(
+        "reproduce",
+        help="run the paper's experiment: random, open-loop and closed-loop roles, Table 1 and figures",
+        description="Run the paper's case study (collaborative transport): random roles averaged over N seeds, "
+        "open-loop (k=3, T_rs=33) and closed-loop (k=3, T_rs=5) planning over T=100 steps. Writes "
+        "DIR/costs.csv and DIR/costs.md (the paper's numbers beside ours) and each run's figures.",
+        epilog="example:\n  egta reproduce --out results --seeds 20",
+        formatter_class=formatter,
+    )
+    reproduce.add_argument(
+        "--out", type=Path, default=Path("results"), metavar="DIR", help="output folder (default: results)"
+    )
+    reproduce.add_argument("--seeds", type=int, default=20, metavar="N", help="random-baseline seeds (default: 20)")
+    reproduce.add_argument(
+        "--solver", default="replicator-dynamics", metavar="NAME", help="solver (default: replicator-dynamics)"
+    )
+    reproduce.add_argument(
+        "--param", action="append", default=[], metavar="NAME=VALUE", help="override a domain parameter"
+    )
+    reproduce.add_argument("--no-gif", action="store_true", help="skip the animations (faster)")
     return parser
 
 
@@ -263,6 +343,99 @@ def _command_convert(args: argparse.Namespace) -> int:
     return 0
 
 
+def _parameters(pairs: Sequence[str]) -> dict[str, str]:
+    out = {}
+    for pair in pairs:
+        name, sep, value = pair.partition("=")
+        if not sep or not name.strip():
+            raise EgtaError(f"--param {pair!r}: expected NAME=VALUE")
+        out[name.strip()] = value.strip()
+    return out
+
+
+def _check_counts(args: argparse.Namespace) -> None:
+    for option in ("k", "steps_per_role", "horizon", "seeds"):
+        value = getattr(args, option, None)
+        if value is not None and value < 1:
+            raise EgtaError(f"--{option.replace('_', '-')} must be at least 1, got {value}")
+
+
+def _progress_printer(label: str):
+    state = {"start": time.perf_counter(), "shown": False}
+
+    def progress(done: int, total: int) -> None:
+        if total >= 256 or state["shown"]:
+            state["shown"] = True
+            print(f"\r{label}: {done}/{total} profiles", end="" if done < total else "\n", file=sys.stderr, flush=True)
+
+    return progress
+
+
+def _command_game(host: PluginHost, args: argparse.Namespace) -> int:
+    from egta_core.builder import build_domain_metagame
+
+    _check_counts(args)
+    if Path(args.output).suffix.lower() not in SUFFIXES:
+        raise GameFormatError(
+            f"unknown file type {Path(args.output).suffix or '(no suffix)'!r}; use one of {', '.join(SUFFIXES)}",
+            source=args.output,
+        )
+    domain = host.domain(args.domain, **_parameters(args.param))
+    start = time.perf_counter()
+    game = build_domain_metagame(
+        domain, k=args.k, steps_per_role=args.steps_per_role, progress=_progress_printer(args.domain)
+    )
+    save_game(game, args.output)
+    print(f"wrote {args.output}: {game!r} in {time.perf_counter() - start:.3f} s", file=sys.stderr)
+    return 0
+
+
+def _command_plan(host: PluginHost, args: argparse.Namespace) -> int:
+    from egta_core.episode import run_episode
+    from egta_core.planner import RecedingHorizonPlanner
+
+    _check_counts(args)
+    steps = args.steps_per_role or (33 if args.mode == "open-loop" else 5)
+    params = _parameters(args.param)
+    host.domain(args.domain, **params)  # validate the name and parameters first
+    if args.mode != "random":
+        host.solver(args.solver)
+    planners = [
+        RecedingHorizonPlanner(
+            host.domain(args.domain, **params),
+            i,
+            solver=host.solver(args.solver) if args.mode != "random" else None,
+            k=args.k,
+            steps_per_role=steps,
+            mode=args.mode,
+            seed=args.seed,
+        )
+        for i in range(len(host.domain(args.domain, **params).roles))
+    ]
+    world = host.domain(args.domain, **params)
+    episode = run_episode(world, planners, horizon=args.horizon, steps_per_role=steps)
+    writer = getattr(world, "write_episode", None)
+    if writer is None:
+        raise EgtaError(f"domain {args.domain!r} cannot write episodes (it has no write_episode method)")
+    summary = writer(episode, args.out, title=f"{args.mode}, k={args.k}, T_rs={steps}", gif=not args.no_gif)
+    plans = summary.get("plan_seconds") or [0.0]
+    print(
+        f"{args.mode}: player costs {[round(c, 2) for c in summary['player_costs']]}, team cost "
+        f"{summary.get('team_cost', float('nan')):.2f}, success {summary.get('success')}, collisions "
+        f"{summary.get('collisions')}, median plan {1e3 * sorted(plans)[len(plans) // 2]:.2f} ms; wrote {args.out}/"
+    )
+    return 0
+
+
+def _command_reproduce(host: PluginHost, args: argparse.Namespace) -> int:
+    _check_counts(args)
+    domain = host.domain("collaborative-transport", **_parameters(args.param))
+    host.solver(args.solver)
+    domain.reproduce(lambda: host.solver(args.solver), args.out, seeds=args.seeds, gif=not args.no_gif)
+    print((args.out / "costs.md").read_text())
+    return 0
+
+
 def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
     print(f"egta: warning: {message}", file=sys.stderr)
 
@@ -287,6 +460,12 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _command_list(host.domains, "domain")
         if args.command == "solve":
             return _command_solve(host, args)
+        if args.command == "game":
+            return _command_game(host, args)
+        if args.command == "plan":
+            return _command_plan(host, args)
+        if args.command == "reproduce":
+            return _command_reproduce(host, args)
     except EgtaError as error:
         print(f"egta: error: {error}", file=sys.stderr)
         return EXIT_USER_ERROR

@@ -1,0 +1,164 @@
+"""The paper's experiment (Section V-B, Table 1): random, open-loop and closed-loop roles."""
+
+from __future__ import annotations
+
+import csv
+import io
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from egta_core.atomic import write_text_atomic
+from egta_core.episode import run_episode
+from egta_core.planner import RecedingHorizonPlanner
+
+#: Table 1 of the paper, for reference (their units, their unpublished parameters).
+PAPER_TABLE = {
+    "random": (1093.8, 1053.6, 729.85),
+    "open-loop": (747.4, 812.17, 442.36),
+    "closed-loop": (676.46, 610.59, 462.08),
+}
+#: The paper's settings: horizon T, k and T_rs per method.
+SETTINGS = {"open-loop": (3, 33), "closed-loop": (3, 5), "random": (3, 5)}
+HORIZON = 100
+
+
+def run_method(domain_factory, mode: str, solver_factory, *, seed: int = 0, horizon: int = HORIZON):
+    """One episode of ``mode``, each robot with its own planner built from the factories."""
+    domain = domain_factory()
+    k, steps = SETTINGS[mode]
+    planners = [
+        RecedingHorizonPlanner(
+            domain_factory(),
+            i,
+            solver=solver_factory() if mode != "random" else None,
+            k=k,
+            steps_per_role=steps,
+            mode=mode,
+            seed=seed,
+        )
+        for i in range(2)
+    ]
+    return domain, run_episode(domain, planners, horizon=horizon, steps_per_role=steps)
+
+
+def reproduce(
+    domain_factory, solver_factory, out: Path, *, seeds: int = 20, gif: bool = True, log=sys.stderr
+) -> list[dict]:
+    """Run the experiment, write ``costs.csv``, ``costs.md`` and every run's figures under ``out``.
+
+    Returns the rows of the cost table.
+    """
+    from domains.collaborative_transport.report import plot_trajectory, summarize, write_episode
+
+    out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    random_summaries = []
+    start = time.perf_counter()
+    for seed in range(seeds):
+        domain, episode = run_method(domain_factory, "random", solver_factory, seed=seed)
+        summary = summarize(domain, episode)
+        random_summaries.append(summary)
+        folder = out / f"random-seed{seed}"
+        if seed == 0:
+            write_episode(domain, episode, folder, title=f"random roles (seed {seed})", gif=gif)
+        else:
+            folder.mkdir(parents=True, exist_ok=True)
+            plot_trajectory(domain, episode, folder / "trajectory.png", f"random roles (seed {seed})")
+        print(
+            f"random seed {seed + 1}/{seeds}: costs {np.round(summary['player_costs'], 1).tolist()}, "
+            f"success {summary['success']}",
+            file=log,
+            flush=True,
+        )
+    costs = np.array([s["player_costs"] for s in random_summaries])
+    rows.append(
+        _row(
+            "random",
+            costs.mean(axis=0),
+            np.mean([s["team_cost"] for s in random_summaries]),
+            np.mean([s["success"] for s in random_summaries]),
+            np.mean([s["collisions"] for s in random_summaries]),
+            min(s["min_human_distance"] for s in random_summaries),
+            seeds,
+        )
+    )
+    for mode in ("open-loop", "closed-loop"):
+        domain, episode = run_method(domain_factory, mode, solver_factory)
+        summary = write_episode(domain, episode, out / mode, title=mode, gif=gif)
+        rows.append(
+            _row(
+                mode,
+                summary["player_costs"],
+                summary["team_cost"],
+                float(summary["success"]),
+                summary["collisions"],
+                summary["min_human_distance"],
+                1,
+            )
+        )
+        print(
+            f"{mode}: costs {np.round(summary['player_costs'], 1).tolist()}, team {summary['team_cost']:.1f}, "
+            f"success {summary['success']}, roles "
+            f"{' '.join(''.join(r[0].upper() for r in s['roles']) for s in summary['roles'])}",
+            file=log,
+            flush=True,
+        )
+    write_text_atomic(out / "costs.csv", _csv(rows))
+    write_text_atomic(out / "costs.md", _markdown(rows))
+    print(f"wrote {out}/costs.csv, costs.md and figures in {time.perf_counter() - start:.1f} s", file=log)
+    return rows
+
+
+def _row(method, player_costs, team, success, collisions, min_distance, runs) -> dict:
+    paper = PAPER_TABLE[method]
+    return {
+        "method": method,
+        "player_1_cost": float(player_costs[0]),
+        "player_2_cost": float(player_costs[1]),
+        "team_cost": float(team),
+        "success_rate": float(success),
+        "collisions": float(collisions),
+        "min_human_distance": float(min_distance),
+        "runs": runs,
+        "paper_player_1_cost": paper[0],
+        "paper_player_2_cost": paper[1],
+        "paper_team_cost": paper[2],
+    }
+
+
+def _csv(rows: list[dict]) -> str:
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=list(rows[0]), lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    return buffer.getvalue()
+
+
+def _markdown(rows: list[dict]) -> str:
+    lines = [
+        "# Cost comparison (the paper's Table 1, egtakit's parameters)",
+        "",
+        "Team cost = time + collision-avoidance terms, no control term, as the paper defines it. "
+        "The paper's numbers come from its own, unpublished parameters: compare directions, not values.",
+        "",
+        "| | " + " | ".join(r["method"] for r in rows) + " |",
+        "|---|" + "---:|" * len(rows),
+    ]
+    for label, key in (
+        ("player 1 cost", "player_1_cost"),
+        ("player 2 cost", "player_2_cost"),
+        ("team cost", "team_cost"),
+    ):
+        lines.append(f"| {label} | " + " | ".join(f"{r[key]:.2f}" for r in rows) + " |")
+    for label, key in (
+        ("paper: player 1 cost", "paper_player_1_cost"),
+        ("paper: player 2 cost", "paper_player_2_cost"),
+        ("paper: team cost", "paper_team_cost"),
+    ):
+        lines.append(f"| {label} | " + " | ".join(f"{r[key]:.2f}" for r in rows) + " |")
+    for label, key in (("success rate", "success_rate"), ("collisions", "collisions"), ("runs", "runs")):
+        lines.append(f"| {label} | " + " | ".join(f"{r[key]:g}" for r in rows) + " |")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,133 @@
+"""Every number of the collaborative-transport domain, in one validated object.
+
+The paper (Yang, Mehr, Schwager, Section V) gives the model's form but none of its
+numbers: no cost weights ``p``, no ``β``, no gains, time step, mass, positions. Every
+default below is **egtakit's choice**, made so that the experiment means something:
+naive role choices (both robots following, both leading, or roles at random) crowd or
+hit the humans or run out of time, while a coordinated leader/follower split does not.
+``docs/collaborative_transport.md`` explains each one. Override any of them with
+``--param name=value`` on the command line or :meth:`TransportParameters.with_overrides`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping
+from typing import Any
+
+from egta_core.errors import EgtaError, UnknownNameError
+
+
+@dataclasses.dataclass(frozen=True)
+class TransportParameters:
+    """Parameters of the collaborative-transport domain (SI-like units: m, s, kg)."""
+
+    # time
+    dt: float = 0.1  #: integration step (s)
+    # the rod (paper: a massless 1-D rod; we give it mass and inertia)
+    rod_length: float = 1.0  #: m
+    rod_mass: float = 2.0  #: kg; the rod's inertia is rod_mass * rod_length**2 / 12
+    rod_drag: float = 0.5  #: N s/m; friction on the carried object (not in the paper)
+    rod_angular_drag: float = 0.5  #: N m s; rotational friction (not in the paper)
+    start_x: float = 1.0  #: rod midpoint at t = 0
+    start_y: float = 1.0
+    start_angle: float = 0.0  #: rad, w.r.t. the horizontal
+    goal_x: float = 9.0  #: rod midpoint goal; robot i's goal is its end of the rod placed there, level
+    goal_y: float = 9.0
+    goal_radius: float = 0.3  #: the episode ends when the midpoint is this close to its goal
+    # humans: double integrators in the paper's potential field (plus damping, ours)
+    human1_start_x: float = 0.0  #: moves left to right
+    human1_start_y: float = 5.0
+    human1_goal_x: float = 10.0
+    human1_goal_y: float = 5.0
+    human2_start_x: float = 9.0  #: moves from bottom-right to top-left
+    human2_start_y: float = 1.0
+    human2_goal_x: float = 1.0
+    human2_goal_y: float = 9.0
+    human_attraction: float = 10.0  #: p^h_1 of the paper (goal attraction)
+    human_repulsion: float = 0.3  #: p^h_2 of the paper (repulsion from each robot)
+    human_damping: float = 1.0  #: 1/s; velocity damping, not in the paper
+    human_max_speed: float = 1.0  #: m/s
+    # controllers (roles)
+    goal_gain: float = 3.5  #: N; magnitude of u^g toward the robot's own goal
+    velocity_damping: float = 2.0  #: N s/m; damping of the robot end's velocity in u^g
+    orientation_gain: float = 4.0  #: N m / rad; u^o levels the rod
+    orientation_damping: float = 1.0  #: N m s / rad
+    avoidance_gain: float = 0.5  #: u^ca, potential-field push away from humans
+    avoidance_radius: float = 2.0  #: m; humans farther than this are ignored by u^ca
+    weight_distance: float = 3.0  #: w = clip(1 - distance to goal / weight_distance, 0, 1)
+    beta: float = 0.5  #: the follower copies beta of its leader control (0 < beta < 1)
+    max_force: float = 4.0  #: N; each robot's force is saturated to this norm
+    # costs: g^i = p1 + p2 / d_h + p3 * ||u^i||
+    time_cost: float = 1.0  #: p1, per step
+    proximity_cost: float = 2.0  #: p2, times 1 / (least rod-human distance)
+    control_cost: float = 1.0  #: p3, times the norm of the robot's own force
+    min_distance: float = 0.1  #: m; d_h is floored here inside 1 / d_h
+    collision_distance: float = 0.4  #: m; closer than this counts as a collision
+    terminal_speed: float = 0.6  #: m/s; cost-to-go = p1 * distance left / (speed * dt), see docs
+
+    def __post_init__(self) -> None:
+        for field in dataclasses.fields(self):
+            value = getattr(self, field.name)
+            if not isinstance(value, int | float) or isinstance(value, bool) or not math.isfinite(value):
+                raise EgtaError(f"parameter {field.name!r} must be a finite number, got {value!r}")
+        positive = [
+            "dt",
+            "rod_length",
+            "rod_mass",
+            "goal_radius",
+            "human_max_speed",
+            "max_force",
+            "avoidance_radius",
+            "weight_distance",
+            "min_distance",
+            "terminal_speed",
+        ]
+        for name in positive:
+            if getattr(self, name) <= 0:
+                raise EgtaError(f"parameter {name!r} must be positive, got {getattr(self, name)!r}")
+        non_negative = [
+            "rod_drag",
+            "rod_angular_drag",
+            "human_attraction",
+            "human_repulsion",
+            "human_damping",
+            "goal_gain",
+            "velocity_damping",
+            "orientation_gain",
+            "orientation_damping",
+            "avoidance_gain",
+            "time_cost",
+            "proximity_cost",
+            "control_cost",
+            "collision_distance",
+        ]
+        for name in non_negative:
+            if getattr(self, name) < 0:
+                raise EgtaError(f"parameter {name!r} must be >= 0, got {getattr(self, name)!r}")
+        if not 0 < self.beta < 1:
+            raise EgtaError(
+                f"parameter 'beta' must be strictly between 0 and 1 (the paper's 0 < β < 1), got {self.beta!r}"
+            )
+
+    @classmethod
+    def names(cls) -> list[str]:
+        """Every parameter name."""
+        return [f.name for f in dataclasses.fields(cls)]
+
+    def with_overrides(self, overrides: Mapping[str, Any]) -> TransportParameters:
+        """A copy with ``overrides`` applied; values may be strings (from ``--param``)."""
+        values = {}
+        for name, raw in overrides.items():
+            if name not in self.names():
+                raise UnknownNameError("parameter", name, self.names())
+            try:
+                values[name] = float(raw)
+            except (TypeError, ValueError):
+                raise EgtaError(f"parameter {name!r}: {raw!r} is not a number") from None
+        return dataclasses.replace(self, **values)
+
+    def as_dict(self) -> dict[str, float]:
+        """Every parameter, by name."""
+        return dataclasses.asdict(self)

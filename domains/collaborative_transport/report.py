@@ -1,0 +1,190 @@
+"""Turn an episode of the transport domain into a summary, a trajectory table and figures."""
+
+from __future__ import annotations
+
+import csv
+import io
+from pathlib import Path
+
+import numpy as np
+
+from egta_core.atomic import write_bytes_atomic, write_text_atomic
+from egta_core.episode import Episode
+
+ROLE_COLOURS = {"leader": "#d62728", "follower": "#1f77b4"}
+HUMAN_COLOURS = ("#e6b800", "#2ca02c")
+
+
+def summarize(domain, episode: Episode) -> dict:
+    """The ``summary.json`` dictionary of an episode.
+
+    ``team_cost`` is the paper's team objective: the time and collision-avoidance terms
+    summed over the steps taken (no control term), ``sum_t p1 + p2 / d_h``.
+    """
+    p = domain.params
+    before = episode.states[:-1]
+    distance = domain.simulator.human_distance(before) if len(before) else np.zeros(0)
+    all_distance = domain.simulator.human_distance(episode.states)
+    team = float(np.sum(p.time_cost + p.proximity_cost / np.maximum(distance, p.min_distance)))
+    inside = all_distance < p.collision_distance
+    entries = int(inside[0]) + int(np.sum(inside[1:] & ~inside[:-1]))
+    return {
+        "player_costs": [float(c) for c in episode.player_costs],
+        "team_cost": team,
+        "success": bool(episode.states[-1, 14] > 0.5),
+        "steps": int(episode.steps),
+        "collisions": entries,
+        "collision_steps": int(inside.sum()),
+        "min_human_distance": float(all_distance.min()),
+        "plan_seconds": [float(s) for s in episode.plan_seconds],
+        "roles": episode.switches,
+    }
+
+
+def trajectory_csv(domain, episode: Episode) -> str:
+    """``trajectory.csv``: one row per step (state before it, roles, costs) and a last row for the final state."""
+    robots = domain.simulator.robot_positions(episode.states)
+    distance = domain.simulator.human_distance(episode.states)
+    players = domain.players
+    header = [
+        "step",
+        "time",
+        "rod_x",
+        "rod_y",
+        "rod_angle",
+        "robot1_x",
+        "robot1_y",
+        "robot2_x",
+        "robot2_y",
+        "human1_x",
+        "human1_y",
+        "human2_x",
+        "human2_y",
+        "human_distance",
+    ]
+    header += [f"role:{p}" for p in players] + [f"cost:{p}" for p in players]
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(header)
+    dt = domain.params.dt
+    for t, state in enumerate(episode.states):
+        row = [
+            t,
+            repr(round(t * dt, 10)),
+            *(repr(float(v)) for v in (state[0], state[1], state[4])),
+            *(repr(float(v)) for v in robots[t].ravel()),
+            *(repr(float(v)) for v in (state[6], state[7], state[10], state[11])),
+            repr(float(distance[t])),
+        ]
+        if t < episode.steps:
+            row += [domain.roles[i][r] for i, r in enumerate(episode.roles[t])]
+            row += [repr(float(c)) for c in episode.costs[t]]
+        else:
+            row += [""] * (2 * len(players))
+        writer.writerow(row)
+    return buffer.getvalue()
+
+
+def _draw(ax, domain, episode: Episode, upto: int, title: str) -> None:
+    p = domain.params
+    sim = domain.simulator
+    robots = sim.robot_positions(episode.states[: upto + 1])
+    ax.set_aspect("equal")
+    ax.set_xlim(-0.5, 10.5)
+    ax.set_ylim(-0.5, 10.5)
+    ax.grid(alpha=0.2)
+    for i, colour in enumerate(HUMAN_COLOURS):
+        column = 6 + 4 * i
+        path = episode.states[: upto + 1, column : column + 2]
+        ax.plot(path[:, 0], path[:, 1], color=colour, lw=1, alpha=0.6)
+        ax.plot(*path[-1], "o", color=colour, ms=9, label=f"human {i + 1}")
+        goal = sim.human_goals[i]
+        ax.plot(*goal, "x", color=colour, ms=10, mew=2)
+        ax.add_patch(_circle(path[-1], p.collision_distance, colour))
+    for i in range(2):
+        ax.plot(robots[:, i, 0], robots[:, i, 1], color="#8c564b", lw=0.8, alpha=0.5)
+        ax.plot(*sim.robot_goals[i], "x", color="#d62728", ms=10, mew=2)
+    every = max(1, upto // 20)
+    for t in list(range(0, upto + 1, every)) + [upto]:
+        alpha = 0.25 if t != upto else 1.0
+        ax.plot(robots[t, :, 0], robots[t, :, 1], color="black", lw=2, alpha=alpha)
+        if t < episode.steps:
+            for i in range(2):
+                role = domain.roles[i][episode.roles[t, i]]
+                ax.plot(*robots[t, i], "o", color=ROLE_COLOURS[role], ms=5 if t != upto else 8, alpha=alpha)
+    handles = [
+        ax.plot([], [], "o", color=ROLE_COLOURS["leader"])[0],
+        ax.plot([], [], "o", color=ROLE_COLOURS["follower"])[0],
+    ]
+    legend = ax.legend(handles, ["leader", "follower"], loc="lower right", fontsize=8)
+    ax.add_artist(legend)
+    ax.legend(loc="upper left", fontsize=8)
+    ax.set_title(title, fontsize=10)
+
+
+def _circle(centre, radius, colour):
+    from matplotlib.patches import Circle
+
+    return Circle(tuple(centre), radius, color=colour, alpha=0.15)
+
+
+def plot_trajectory(domain, episode: Episode, path: Path, title: str = "") -> None:
+    """The paper's Figure 1/2: rod and robots (coloured by role) with trails, humans, goals."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 6), dpi=120)
+    summary = summarize(domain, episode)
+    caption = (
+        f"{title}\nsteps {summary['steps']}, success {summary['success']}, collisions "
+        f"{summary['collisions']}, min distance {summary['min_human_distance']:.2f} m"
+    )
+    _draw(ax, domain, episode, episode.steps, caption.strip())
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", bbox_inches="tight")
+    plt.close(fig)
+    write_bytes_atomic(path, buffer.getvalue())
+
+
+def animate_trajectory(domain, episode: Episode, path: Path, title: str = "", frame_every: int = 2) -> None:
+    """An animated GIF of the episode (every ``frame_every`` steps)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import tempfile
+
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    fig, ax = plt.subplots(figsize=(4.5, 4.5), dpi=80)
+    frames = list(range(0, episode.steps + 1, frame_every))
+    if frames[-1] != episode.steps:
+        frames.append(episode.steps)
+
+    def update(t):
+        ax.clear()
+        _draw(ax, domain, episode, t, f"{title} step {t}".strip())
+
+    animation = FuncAnimation(fig, update, frames=frames)
+    with tempfile.TemporaryDirectory() as folder:
+        temporary = Path(folder) / "animation.gif"
+        animation.save(temporary, writer=PillowWriter(fps=10))
+        data = temporary.read_bytes()
+    plt.close(fig)
+    write_bytes_atomic(path, data)
+
+
+def write_episode(domain, episode: Episode, out: Path, title: str = "", gif: bool = True) -> dict:
+    """Write ``trajectory.csv``, ``summary.json``, ``trajectory.png`` (and ``trajectory.gif``) to ``out``."""
+    import json
+
+    out.mkdir(parents=True, exist_ok=True)
+    summary = summarize(domain, episode)
+    write_text_atomic(out / "trajectory.csv", trajectory_csv(domain, episode))
+    write_text_atomic(out / "summary.json", json.dumps(summary, indent=1) + "\n")
+    plot_trajectory(domain, episode, out / "trajectory.png", title)
+    if gif:
+        animate_trajectory(domain, episode, out / "trajectory.gif", title)
+    return summary

@@ -1,0 +1,206 @@
+"""The collaborative-transport simulator (the paper's Section V), batch-first.
+
+State vector (length 15)::
+
+    0 x_r   1 y_r   2 vx    3 vy      rod midpoint and its velocity
+    4 alpha 5 omega                   rod angle to the horizontal and its rate
+    6 h1x   7 h1y   8 h1vx  9 h1vy    human 1 position, velocity
+    10 h2x  11 h2y  12 h2vx 13 h2vy   human 2 position, velocity
+    14 done                           1.0 once the rod reached its goal (absorbing)
+
+Robot 1 holds the rod's left end (``x_r - L/2 (cos a, sin a)``), robot 2 its right end.
+Roles: 0 = ``leader``, 1 = ``follower``.
+
+Dynamics per step ``dt`` (semi-implicit Euler), with each robot's force ``u^i``:
+
+- rod: ``m x_r'' = u^1 + u^2 - c v`` and ``I alpha'' = sum_i r_i x u^i - c_a omega`` with
+  ``r_i`` the robot's offset from the midpoint, ``I = m L^2 / 12`` and friction ``c``, ``c_a``
+  on the carried object (ours: without it the rod coasts and roles stop mattering). The paper writes
+  ``x_r'' = sum u^i`` and ``alpha'' = sum u^i x (x^i - x_b)``: no mass, no inertia, and the
+  cross product in the order that gives the torque's opposite sign; we use the physical
+  torque ``r x F`` and a rod with mass and inertia (egtakit's choice);
+- humans: the paper's potential field, ``x_h'' = p1 (g_h - x_h)/|g_h - x_h|^2 + p2 sum_i
+  (x_h - x^i)/|x_h - x^i|^2``, with the distances floored (1 m to the goal, 0.3 m to a
+  robot), plus velocity damping and a speed cap (ours), so that humans settle at their goals.
+
+Controllers (the roles), per robot, as the paper writes them:
+
+- ``u_leader = (1 - w) u^g + w u^o + u^ca``;
+- ``u_follower = w beta u_leader + (1 - w) u^o + u^ca``, where ``u_leader`` is the leader
+  law evaluated for this robot (what it would do as leader; needs no communication and
+  is defined when both robots follow);
+- ``u^g`` pulls the robot's end toward its own goal (the rod's goal, level), with
+  velocity damping; ``u^o`` pushes the end perpendicular to the rod to level it;
+  ``u^ca`` pushes away from humans within ``avoidance_radius``; ``w = clip(1 - d_goal /
+  weight_distance, 0, 1)`` goes to one near the goal; the force is saturated to
+  ``max_force``.
+
+Stage cost of robot ``i``: ``p1 + p2 / d_h + p3 |u^i|`` with ``d_h`` the least distance
+from the rod (a segment) to a human. A look-ahead's cost-to-go (``terminal_cost``, ours) is
+``p1 * d / (terminal_speed * dt)``: the time cost of the way ``d`` left at a nominal
+speed. Without it a short look-ahead sees no reason to make progress.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from domains.collaborative_transport.parameters import TransportParameters
+from egta_core.errors import EgtaError
+
+STATE_SIZE = 15
+ROLES = ("leader", "follower")
+LEADER, FOLLOWER = 0, 1
+_SIGNS = np.array([-1.0, 1.0])  # robot 1: left end, robot 2: right end
+
+
+class TransportSimulator:
+    """Batch-first simulator of two robots carrying a rod past two humans.
+
+    Parameters
+    ----------
+    parameters : TransportParameters
+    """
+
+    num_players = 2
+    state_size = STATE_SIZE
+    version = "collaborative-transport/1"
+
+    def __init__(self, parameters: TransportParameters | None = None) -> None:
+        p = parameters or TransportParameters()
+        self.parameters = p
+        self.half = p.rod_length / 2
+        self.inertia = p.rod_mass * p.rod_length**2 / 12
+        self.goal = np.array([p.goal_x, p.goal_y])
+        self.robot_goals = np.array([[p.goal_x - self.half, p.goal_y], [p.goal_x + self.half, p.goal_y]])
+        self.human_goals = np.array([[p.human1_goal_x, p.human1_goal_y], [p.human2_goal_x, p.human2_goal_y]])
+
+    # ------------------------------------------------------------------ states
+    def initial_state(self) -> np.ndarray:
+        """The paper's start: rod bottom-left, level, at rest; humans at their starts."""
+        p = self.parameters
+        state = np.zeros(STATE_SIZE)
+        state[0:2] = p.start_x, p.start_y
+        state[4] = p.start_angle
+        state[6:8] = p.human1_start_x, p.human1_start_y
+        state[10:12] = p.human2_start_x, p.human2_start_y
+        return state
+
+    def robot_positions(self, states: np.ndarray) -> np.ndarray:
+        """Positions of both robots, ``(B, 2, 2)``: ``[:, i]`` is robot ``i``'s (x, y)."""
+        direction = np.stack([np.cos(states[:, 4]), np.sin(states[:, 4])], axis=-1)
+        return states[:, None, 0:2] + _SIGNS[None, :, None] * self.half * direction[:, None, :]
+
+    def human_positions(self, states: np.ndarray) -> np.ndarray:
+        """Positions of both humans, ``(B, 2, 2)``."""
+        return states[:, [6, 10]][:, :, None] * 0 + np.stack([states[:, 6:8], states[:, 10:12]], axis=1)
+
+    def human_distance(self, states: np.ndarray) -> np.ndarray:
+        """Least distance from the rod (a segment) to any human, ``(B,)``."""
+        robots = self.robot_positions(states)
+        humans = np.stack([states[:, 6:8], states[:, 10:12]], axis=1)
+        return _segment_distance(robots[:, 0], robots[:, 1], humans, self.parameters.rod_length)
+
+    # -------------------------------------------------------------- dynamics
+    def controls(self, states: np.ndarray, roles: np.ndarray) -> np.ndarray:
+        """Each robot's force under ``roles``, ``(B, 2, 2)`` (before nothing; saturated)."""
+        p = self.parameters
+        cos, sin = np.cos(states[:, 4]), np.sin(states[:, 4])
+        direction = np.stack([cos, sin], axis=-1)  # (B, 2)
+        normal = np.stack([-sin, cos], axis=-1)
+        offsets = _SIGNS[None, :, None] * self.half * direction[:, None, :]  # (B, robot, 2)
+        positions = states[:, None, 0:2] + offsets
+        omega = states[:, 5]
+        velocities = (
+            states[:, None, 2:4] + omega[:, None, None] * _SIGNS[None, :, None] * self.half * normal[:, None, :]
+        )
+        to_goal = self.robot_goals[None] - positions
+        distance = np.sqrt(np.einsum("brk,brk->br", to_goal, to_goal))
+        u_goal = p.goal_gain * to_goal / np.maximum(distance, 0.5)[..., None] - p.velocity_damping * velocities
+        angle = np.arctan2(sin, cos)  # wrapped
+        torque = -p.orientation_gain * angle - p.orientation_damping * omega
+        u_orient = (torque / self.half)[:, None, None] * _SIGNS[None, :, None] * normal[:, None, :]
+        humans = np.stack([states[:, 6:8], states[:, 10:12]], axis=1)  # (B, human, 2)
+        away = positions[:, :, None, :] - humans[:, None, :, :]  # (B, robot, human, 2)
+        gap = np.maximum(np.sqrt(np.einsum("brhk,brhk->brh", away, away)), 1e-6)
+        push = np.maximum(1.0 / gap - 1.0 / p.avoidance_radius, 0.0) / gap
+        u_avoid = p.avoidance_gain * np.einsum("brh,brhk->brk", push, away)
+        w = np.clip(1.0 - distance / p.weight_distance, 0.0, 1.0)[..., None]
+        u_leader = (1 - w) * u_goal + w * u_orient + u_avoid
+        u_follower = w * p.beta * u_leader + (1 - w) * u_orient + u_avoid
+        forces = np.where((roles == LEADER)[..., None], u_leader, u_follower)
+        norm = np.sqrt(np.einsum("brk,brk->br", forces, forces))
+        return forces * np.minimum(1.0, p.max_force / np.maximum(norm, 1e-12))[..., None]
+
+    def step(self, states: np.ndarray, roles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """One step of every state: ``(new states (B, 15), stage costs (B, 2))``."""
+        p = self.parameters
+        forces = self.controls(states, roles)
+        effort = np.sqrt(np.einsum("brk,brk->br", forces, forces))
+        distance = np.maximum(self.human_distance(states), p.min_distance)
+        costs = p.time_cost + p.proximity_cost / distance[:, None] + p.control_cost * effort
+        new = states.copy()
+        cos, sin = np.cos(states[:, 4]), np.sin(states[:, 4])
+        # rod: translation and rotation
+        acceleration = (forces.sum(axis=1) - p.rod_drag * states[:, 2:4]) / p.rod_mass
+        offsets_x, offsets_y = _SIGNS * self.half * cos[:, None], _SIGNS * self.half * sin[:, None]
+        torque = (offsets_x * forces[:, :, 1] - offsets_y * forces[:, :, 0]).sum(axis=1)
+        new[:, 2:4] += acceleration * p.dt
+        new[:, 0:2] += new[:, 2:4] * p.dt
+        new[:, 5] += (torque - p.rod_angular_drag * states[:, 5]) / self.inertia * p.dt
+        new[:, 4] += new[:, 5] * p.dt
+        # humans: potential field (goal attraction, repulsion from robots), damping, speed cap
+        robots = self.robot_positions(states)
+        humans = np.stack([states[:, 6:8], states[:, 10:12]], axis=1)
+        velocities = np.stack([states[:, 8:10], states[:, 12:14]], axis=1)
+        to_goal = self.human_goals[None] - humans
+        attraction = to_goal / np.maximum(np.einsum("bhk,bhk->bh", to_goal, to_goal), 1.0)[..., None]
+        away = humans[:, :, None, :] - robots[:, None, :, :]  # (B, human, robot, 2)
+        repulsion = (away / np.maximum(np.einsum("bhrk,bhrk->bhr", away, away), 0.09)[..., None]).sum(axis=2)
+        accel_h = p.human_attraction * attraction + p.human_repulsion * repulsion - p.human_damping * velocities
+        velocities = velocities + accel_h * p.dt
+        speed = np.sqrt(np.einsum("bhk,bhk->bh", velocities, velocities))
+        velocities = velocities * np.minimum(1.0, p.human_max_speed / np.maximum(speed, 1e-12))[..., None]
+        humans = humans + velocities * p.dt
+        new[:, 6:8], new[:, 10:12] = humans[:, 0], humans[:, 1]
+        new[:, 8:10], new[:, 12:14] = velocities[:, 0], velocities[:, 1]
+        reached = np.hypot(new[:, 0] - self.goal[0], new[:, 1] - self.goal[1]) < p.goal_radius
+        new[:, 14] = np.maximum(states[:, 14], reached)
+        finished = states[:, 14] > 0.5  # absorbing: no motion, no cost
+        if finished.any():
+            new[finished] = states[finished]
+            costs[finished] = 0.0
+        return new, costs
+
+    def advance(self, states: np.ndarray, roles: np.ndarray, steps: int) -> tuple[np.ndarray, np.ndarray]:
+        """Advance ``states (B, 15)`` by ``steps`` with ``roles (B, 2)`` held; costs summed, ``(B, 2)``."""
+        states = np.asarray(states, dtype=float)
+        roles = np.asarray(roles)
+        if states.ndim != 2 or states.shape[1] != STATE_SIZE:
+            raise EgtaError(f"states must have shape (B, {STATE_SIZE}), got {states.shape}")
+        if roles.shape != (len(states), 2):
+            raise EgtaError(f"roles must have shape ({len(states)}, 2), got {roles.shape}")
+        if ((roles < 0) | (roles > 1)).any():
+            raise EgtaError("roles must be 0 (leader) or 1 (follower)")
+        total = np.zeros((len(states), 2))
+        for _ in range(int(steps)):
+            states, costs = self.step(states, roles)
+            total += costs
+        return states, total
+
+    def terminal_cost(self, states: np.ndarray) -> np.ndarray:
+        """Cost-to-go at the end of a look-ahead: time cost of the way left at a nominal speed, ``(B, 2)``."""
+        p = self.parameters
+        left = np.hypot(states[:, 0] - self.goal[0], states[:, 1] - self.goal[1]) * (states[:, 14] < 0.5)
+        steps_left = left / (p.terminal_speed * p.dt)
+        return np.repeat((p.time_cost * steps_left)[:, None], 2, axis=1)
+
+
+def _segment_distance(a: np.ndarray, b: np.ndarray, points: np.ndarray, length: float) -> np.ndarray:
+    """Least distance from segments ``a-b`` (``(B, 2)`` each) to ``points (B, H, 2)``; ``(B,)``."""
+    ab = b - a
+    rel = points - a[:, None, :]
+    t = np.clip(np.einsum("bhk,bk->bh", rel, ab) / (length * length), 0.0, 1.0)
+    closest = a[:, None, :] + t[..., None] * ab[:, None, :]
+    gap = points - closest
+    return np.sqrt(np.einsum("bhk,bhk->bh", gap, gap)).min(axis=1)

@@ -1,0 +1,159 @@
+"""The receding-horizon role planner: one instance per robot, no communication.
+
+At each role switch a robot's planner builds the meta-game of role sequences from the
+state it observes (:mod:`egta_core.builder`), solves it, selects one equilibrium by the
+rule below, and returns only *its own* role. Every robot runs its own copy, with its
+own cache; because the rule is deterministic, copies given the same state, domain,
+solver and seed select the same equilibrium and so agree on who does what.
+
+**Selection rule** (documented; the same on every robot):
+
+1. candidates are the equilibria the solver returned with regret ≤ ``tolerance``
+   (1e-6); if there are none, the lowest-regret profile it returned;
+2. prefer pure profiles to mixed ones;
+3. then the lowest social cost (sum of every player's expected cost), compared after
+   rounding to 1e-9 so that floating-point noise cannot split robots;
+4. then the lexicographically smallest profile of strategy indices (most likely
+   strategy of each player).
+
+If the selected profile is mixed, each robot draws its own strategy from its own
+mixed strategy with a generator seeded by ``(seed, step, player)``. Robots then draw
+independently, so a mixed equilibrium can leave both in the same role: coordination
+is guaranteed only by pure equilibria (the tests show both cases).
+
+Modes: ``closed-loop`` replans at every switch (every ``steps_per_role`` steps) and
+takes the first role of its sequence; ``open-loop`` plans once at step 0 and follows
+its whole sequence (holding the last role to the horizon); ``random`` takes a uniform
+role at each switch from a generator seeded by ``(seed, player)`` (the paper's baseline).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from egta_core.builder import build_domain_metagame
+from egta_core.cache import MemoryCache
+from egta_core.errors import EgtaError
+from egta_core.game import MetaGame
+from egta_core.simulator import Domain
+from egta_core.solver import EQUILIBRIUM_TOLERANCE, Equilibrium, Solver, SolverResult, run_solver
+
+MODES = ("closed-loop", "open-loop", "random")
+
+
+def select_equilibrium(result: SolverResult, tolerance: float = EQUILIBRIUM_TOLERANCE) -> Equilibrium:
+    """The equilibrium every robot selects from ``result``; see the module docstring."""
+    if not result.equilibria:
+        raise EgtaError(f"solver {result.solver!r} returned no profile ({result.status}: {result.message})")
+    candidates = [e for e in result.equilibria if e.regret <= tolerance]
+    if not candidates:
+        candidates = [min(result.equilibria, key=lambda e: e.regret)]
+
+    def key(e: Equilibrium) -> tuple:
+        return (not e.is_pure, round(float(e.costs.sum()), 9), e.pure_profile())
+
+    return min(candidates, key=key)
+
+
+@dataclass
+class PlanRecord:
+    """What one replan produced (kept for inspection and the summary)."""
+
+    step: int
+    game: MetaGame
+    result: SolverResult
+    selected: Equilibrium
+    strategy: int
+    seconds: float
+
+
+@dataclass
+class RecedingHorizonPlanner:
+    """One robot's role planner.
+
+    Parameters
+    ----------
+    domain : Domain
+        The robot's model of the world (simulator, roles).
+    player : int
+        Which player this robot is (0-based).
+    solver : Solver, optional
+        Needed for the ``closed-loop`` and ``open-loop`` modes.
+    k : int
+        Role switches looked ahead.
+    steps_per_role : int
+        ``T_rs``.
+    mode : {"closed-loop", "open-loop", "random"}
+    seed : int
+        Seeds the solver, mixed-strategy draws and the random baseline.
+    time_limit : float, optional
+        Per-solve time limit in seconds.
+    cache : MemoryCache, optional
+        This robot's own profile cache (a new one by default).
+    """
+
+    domain: Domain
+    player: int
+    solver: Solver | None = None
+    k: int = 3
+    steps_per_role: int = 5
+    mode: str = "closed-loop"
+    seed: int = 0
+    time_limit: float | None = None
+    cache: MemoryCache | None = None
+    history: list[PlanRecord] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        if self.mode not in MODES:
+            raise EgtaError(f"unknown mode {self.mode!r}; use one of {', '.join(MODES)}")
+        if self.mode != "random" and self.solver is None:
+            raise EgtaError(f"mode {self.mode!r} needs a solver")
+        if not 0 <= self.player < len(self.domain.roles):
+            raise EgtaError(f"player {self.player} does not exist (the domain has {len(self.domain.roles)})")
+        if self.k < 1 or self.steps_per_role < 1:
+            raise EgtaError("k and steps per role must be at least 1")
+        if self.cache is None:
+            self.cache = MemoryCache()
+        self._sequence: list[int] = []
+        self._random = np.random.default_rng([self.seed, self.player])
+
+    @property
+    def roles(self) -> tuple[str, ...]:
+        """This robot's role names."""
+        return tuple(self.domain.roles[self.player])
+
+    def _plan(self, state: np.ndarray, step: int) -> list[int]:
+        start = time.perf_counter()
+        game = build_domain_metagame(self.domain, state, k=self.k, steps_per_role=self.steps_per_role, cache=self.cache)
+        result = run_solver(self.solver, game, seed=self.seed, time_limit=self.time_limit)
+        selected = select_equilibrium(result)
+        mixed = selected.strategies[self.player]
+        if selected.is_pure:
+            strategy = int(np.argmax(mixed))
+        else:
+            draw = np.random.default_rng([self.seed, step, self.player])
+            strategy = int(draw.choice(len(mixed), p=mixed))
+        seconds = time.perf_counter() - start
+        self.history.append(PlanRecord(step, game, result, selected, strategy, seconds))
+        size = len(self.roles)
+        # strategy index -> role per segment, first segment most significant
+        return [(strategy // size ** (self.k - 1 - d)) % size for d in range(self.k)]
+
+    def role(self, state: np.ndarray, step: int) -> int:
+        """This robot's role index for the steps from ``step`` to the next switch.
+
+        Call it at every switch (``step`` a multiple of ``steps_per_role``).
+        """
+        segment = step // self.steps_per_role
+        if self.mode == "random":
+            return int(self._random.integers(len(self.roles)))
+        if self.mode == "closed-loop" or (self.mode == "open-loop" and not self._sequence):
+            if self.mode == "closed-loop":
+                return self._plan(state, step)[0]
+            self._sequence = self._plan(state, step)
+        return self._sequence[min(segment, self.k - 1)]
+
+    __call__ = role

@@ -1,0 +1,82 @@
+"""What a domain provides: a batch-first simulator and each player's roles.
+
+Array conventions:
+
+- a *state* is a float vector of length ``state_size``; a batch of states is an array
+  ``(B, state_size)``. A domain whose episodes end early keeps a done flag inside the
+  state and makes finished states absorbing (unchanged, zero cost);
+- *roles* are integer indices into each player's role list; a batch of joint roles is an
+  ``(B, N)`` integer array;
+- :meth:`Simulator.advance` moves every state of a batch ``steps`` steps forward with each
+  player holding its role, and returns the new states and each player's accumulated
+  cost, ``(B, N)``, lower is better.
+
+The builder (:mod:`egta_core.builder`), not the domain, enumerates profiles and batches
+them; :func:`egta_core.testing.check_simulator` checks a simulator against this contract.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+
+
+@runtime_checkable
+class Simulator(Protocol):
+    """A batch-first, deterministic simulator of a dynamic game.
+
+    Attributes
+    ----------
+    num_players : int
+        ``N``.
+    state_size : int
+        Length ``n`` of a state vector.
+    version : str
+        Changes whenever the simulator's numbers could change; part of every cache key.
+    """
+
+    num_players: int
+    state_size: int
+    version: str
+
+    def advance(self, states: np.ndarray, roles: np.ndarray, steps: int) -> tuple[np.ndarray, np.ndarray]:
+        """Advance ``states (B, n)`` by ``steps`` with ``roles (B, N)`` held; return ``(states, costs (B, N))``."""
+        ...
+
+
+@runtime_checkable
+class Domain(Protocol):
+    """A registered domain: a simulator, each player's roles, and an initial state.
+
+    Attributes
+    ----------
+    name : str
+        The registry name.
+    simulator : Simulator
+    roles : sequence of sequence of str
+        ``roles[i]`` are player ``i``'s role names (players may have different roles).
+    players : sequence of str
+        Player names.
+    parameters : Mapping[str, Any]
+        Every parameter that changes the simulation (part of every cache key).
+    """
+
+    name: str
+    simulator: Simulator
+    roles: Sequence[Sequence[str]]
+    players: Sequence[str]
+    parameters: Mapping[str, Any]
+
+    def initial_state(self) -> np.ndarray:
+        """The state at time 0, shape ``(n,)``."""
+        ...
+
+
+def terminal_costs(simulator: Simulator, states: np.ndarray) -> np.ndarray:
+    """The simulator's cost-to-go estimate at the end of a look-ahead, ``(B, N)`` (zeros if it has none)."""
+    method = getattr(simulator, "terminal_cost", None)
+    if method is None:
+        return np.zeros((len(states), simulator.num_players))
+    return np.asarray(method(states), dtype=float)

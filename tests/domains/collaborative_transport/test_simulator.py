@@ -1,0 +1,142 @@
+import numpy as np
+import pytest
+
+from domains.collaborative_transport import CollaborativeTransport
+from domains.collaborative_transport.parameters import TransportParameters
+from domains.collaborative_transport.simulator import FOLLOWER, LEADER, TransportSimulator
+from egta_core.errors import EgtaError, UnknownNameError
+
+
+def free_simulator(**overrides):
+    """No friction, no controller gains: the rod moves only by what we push."""
+    base = dict(
+        rod_drag=0.0,
+        rod_angular_drag=0.0,
+        goal_gain=0.0,
+        velocity_damping=0.0,
+        orientation_gain=0.0,
+        orientation_damping=0.0,
+        avoidance_gain=0.0,
+    )
+    return TransportSimulator(TransportParameters().with_overrides({**base, **overrides}))
+
+
+def test_without_forces_momentum_and_angular_velocity_are_conserved():
+    sim = free_simulator()
+    state = sim.initial_state()
+    state[2:4] = 0.3, -0.2
+    state[5] = 0.4
+    out, _ = sim.advance(state[None], np.array([[LEADER, LEADER]]), 20)
+    np.testing.assert_allclose(out[0, 2:4], [0.3, -0.2])
+    assert out[0, 5] == pytest.approx(0.4)
+    np.testing.assert_allclose(out[0, 0:2], state[0:2] + 20 * 0.1 * np.array([0.3, -0.2]))
+
+
+def test_torque_sign_upward_push_on_the_right_end_turns_the_rod_counterclockwise():
+    sim = free_simulator()
+    state = sim.initial_state()
+    forces = np.array([[[0.0, 0.0], [0.0, 1.0]]])  # robot 2 (right end) pushes up
+    sim.controls = lambda states, roles: forces
+    out, _ = sim.step(state[None], np.array([[LEADER, LEADER]]))
+    assert out[0, 5] > 0  # alpha'' = r x F / I > 0
+    assert out[0, 5] == pytest.approx(0.5 * 1.0 / sim.inertia * 0.1)
+    assert out[0, 3] == pytest.approx(1.0 / sim.parameters.rod_mass * 0.1)
+
+
+def test_equal_pushes_at_both_ends_translate_without_turning():
+    sim = free_simulator()
+    sim.controls = lambda states, roles: np.array([[[1.0, 0.5], [1.0, 0.5]]])
+    out, _ = sim.step(sim.initial_state()[None], np.array([[LEADER, LEADER]]))
+    assert out[0, 5] == 0.0
+    np.testing.assert_allclose(out[0, 2:4], np.array([2.0, 1.0]) / sim.parameters.rod_mass * 0.1)
+
+
+def test_mirror_symmetry_swapping_roles_mirrors_the_robots_controls():
+    sim = TransportSimulator()
+    state = sim.initial_state()
+    state[6:8] = 50.0, 50.0  # humans far away: no avoidance terms
+    state[10:12] = -50.0, 50.0
+    a = sim.controls(state[None], np.array([[LEADER, FOLLOWER]]))[0]
+    b = sim.controls(state[None], np.array([[FOLLOWER, LEADER]]))[0]
+    # far from the goal (w = 0) the follower only levels the rod, which is level: no force
+    np.testing.assert_allclose(a[1], 0.0, atol=1e-12)
+    np.testing.assert_allclose(b[0], 0.0, atol=1e-12)
+    assert np.linalg.norm(a[0]) == pytest.approx(np.linalg.norm(b[1]), rel=0.2)
+
+
+def test_leader_pulls_toward_its_goal_and_follower_does_not_far_from_goal():
+    sim = TransportSimulator()
+    state = sim.initial_state()
+    state[6:8], state[10:12] = (50.0, -50.0), (-50.0, -50.0)
+    forces = sim.controls(state[None], np.array([[LEADER, FOLLOWER]]))[0]
+    to_goal = sim.robot_goals[0] - sim.robot_positions(state[None])[0, 0]
+    assert forces[0] @ to_goal > 0.99 * np.linalg.norm(forces[0]) * np.linalg.norm(to_goal)
+    assert np.linalg.norm(forces[0]) == pytest.approx(sim.parameters.goal_gain)
+
+
+def test_follower_copies_beta_of_its_leader_control_at_the_goal():
+    sim = TransportSimulator()
+    state = sim.initial_state()
+    state[0:2] = sim.goal + np.array([0.0, -0.4])  # w = 1 - 0.4/3 for both ends... close to the goal
+    state[6:8], state[10:12] = (50.0, -50.0), (-50.0, -50.0)
+    lead = sim.controls(state[None], np.array([[LEADER, LEADER]]))[0]
+    follow = sim.controls(state[None], np.array([[FOLLOWER, FOLLOWER]]))[0]
+    distance = np.linalg.norm(sim.robot_goals - sim.robot_positions(state[None])[0], axis=1)
+    w = np.clip(1 - distance / sim.parameters.weight_distance, 0, 1)[:, None]
+    # the rod is level and at rest: u^o = 0, so follower = w * beta * leader
+    np.testing.assert_allclose(follow, w * sim.parameters.beta * lead, atol=1e-12)
+
+
+def test_stage_cost_is_p1_plus_p2_over_distance_plus_p3_control():
+    sim = TransportSimulator()
+    state = sim.initial_state()
+    roles = np.array([[LEADER, FOLLOWER]])
+    forces = sim.controls(state[None], roles)[0]
+    d = sim.human_distance(state[None])[0]
+    _, costs = sim.step(state[None], roles)
+    p = sim.parameters
+    expected = p.time_cost + p.proximity_cost / d + p.control_cost * np.linalg.norm(forces, axis=1)
+    np.testing.assert_allclose(costs[0], expected)
+
+
+def test_distance_is_to_the_rod_segment_not_its_ends():
+    sim = TransportSimulator()
+    state = sim.initial_state()
+    state[6:8] = 1.0, 1.7  # above the midpoint
+    state[10:12] = 30.0, 30.0
+    assert sim.human_distance(state[None])[0] == pytest.approx(0.7)
+
+
+def test_episode_end_is_absorbing():
+    sim = TransportSimulator()
+    state = sim.initial_state()
+    state[14] = 1.0
+    out, costs = sim.advance(state[None], np.array([[LEADER, LEADER]]), 5)
+    np.testing.assert_array_equal(out[0], state)
+    assert not costs.any()
+
+
+def test_reaching_the_goal_sets_done():
+    sim = TransportSimulator()
+    state = sim.initial_state()
+    state[0:2] = sim.goal + 0.05
+    out, _ = sim.step(state[None], np.array([[LEADER, LEADER]]))
+    assert out[0, 14] == 1.0
+
+
+def test_parameters_are_validated_and_overridable_by_name():
+    assert CollaborativeTransport(control_cost="2.5").params.control_cost == 2.5
+    with pytest.raises(UnknownNameError, match="did you mean 'control_cost'"):
+        CollaborativeTransport(contrl_cost=1)
+    with pytest.raises(EgtaError, match="'beta' must be strictly between 0 and 1"):
+        CollaborativeTransport(beta=1.5)
+    with pytest.raises(EgtaError, match="'dt' must be positive"):
+        CollaborativeTransport(dt=0)
+    with pytest.raises(EgtaError, match="not a number"):
+        CollaborativeTransport(dt="fast")
+
+
+def test_bad_roles_are_refused():
+    sim = TransportSimulator()
+    with pytest.raises(EgtaError, match="roles must be 0"):
+        sim.advance(sim.initial_state()[None], np.array([[0, 2]]), 1)

@@ -1,0 +1,80 @@
+"""egta game, egta plan and egta reproduce, run for real."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+from egta_core.formats import load_game
+
+EGTA = str(Path(sys.executable).parent / "egta")
+
+
+def run(*args, check=True):
+    completed = subprocess.run([EGTA, *args], capture_output=True, text=True, timeout=600)
+    if check:
+        assert completed.returncode == 0, completed.stderr
+    return completed
+
+
+def test_domains_lists_collaborative_transport():
+    assert "collaborative-transport" in run("domains").stdout
+
+
+def test_game_writes_the_role_sequence_metagame(tmp_path):
+    out = tmp_path / "game.csv"
+    run(
+        "game",
+        "collaborative-transport",
+        "--k",
+        "2",
+        "--steps-per-role",
+        "10",
+        "--param",
+        "control_cost=2",
+        "-o",
+        str(out),
+    )
+    game = load_game(out)
+    assert game.shape == (4, 4)
+    assert game.strategies[0] == ("leader>leader", "leader>follower", "follower>leader", "follower>follower")
+
+
+def test_game_with_a_misspelled_parameter_suggests_the_name(tmp_path):
+    completed = run(
+        "game", "collaborative-transport", "--param", "contrl_cost=2", "-o", str(tmp_path / "g.nfg"), check=False
+    )
+    assert completed.returncode == 2
+    assert "did you mean 'control_cost'" in completed.stderr and "Traceback" not in completed.stderr
+
+
+def test_unknown_domain_suggests_the_nearest():
+    completed = run("game", "collaborative-transprt", "-o", "x.nfg", check=False)
+    assert completed.returncode == 2 and "did you mean 'collaborative-transport'" in completed.stderr
+
+
+def test_plan_writes_trajectory_summary_and_figures(tmp_path):
+    out = tmp_path / "run"
+    run("plan", "collaborative-transport", "--mode", "closed-loop", "--solver", "pure-equilibria", "--out", str(out))
+    summary = json.loads((out / "summary.json").read_text())
+    for key in ("player_costs", "team_cost", "success", "collisions", "min_human_distance", "plan_seconds", "roles"):
+        assert key in summary
+    assert len(summary["player_costs"]) == 2
+    assert summary["roles"][0]["step"] == 0 and len(summary["roles"][0]["roles"]) == 2
+    assert len(summary["plan_seconds"]) == len(summary["roles"])
+    lines = (out / "trajectory.csv").read_text().splitlines()
+    assert lines[0].startswith("step,time,rod_x,rod_y")
+    assert len(lines) == summary["steps"] + 2  # header, one row per step, the final state
+    assert (out / "trajectory.png").read_bytes()[:4] == b"\x89PNG"
+    assert (out / "trajectory.gif").read_bytes()[:3] == b"GIF"
+
+
+def test_reproduce_writes_the_cost_table(tmp_path):
+    out = tmp_path / "results"
+    completed = run("reproduce", "--out", str(out), "--seeds", "2", "--no-gif")
+    table = (out / "costs.csv").read_text().splitlines()
+    assert table[0].startswith("method,player_1_cost,player_2_cost,team_cost")
+    assert [row.split(",")[0] for row in table[1:]] == ["random", "open-loop", "closed-loop"]
+    assert "1093.80" in (out / "costs.md").read_text()  # the paper's number beside ours
+    assert (out / "open-loop" / "trajectory.png").exists() and (out / "random-seed1" / "trajectory.png").exists()
+    assert "player 1 cost" in completed.stdout
