@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -11,6 +13,18 @@ import pytest
 from egta_core.game import MetaGame
 
 GAMBIT_DIR = Path(__file__).parent / "data" / "gambit"
+#: The installed ``egta`` console script of the interpreter running the tests.
+EGTA = str(Path(sys.executable).parent / "egta")
+
+
+def run_egta(*args: str, check: bool = True) -> subprocess.CompletedProcess:
+    """Run the real ``egta`` command; with ``check``, fail the test on a non-zero exit."""
+    completed = subprocess.run([EGTA, *args], capture_output=True, text=True, timeout=600)
+    if check:
+        assert completed.returncode == 0, completed.stderr
+    return completed
+
+
 GAMBIT_GAMES = sorted(p.stem for p in GAMBIT_DIR.glob("*.nfg"))
 
 

@@ -93,17 +93,17 @@ class TransportSimulator:
 
     def human_positions(self, states: np.ndarray) -> np.ndarray:
         """Positions of both humans, ``(B, 2, 2)``."""
-        return states[:, [6, 10]][:, :, None] * 0 + np.stack([states[:, 6:8], states[:, 10:12]], axis=1)
+        return np.stack([states[:, 6:8], states[:, 10:12]], axis=1)
 
     def human_distance(self, states: np.ndarray) -> np.ndarray:
         """Least distance from the rod (a segment) to any human, ``(B,)``."""
         robots = self.robot_positions(states)
-        humans = np.stack([states[:, 6:8], states[:, 10:12]], axis=1)
+        humans = self.human_positions(states)
         return _segment_distance(robots[:, 0], robots[:, 1], humans, self.parameters.rod_length)
 
     # -------------------------------------------------------------- dynamics
     def controls(self, states: np.ndarray, roles: np.ndarray) -> np.ndarray:
-        """Each robot's force under ``roles``, ``(B, 2, 2)`` (before nothing; saturated)."""
+        """Each robot's force under ``roles``, ``(B, 2, 2)``, saturated at ``max_force``."""
         p = self.parameters
         cos, sin = np.cos(states[:, 4]), np.sin(states[:, 4])
         direction = np.stack([cos, sin], axis=-1)  # (B, 2)

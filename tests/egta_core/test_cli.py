@@ -1,24 +1,14 @@
 """The egta command, run for real (console script) and in-process."""
 
 import json
-import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 
 from egta_core.cli import main
 from egta_core.formats import dumps_csv, load_game, save_game
-from tests.conftest import GAMBIT_DIR, prisoners_dilemma, three_player_coordination
+from tests.conftest import GAMBIT_DIR, prisoners_dilemma, run_egta, three_player_coordination
 
-EGTA = str(Path(sys.executable).parent / "egta")
-
-
-def run(*args, check=True):
-    completed = subprocess.run([EGTA, *args], capture_output=True, text=True, timeout=300)
-    if check:
-        assert completed.returncode == 0, completed.stderr
-    return completed
+run = run_egta
 
 
 def test_version():

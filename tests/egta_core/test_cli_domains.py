@@ -1,20 +1,11 @@
 """egta game, egta plan and egta reproduce, run for real."""
 
 import json
-import subprocess
-import sys
-from pathlib import Path
 
 from egta_core.formats import load_game
+from tests.conftest import run_egta
 
-EGTA = str(Path(sys.executable).parent / "egta")
-
-
-def run(*args, check=True):
-    completed = subprocess.run([EGTA, *args], capture_output=True, text=True, timeout=600)
-    if check:
-        assert completed.returncode == 0, completed.stderr
-    return completed
+run = run_egta
 
 
 def test_domains_lists_collaborative_transport():
