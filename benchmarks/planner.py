@@ -4,7 +4,7 @@ Measures, in one process (median of repeats): one closed-loop replan (build the 
 meta-game with k=3, T_rs=5 from the initial state, solve it, select), the build alone
 with prefix sharing, the same build simulating each profile on its own (the naive
 baseline), and a whole closed-loop episode (T=100, both robots planning). Each with the
-paper's solver (replicator dynamics) and with pure-equilibria.
+paper's solver (replicator dynamics) and with the planner's default, pure-then-replicator.
 
 Usage::
 
@@ -23,6 +23,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from domains.collaborative_transport import CollaborativeTransport  # noqa: E402
+from domains.collaborative_transport.simulator import TransportSimulator  # noqa: E402
 from egta_core.builder import build_domain_metagame, build_metagame_naive  # noqa: E402
 from egta_core.episode import run_episode  # noqa: E402
 from egta_core.planner import RecedingHorizonPlanner, select_equilibrium  # noqa: E402
@@ -50,9 +51,13 @@ def main() -> int:
     build = median_time(lambda: build_domain_metagame(domain, state, k=3, steps_per_role=5), args.repeats)
     few = max(3, args.repeats // 5)
     naive = median_time(lambda: build_metagame_naive(domain.simulator, domain.roles, state, k=3, steps_per_role=5), few)
+    reference = CollaborativeTransport()
+    reference.simulator = TransportSimulator(reference.params, compiled=False)
+    numpy_build = median_time(lambda: build_domain_metagame(reference, state, k=3, steps_per_role=5), few)
     rows.append(("build 8x8 (k=3, T_rs=5), prefix sharing", build, None))
     rows.append(("build 8x8, naive (each profile alone)", naive, naive / build))
-    for name in ("replicator-dynamics", "pure-equilibria"):
+    rows.append(("build 8x8, prefix sharing, numpy reference simulator", numpy_build, numpy_build / build))
+    for name in ("replicator-dynamics", "pure-then-replicator"):
         solver = host.solver(name)
 
         def replan(solver=solver):

@@ -172,7 +172,10 @@ def _build_parser() -> argparse.ArgumentParser:
         help="replan every switch, plan once, or uniform random roles (default: closed-loop)",
     )
     plan.add_argument(
-        "--solver", default="replicator-dynamics", metavar="NAME", help="solver (default: replicator-dynamics)"
+        "--solver",
+        default="pure-then-replicator",
+        metavar="NAME",
+        help="solver (default: pure-then-replicator: every pure equilibrium, else replicator dynamics)",
     )
     plan.add_argument("--horizon", type=int, default=100, metavar="T", help="episode length in steps (default: 100)")
     plan.add_argument("--seed", type=int, default=0, help="seed of the solver and the random baseline (default: 0)")
@@ -193,7 +196,10 @@ def _build_parser() -> argparse.ArgumentParser:
     )
     reproduce.add_argument("--seeds", type=int, default=20, metavar="N", help="random-baseline seeds (default: 20)")
     reproduce.add_argument(
-        "--solver", default="replicator-dynamics", metavar="NAME", help="solver (default: replicator-dynamics)"
+        "--solver",
+        default="pure-then-replicator",
+        metavar="NAME",
+        help="solver (default: pure-then-replicator: every pure equilibrium, else replicator dynamics)",
     )
     reproduce.add_argument(
         "--param", action="append", default=[], metavar="NAME=VALUE", help="override a domain parameter"

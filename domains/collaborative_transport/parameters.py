@@ -28,7 +28,7 @@ class TransportParameters:
     # the rod (paper: a massless 1-D rod; we give it mass and inertia)
     rod_length: float = 1.0  #: m
     rod_mass: float = 2.0  #: kg; the rod's inertia is rod_mass * rod_length**2 / 12
-    rod_drag: float = 0.5  #: N s/m; friction on the carried object (not in the paper)
+    rod_drag: float = 0.57  #: N s/m; friction on the carried object (not in the paper)
     rod_angular_drag: float = 0.5  #: N m s; rotational friction (not in the paper)
     start_x: float = 1.0  #: rod midpoint at t = 0
     start_y: float = 1.0
@@ -50,22 +50,22 @@ class TransportParameters:
     human_damping: float = 1.0  #: 1/s; velocity damping, not in the paper
     human_max_speed: float = 1.0  #: m/s
     # controllers (roles)
-    goal_gain: float = 3.5  #: N; magnitude of u^g toward the robot's own goal
-    velocity_damping: float = 2.0  #: N s/m; damping of the robot end's velocity in u^g
-    orientation_gain: float = 4.0  #: N m / rad; u^o levels the rod
+    goal_gain: float = 4.8  #: N; magnitude of u^g toward the robot's own goal
+    velocity_damping: float = 2.46  #: N s/m; damping of the robot end's velocity in u^g
+    orientation_gain: float = 1.88  #: N m / rad; u^o levels the rod
     orientation_damping: float = 1.0  #: N m s / rad
     avoidance_gain: float = 0.5  #: u^ca, potential-field push away from humans
     avoidance_radius: float = 2.0  #: m; humans farther than this are ignored by u^ca
-    weight_distance: float = 3.0  #: w = clip(1 - distance to goal / weight_distance, 0, 1)
-    beta: float = 0.5  #: the follower copies beta of its leader control (0 < beta < 1)
-    max_force: float = 4.0  #: N; each robot's force is saturated to this norm
+    weight_distance: float = 4.06  #: w = clip(1 - distance to goal / weight_distance, 0, 1)
+    beta: float = 0.61  #: the follower copies beta of its leader control (0 < beta < 1)
+    max_force: float = 5.6  #: N; each robot's force is saturated to this norm
     # costs: g^i = p1 + p2 / d_h + p3 * ||u^i||
     time_cost: float = 1.0  #: p1, per step
-    proximity_cost: float = 2.0  #: p2, times 1 / (least rod-human distance)
-    control_cost: float = 1.0  #: p3, times the norm of the robot's own force
+    proximity_cost: float = 0.99  #: p2, times 1 / (least rod-human distance)
+    control_cost: float = 1.41  #: p3, times the norm of the robot's own force
     min_distance: float = 0.1  #: m; d_h is floored here inside 1 / d_h
     collision_distance: float = 0.4  #: m; closer than this counts as a collision
-    terminal_speed: float = 0.6  #: m/s; cost-to-go = p1 * distance left / (speed * dt), see docs
+    terminal_speed: float = 0.4  #: m/s; cost-to-go = p1 * distance left / (speed * dt), see docs
 
     def __post_init__(self) -> None:
         for field in dataclasses.fields(self):

@@ -45,6 +45,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from domains.collaborative_transport import kernel
 from domains.collaborative_transport.parameters import TransportParameters
 from egta_core.errors import EgtaError
 
@@ -60,15 +61,22 @@ class TransportSimulator:
     Parameters
     ----------
     parameters : TransportParameters
+    compiled : bool, optional
+        Use the compiled kernel (:mod:`~domains.collaborative_transport.kernel`) in
+        :meth:`advance`; default: whenever numba is available. The numpy code is the
+        reference and gives the same numbers to about 1e-13.
     """
 
     num_players = 2
     state_size = STATE_SIZE
-    version = "collaborative-transport/1"
 
-    def __init__(self, parameters: TransportParameters | None = None) -> None:
+    def __init__(self, parameters: TransportParameters | None = None, *, compiled: bool | None = None) -> None:
         p = parameters or TransportParameters()
         self.parameters = p
+        self.compiled = kernel.AVAILABLE if compiled is None else (compiled and kernel.AVAILABLE)
+        # the two implementations differ in the last bits: keep their cache entries apart
+        self.version = "collaborative-transport/1+" + ("numba" if self.compiled else "numpy")
+        self._kernel_parameters = kernel.parameter_array(p)
         self.half = p.rod_length / 2
         self.inertia = p.rod_mass * p.rod_length**2 / 12
         self.goal = np.array([p.goal_x, p.goal_y])
@@ -182,6 +190,13 @@ class TransportSimulator:
             raise EgtaError(f"roles must have shape ({len(states)}, 2), got {roles.shape}")
         if ((roles < 0) | (roles > 1)).any():
             raise EgtaError("roles must be 0 (leader) or 1 (follower)")
+        if self.compiled:
+            return kernel.advance_kernel(
+                np.ascontiguousarray(states),
+                np.ascontiguousarray(roles, dtype=np.int64),
+                int(steps),
+                self._kernel_parameters,
+            )
         total = np.zeros((len(states), 2))
         for _ in range(int(steps)):
             states, costs = self.step(states, roles)

@@ -140,3 +140,33 @@ def test_bad_roles_are_refused():
     sim = TransportSimulator()
     with pytest.raises(EgtaError, match="roles must be 0"):
         sim.advance(sim.initial_state()[None], np.array([[0, 2]]), 1)
+
+
+def test_compiled_kernel_gives_the_reference_numbers():
+    from domains.collaborative_transport import kernel
+
+    if not kernel.AVAILABLE:
+        pytest.fail("numba is a dependency: the compiled kernel must be available in the test install")
+    rng = np.random.default_rng(4)
+    reference = TransportSimulator(compiled=False)
+    compiled = TransportSimulator(compiled=True)
+    states = np.repeat(reference.initial_state()[None], 32, axis=0)
+    states[:, 0:2] += rng.normal(size=(32, 2))
+    states[:, 4] += rng.normal(size=32) * 0.3
+    states[:, 6:8] += rng.normal(size=(32, 2))
+    states[:3, 14] = 1.0
+    roles = rng.integers(0, 2, (32, 2))
+    for steps in (0, 1, 7, 60):
+        a_states, a_costs = reference.advance(states, roles, steps)
+        b_states, b_costs = compiled.advance(states, roles, steps)
+        np.testing.assert_allclose(b_states, a_states, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(b_costs, a_costs, rtol=1e-12, atol=1e-9)
+    assert reference.version != compiled.version  # their cache entries never mix
+
+
+def test_both_implementations_pass_the_conformance_check():
+    from egta_core.testing import check_simulator
+
+    for compiled in (False, True):
+        sim = TransportSimulator(compiled=compiled)
+        check_simulator(sim, sim.initial_state())

@@ -1,0 +1,256 @@
+"""The transport simulator's step as a compiled loop (numba), for planning speed.
+
+The numpy implementation in :mod:`domains.collaborative_transport.simulator` is the
+reference; this kernel computes the same numbers state by state (the tests check that
+the two agree to 1e-12) and is what the simulator uses when numba is installed, unless
+``EGTA_NO_NUMBA=1``. A replan advances 4 to 64 states 15 steps in sequence; numpy spends
+~220 µs a step on call overhead at those sizes, the kernel well under 1 µs per state-step.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+
+try:  # numba is a dependency, but the numpy path must keep working without it
+    if os.environ.get("EGTA_NO_NUMBA", "").strip() in ("1", "true", "yes"):
+        raise ImportError("disabled by EGTA_NO_NUMBA")
+    from numba import njit
+
+    AVAILABLE = True
+except ImportError:  # pragma: no cover - exercised only without numba
+    AVAILABLE = False
+
+    def njit(*args, **kwargs):
+        def wrap(function):
+            return function
+
+        return wrap
+
+
+#: Order of the parameters in the array the kernel receives.
+PARAMETER_ORDER = (
+    "dt",
+    "rod_length",
+    "rod_mass",
+    "rod_drag",
+    "rod_angular_drag",
+    "goal_x",
+    "goal_y",
+    "goal_radius",
+    "human1_goal_x",
+    "human1_goal_y",
+    "human2_goal_x",
+    "human2_goal_y",
+    "human_attraction",
+    "human_repulsion",
+    "human_damping",
+    "human_max_speed",
+    "goal_gain",
+    "velocity_damping",
+    "orientation_gain",
+    "orientation_damping",
+    "avoidance_gain",
+    "avoidance_radius",
+    "weight_distance",
+    "beta",
+    "max_force",
+    "time_cost",
+    "proximity_cost",
+    "control_cost",
+    "min_distance",
+)
+
+
+def parameter_array(parameters) -> np.ndarray:
+    """The parameters as the kernel's float array."""
+    return np.array([float(getattr(parameters, name)) for name in PARAMETER_ORDER])
+
+
+@njit(cache=True, fastmath=False)
+def advance_kernel(states, roles, steps, p):  # pragma: no cover - compiled
+    (
+        dt,
+        length,
+        mass,
+        drag,
+        angular_drag,
+        goal_x,
+        goal_y,
+        goal_radius,
+        h1gx,
+        h1gy,
+        h2gx,
+        h2gy,
+        attract,
+        repel,
+        hdamp,
+        hmax,
+        goal_gain,
+        vdamp,
+        ogain,
+        odamp,
+        again,
+        aradius,
+        wdist,
+        beta,
+        fmax,
+        p1,
+        p2,
+        p3,
+        dmin,
+    ) = (
+        p[0],
+        p[1],
+        p[2],
+        p[3],
+        p[4],
+        p[5],
+        p[6],
+        p[7],
+        p[8],
+        p[9],
+        p[10],
+        p[11],
+        p[12],
+        p[13],
+        p[14],
+        p[15],
+        p[16],
+        p[17],
+        p[18],
+        p[19],
+        p[20],
+        p[21],
+        p[22],
+        p[23],
+        p[24],
+        p[25],
+        p[26],
+        p[27],
+        p[28],
+    )
+    half = length / 2.0
+    inertia = mass * length * length / 12.0
+    out = states.copy()
+    total = np.zeros((states.shape[0], 2))
+    px = np.empty(2)
+    py = np.empty(2)
+    ux = np.empty(2)
+    uy = np.empty(2)
+    hx = np.empty(2)
+    hy = np.empty(2)
+    hgx = np.array([h1gx, h2gx])
+    hgy = np.array([h1gy, h2gy])
+    gx = np.array([goal_x - half, goal_x + half])
+    sign = np.array([-1.0, 1.0])
+    for b in range(states.shape[0]):
+        s = out[b]
+        for _ in range(steps):
+            if s[14] > 0.5:
+                break
+            c = math.cos(s[4])
+            sn = math.sin(s[4])
+            omega = s[5]
+            angle = math.atan2(sn, c)
+            torque_o = -ogain * angle - odamp * omega
+            hx[0] = s[6]
+            hy[0] = s[7]
+            hx[1] = s[10]
+            hy[1] = s[11]
+            for i in range(2):
+                ox = sign[i] * half * c
+                oy = sign[i] * half * sn
+                px[i] = s[0] + ox
+                py[i] = s[1] + oy
+                vx = s[2] + omega * sign[i] * half * (-sn)
+                vy = s[3] + omega * sign[i] * half * c
+                tgx = gx[i] - px[i]
+                tgy = goal_y - py[i]
+                dist = math.sqrt(tgx * tgx + tgy * tgy)
+                scale = goal_gain / max(dist, 0.5)
+                ugx = scale * tgx - vdamp * vx
+                ugy = scale * tgy - vdamp * vy
+                uox = (torque_o / half) * sign[i] * (-sn)
+                uoy = (torque_o / half) * sign[i] * c
+                uax = 0.0
+                uay = 0.0
+                for h in range(2):
+                    ax = px[i] - hx[h]
+                    ay = py[i] - hy[h]
+                    gap = max(math.sqrt(ax * ax + ay * ay), 1e-6)
+                    push = max(1.0 / gap - 1.0 / aradius, 0.0) / gap
+                    uax += push * ax
+                    uay += push * ay
+                uax *= again
+                uay *= again
+                w = min(max(1.0 - dist / wdist, 0.0), 1.0)
+                lx = (1 - w) * ugx + w * uox + uax
+                ly = (1 - w) * ugy + w * uoy + uay
+                if roles[b, i] == 0:
+                    fx, fy = lx, ly
+                else:
+                    fx = w * beta * lx + (1 - w) * uox + uax
+                    fy = w * beta * ly + (1 - w) * uoy + uay
+                norm = math.sqrt(fx * fx + fy * fy)
+                k = min(1.0, fmax / max(norm, 1e-12))
+                ux[i] = fx * k
+                uy[i] = fy * k
+            # least distance from the rod segment to a human
+            abx = px[1] - px[0]
+            aby = py[1] - py[0]
+            dh = 1e300
+            for h in range(2):
+                rx = hx[h] - px[0]
+                ry = hy[h] - py[0]
+                t = min(max((rx * abx + ry * aby) / (length * length), 0.0), 1.0)
+                qx = hx[h] - (px[0] + t * abx)
+                qy = hy[h] - (py[0] + t * aby)
+                dh = min(dh, math.sqrt(qx * qx + qy * qy))
+            dh = max(dh, dmin)
+            for i in range(2):
+                total[b, i] += p1 + p2 / dh + p3 * math.sqrt(ux[i] * ux[i] + uy[i] * uy[i])
+            # rod
+            torque = 0.0
+            for i in range(2):
+                torque += (sign[i] * half * c) * uy[i] - (sign[i] * half * sn) * ux[i]
+            old_vx = s[2]
+            old_vy = s[3]
+            old_omega = s[5]
+            s[2] += (ux[0] + ux[1] - drag * old_vx) / mass * dt
+            s[3] += (uy[0] + uy[1] - drag * old_vy) / mass * dt
+            s[0] += s[2] * dt
+            s[1] += s[3] * dt
+            s[5] += (torque - angular_drag * old_omega) / inertia * dt
+            s[4] += s[5] * dt
+            # humans
+            for h in range(2):
+                base = 6 + 4 * h
+                tx = hgx[h] - hx[h]
+                ty = hgy[h] - hy[h]
+                d2 = max(tx * tx + ty * ty, 1.0)
+                accx = attract * tx / d2
+                accy = attract * ty / d2
+                for i in range(2):
+                    ax = hx[h] - px[i]
+                    ay = hy[h] - py[i]
+                    r2 = max(ax * ax + ay * ay, 0.09)
+                    accx += repel * ax / r2
+                    accy += repel * ay / r2
+                accx -= hdamp * s[base + 2]
+                accy -= hdamp * s[base + 3]
+                nvx = s[base + 2] + accx * dt
+                nvy = s[base + 3] + accy * dt
+                speed = math.sqrt(nvx * nvx + nvy * nvy)
+                k = min(1.0, hmax / max(speed, 1e-12))
+                nvx *= k
+                nvy *= k
+                s[base + 2] = nvx
+                s[base + 3] = nvy
+                s[base] = hx[h] + nvx * dt
+                s[base + 1] = hy[h] + nvy * dt
+            if math.hypot(s[0] - goal_x, s[1] - goal_y) < goal_radius:
+                s[14] = 1.0
+    return out, total
