@@ -46,6 +46,32 @@ class Simulator(Protocol):
         ...
 
 
+class RoleSet(tuple):
+    """Each player's own role names: ``RoleSet([["leader", "follower"], ["scout"]])``.
+
+    A tuple of tuples of strings, validated: every player has at least one role and no
+    repeated names. Players may have different roles and different numbers of them.
+    """
+
+    def __new__(cls, roles: Sequence[Sequence[str]]) -> RoleSet:
+        from egta_core.errors import EgtaError
+
+        players = tuple(tuple(str(r) for r in player_roles) for player_roles in roles)
+        if not players:
+            raise EgtaError("a role set needs at least one player")
+        for i, player_roles in enumerate(players):
+            if not player_roles:
+                raise EgtaError(f"player {i + 1} has no roles")
+            if len(set(player_roles)) != len(player_roles):
+                raise EgtaError(f"player {i + 1} has repeated role names: {list(player_roles)}")
+        return super().__new__(cls, players)
+
+    @property
+    def sizes(self) -> tuple[int, ...]:
+        """Number of roles of each player."""
+        return tuple(len(r) for r in self)
+
+
 @runtime_checkable
 class Domain(Protocol):
     """A registered domain: a simulator, each player's roles, and an initial state.
@@ -55,7 +81,7 @@ class Domain(Protocol):
     name : str
         The registry name.
     simulator : Simulator
-    roles : sequence of sequence of str
+    roles : RoleSet (or any sequence of sequences of str)
         ``roles[i]`` are player ``i``'s role names (players may have different roles).
     players : sequence of str
         Player names.

@@ -10,6 +10,7 @@ import numpy as np
 from domains.collaborative_transport.parameters import TransportParameters
 from domains.collaborative_transport.simulator import ROLES, TransportSimulator
 from egta_core.hookspecs import hookimpl
+from egta_core.simulator import RoleSet
 
 
 class CollaborativeTransport:
@@ -24,7 +25,7 @@ class CollaborativeTransport:
     summary = "two robots carry a rod past two humans; roles leader and follower (the paper's case study)"
     name = "collaborative-transport"
     players = ("robot 1", "robot 2")
-    roles = (ROLES, ROLES)
+    roles = RoleSet([ROLES, ROLES])
 
     def __init__(self, **overrides: Any) -> None:
         self.params = TransportParameters().with_overrides(overrides)

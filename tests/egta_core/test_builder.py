@@ -128,3 +128,14 @@ def test_bad_arguments_are_refused():
         build_metagame(Counter(), ROLES, np.zeros(3), k=0, steps_per_role=1)
     with pytest.raises(EgtaError, match="start state has shape"):
         build_metagame(Counter(), ROLES, np.zeros(4), k=1, steps_per_role=1)
+
+
+def test_role_sets_are_validated_and_may_differ_between_players():
+    from egta_core.simulator import RoleSet
+
+    roles = RoleSet([["leader", "follower"], ["scout"]])
+    assert roles.sizes == (2, 1)
+    with pytest.raises(EgtaError, match="repeated role names"):
+        RoleSet([["a", "a"]])
+    with pytest.raises(EgtaError, match="has no roles"):
+        RoleSet([["a"], []])

@@ -51,17 +51,32 @@ def test_equal_pushes_at_both_ends_translate_without_turning():
     np.testing.assert_allclose(out[0, 2:4], np.array([2.0, 1.0]) / sim.parameters.rod_mass * 0.1)
 
 
-def test_mirror_symmetry_swapping_roles_mirrors_the_robots_controls():
+def test_translating_the_whole_scene_translates_the_trajectory():
+    shift = {"x": 3.0, "y": -2.0}
+    names = TransportParameters.names()
+    moved = {n: getattr(TransportParameters(), n) + shift[n[-1]] for n in names if n.endswith(("_x", "_y"))}
+    base, shifted = TransportSimulator(), TransportSimulator(TransportParameters().with_overrides(moved))
+    roles = np.array([[LEADER, FOLLOWER]])
+    a, cost_a = base.advance(base.initial_state()[None], roles, 40)
+    b, cost_b = shifted.advance(shifted.initial_state()[None], roles, 40)
+    offset = np.zeros(15)
+    offset[[0, 6, 10]] = shift["x"]
+    offset[[1, 7, 11]] = shift["y"]
+    np.testing.assert_allclose(b[0], a[0] + offset, atol=1e-9)
+    np.testing.assert_allclose(cost_b, cost_a, atol=1e-9)
+
+
+def test_follower_far_from_the_goal_only_levels_the_rod():
     sim = TransportSimulator()
     state = sim.initial_state()
     state[6:8] = 50.0, 50.0  # humans far away: no avoidance terms
     state[10:12] = -50.0, 50.0
-    a = sim.controls(state[None], np.array([[LEADER, FOLLOWER]]))[0]
-    b = sim.controls(state[None], np.array([[FOLLOWER, LEADER]]))[0]
-    # far from the goal (w = 0) the follower only levels the rod, which is level: no force
-    np.testing.assert_allclose(a[1], 0.0, atol=1e-12)
-    np.testing.assert_allclose(b[0], 0.0, atol=1e-12)
-    assert np.linalg.norm(a[0]) == pytest.approx(np.linalg.norm(b[1]), rel=0.2)
+    forces = sim.controls(state[None], np.array([[LEADER, FOLLOWER]]))[0]
+    np.testing.assert_allclose(forces[1], 0.0, atol=1e-12)  # w = 0 and the rod is level: nothing to do
+    state[4] = 0.2  # tilted: the follower pushes to level it, perpendicular to the rod
+    forces = sim.controls(state[None], np.array([[LEADER, FOLLOWER]]))[0]
+    direction = np.array([np.cos(0.2), np.sin(0.2)])
+    assert abs(forces[1] @ direction) < 1e-12 and np.linalg.norm(forces[1]) > 0
 
 
 def test_leader_pulls_toward_its_goal_and_follower_does_not_far_from_goal():
