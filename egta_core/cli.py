@@ -11,6 +11,7 @@ Stable forms (scripts depend on them)::
     egta plan DOMAIN [--mode open-loop|closed-loop|random] [--solver NAME] [--k K]
               [--steps-per-role S] [--horizon T] [--seed N] [--param name=value]... --out DIR
     egta reproduce [--out DIR] [--seeds N]
+    egta cache info|clear [PATH]
 
 User errors (a bad file, an unknown name) print one line, ``egta: error: ...``,
 and exit with status 2; no traceback.
@@ -125,6 +126,16 @@ def _build_parser() -> argparse.ArgumentParser:
     convert.add_argument("input", metavar="IN")
     convert.add_argument("output", metavar="OUT")
 
+    def cache_options(sub: argparse.ArgumentParser) -> None:
+        group = sub.add_mutually_exclusive_group()
+        group.add_argument(
+            "--cache",
+            type=Path,
+            metavar="PATH",
+            help="SQLite profile cache (default: $EGTA_CACHE_DIR or ~/.cache/egtakit/profiles.sqlite)",
+        )
+        group.add_argument("--no-cache", action="store_true", help="do not read or write a persistent cache")
+
     def domain_options(sub: argparse.ArgumentParser, k_default: int | None, steps_default: int | None) -> None:
         sub.add_argument("domain", metavar="DOMAIN", help="a registered domain (see 'egta domains')")
         sub.add_argument("--k", type=int, default=k_default, help=f"role switches looked ahead (default: {k_default})")
@@ -153,6 +164,19 @@ def _build_parser() -> argparse.ArgumentParser:
     )
     domain_options(game, 3, 33)
     game.add_argument("-o", "--output", required=True, metavar="GAME", help="output file: " + ", ".join(SUFFIXES))
+    cache_options(game)
+    scale = game.add_argument_group("scale and faults")
+    scale.add_argument("--workers", type=int, metavar="N", help="evaluate batches in a local pool of N processes")
+    scale.add_argument(
+        "--dask-local", type=int, metavar="N", help="start a Dask LocalCluster of N workers (needs egtakit[dask])"
+    )
+    scale.add_argument("--scheduler", metavar="ADDRESS", help="use the Dask scheduler at ADDRESS (needs egtakit[dask])")
+    scale.add_argument(
+        "--batch-size", type=int, default=16, metavar="N", help="profiles per unit of work (default: 16)"
+    )
+    scale.add_argument(
+        "--retries", type=int, default=2, metavar="N", help="extra attempts for a failed profile (default: 2)"
+    )
 
     plan = commands.add_parser(
         "plan",
@@ -181,6 +205,17 @@ def _build_parser() -> argparse.ArgumentParser:
     plan.add_argument("--seed", type=int, default=0, help="seed of the solver and the random baseline (default: 0)")
     plan.add_argument("--no-gif", action="store_true", help="skip the animation (faster)")
     plan.add_argument("--out", required=True, type=Path, metavar="DIR", help="output folder")
+    cache_options(plan)
+
+    cache = commands.add_parser(
+        "cache",
+        help="inspect or empty a profile cache",
+        description="Show what a profile cache holds (info) or delete every stored profile (clear).",
+        epilog="examples:\n  egta cache info\n  egta cache clear ~/.cache/egtakit/profiles.sqlite",
+        formatter_class=formatter,
+    )
+    cache.add_argument("action", choices=["info", "clear"])
+    cache.add_argument("path", nargs="?", type=Path, metavar="PATH", help="cache file (default: the per-user cache)")
 
     reproduce = commands.add_parser(
         "reproduce",
@@ -366,33 +401,149 @@ def _check_counts(args: argparse.Namespace) -> None:
             raise EgtaError(f"--{option.replace('_', '-')} must be at least 1, got {value}")
 
 
-def _progress_printer(label: str):
+def _progress_printer(label: str, always: bool = False):
     state = {"start": time.perf_counter(), "shown": False}
 
     def progress(done: int, total: int) -> None:
-        if total >= 256 or state["shown"]:
+        if always or total >= 256 or state["shown"]:
             state["shown"] = True
             print(f"\r{label}: {done}/{total} profiles", end="" if done < total else "\n", file=sys.stderr, flush=True)
 
     return progress
 
 
+def _open_cache(args: argparse.Namespace):
+    from egta_core.sqlite_cache import SQLiteCache, default_cache_path
+
+    if getattr(args, "no_cache", False):
+        return None
+    return SQLiteCache(args.cache or default_cache_path())
+
+
+def _make_executor(args: argparse.Namespace):
+    """The executor the options ask for, and a function that shuts it down."""
+    chosen = [name for name in ("workers", "dask_local", "scheduler") if getattr(args, name, None)]
+    if len(chosen) > 1:
+        raise EgtaError("choose one of --workers, --dask-local and --scheduler")
+    if args.workers:
+        import concurrent.futures
+        import multiprocessing
+
+        pool = concurrent.futures.ProcessPoolExecutor(args.workers, mp_context=multiprocessing.get_context("spawn"))
+        return pool, pool.shutdown
+    if args.dask_local or args.scheduler:
+        try:
+            from distributed import Client, LocalCluster
+        except ImportError:
+            raise EgtaError("Dask is not installed; install it with: pip install 'egtakit[dask]'") from None
+        if args.dask_local:
+            cluster = LocalCluster(
+                n_workers=args.dask_local, threads_per_worker=1, processes=True, dashboard_address=None
+            )
+            client = Client(cluster)
+
+            def close() -> None:
+                client.close()
+                cluster.close()
+        else:
+            try:
+                client = Client(args.scheduler, timeout=10)
+            except OSError as error:
+                raise EgtaError(f"--scheduler {args.scheduler}: cannot connect ({error})") from None
+            close = client.close
+        return client.get_executor(), close
+    return None, lambda: None
+
+
 def _command_game(host: PluginHost, args: argparse.Namespace) -> int:
     from egta_core.builder import build_domain_metagame
+    from egta_core.cache import context_key
+    from egta_core.executor_build import SimulatorEvaluator, build_with_executor
 
     _check_counts(args)
+    for option in ("workers", "dask_local", "batch_size"):
+        value = getattr(args, option)
+        if value is not None and value < 1:
+            raise EgtaError(f"--{option.replace('_', '-')} must be at least 1, got {value}")
+    if args.retries < 0:
+        raise EgtaError(f"--retries must be >= 0, got {args.retries}")
     if Path(args.output).suffix.lower() not in SUFFIXES:
         raise GameFormatError(
             f"unknown file type {Path(args.output).suffix or '(no suffix)'!r}; use one of {', '.join(SUFFIXES)}",
             source=args.output,
         )
     domain = host.domain(args.domain, **_parameters(args.param))
+    cache = _open_cache(args)
     start = time.perf_counter()
-    game = build_domain_metagame(
-        domain, k=args.k, steps_per_role=args.steps_per_role, progress=_progress_printer(args.domain)
-    )
+    evaluator = getattr(domain, "evaluator", None)
+    if evaluator is None and not (args.workers or args.dask_local or args.scheduler):
+        game = build_domain_metagame(
+            domain, k=args.k, steps_per_role=args.steps_per_role, cache=cache, progress=_progress_printer(args.domain)
+        )
+        failed = {}
+        line = f"{game.num_profiles} profiles"
+    else:
+        if evaluator is None:
+            evaluator = SimulatorEvaluator(domain.simulator)
+        state = domain.initial_state()
+        version = getattr(domain, "version", None) or domain.simulator.version
+        context = context_key(domain.name, domain.parameters, version, state, args.steps_per_role)
+        executor, close = _make_executor(args)
+        try:
+            game, report = build_with_executor(
+                evaluator,
+                domain.roles,
+                state,
+                k=args.k,
+                steps_per_role=args.steps_per_role,
+                players=domain.players,
+                executor=executor,
+                cache=cache,
+                cache_context=context,
+                batch_size=args.batch_size,
+                retries=args.retries,
+                progress=_progress_printer(args.domain, always=True),
+                title=f"{domain.name} role sequences, k={args.k}, steps per role={args.steps_per_role}",
+            )
+        finally:
+            close()
+            if hasattr(evaluator, "close"):
+                evaluator.close()
+        failed = report.failed
+        line = report.summary()
+    if not game.is_complete and Path(args.output).suffix.lower() == ".nfg":
+        raise EgtaError(
+            f"{args.output}: the game is incomplete ({len(failed)} profiles failed) and .nfg cannot "
+            "hold missing profiles; write .json or .csv"
+        )
     save_game(game, args.output)
-    print(f"wrote {args.output}: {game!r} in {time.perf_counter() - start:.3f} s", file=sys.stderr)
+    print(f"wrote {args.output}: {game!r}; {line}; {time.perf_counter() - start:.3f} s", file=sys.stderr)
+    if failed:
+        for label, message in failed.items():
+            print(f"egta: failed profile {label}: {message}", file=sys.stderr)
+        print(
+            f"egta: {len(failed)} profiles failed after {args.retries} retries; the game is marked incomplete",
+            file=sys.stderr,
+        )
+        return 1
+    return 0
+
+
+def _command_cache(args: argparse.Namespace) -> int:
+    from egta_core.sqlite_cache import SQLiteCache, default_cache_path
+
+    path = args.path or default_cache_path()
+    if not path.exists():
+        raise EgtaError(f"{path}: no such cache file")
+    with SQLiteCache(path) as cache:
+        if args.action == "info":
+            info = cache.info()
+            print(
+                f"{info['path']}: {info['profiles']} profiles in {info['contexts']} builds, "
+                f"{info['bytes'] / 1024:.1f} KiB, schema {info['schema']}"
+            )
+        else:
+            print(f"{path}: cleared {cache.clear()} profiles")
     return 0
 
 
@@ -415,6 +566,7 @@ def _command_plan(host: PluginHost, args: argparse.Namespace) -> int:
             steps_per_role=steps,
             mode=args.mode,
             seed=args.seed,
+            cache=_open_cache(args),  # each robot its own connection (and, on real robots, its own file)
         )
         for i in range(len(host.domain(args.domain, **params).roles))
     ]
@@ -457,6 +609,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args.command == "convert":
             return _command_convert(args)
+        if args.command == "cache":
+            return _command_cache(args)
         host = load_plugins()
         if args.command == "plugins":
             return _command_plugins(host, args)

@@ -1,0 +1,59 @@
+"""A tiny external simulator speaking egtakit's JSON-lines protocol (used by the tests).
+
+Costs are a deterministic function of the schedule: player i pays, per segment, its
+role index + 1 times the segment number, plus the state's first number.
+
+Options (for fault tests): --sleep S (per profile), --log FILE (append one line per
+evaluated profile), --fail LABEL, --hang LABEL, --nan LABEL, --crash LABEL, where LABEL
+is the schedule written like "leader>follower|follower>follower" (players split by |),
+--flaky FILE (fail the first time a profile is seen, recorded in FILE).
+"""
+
+import argparse
+import json
+import sys
+import time
+
+parser = argparse.ArgumentParser()
+parser.add_argument("--sleep", type=float, default=0.0)
+parser.add_argument("--log")
+parser.add_argument("--fail", action="append", default=[])
+parser.add_argument("--hang", action="append", default=[])
+parser.add_argument("--nan", action="append", default=[])
+parser.add_argument("--crash", action="append", default=[])
+parser.add_argument("--flaky")
+args = parser.parse_args()
+
+for line in sys.stdin:
+    request = json.loads(line)
+    schedule = request["schedule"]
+    players = len(schedule[0])
+    label = "|".join(">".join(segment[i] for segment in schedule) for i in range(players))
+    if args.sleep:
+        time.sleep(args.sleep)
+    if label in args.crash:
+        sys.exit(3)
+    if label in args.hang:
+        time.sleep(3600)
+    if args.flaky:
+        try:
+            seen = open(args.flaky).read().split("\n")
+        except FileNotFoundError:
+            seen = []
+        if label not in seen:
+            with open(args.flaky, "a") as handle:
+                handle.write(label + "\n")
+            print(json.dumps({"id": request["id"], "error": "flaky first attempt"}), flush=True)
+            continue
+    if label in args.fail:
+        print(json.dumps({"id": request["id"], "error": "asked to fail"}), flush=True)
+        continue
+    costs = [
+        request["state"][0] + sum((r[i] + 1) * (d + 1) for d, r in enumerate(request["roles"])) for i in range(players)
+    ]
+    if label in args.nan:
+        costs[0] = float("nan")
+    if args.log:
+        with open(args.log, "a") as handle:
+            handle.write(label + "\n")
+    print(json.dumps({"id": request["id"], "costs": costs}), flush=True)

@@ -1,0 +1,205 @@
+"""Nothing lost, through the real egta command: SIGKILL and resume, shared cache, cache commands."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from egta_core.cli import main
+from egta_core.formats import load_game
+from tests.conftest import EGTA, run_egta
+
+SIMULATOR = Path(__file__).resolve().parents[1] / "data" / "external_simulator.py"
+
+
+def game_command(out, cache, *options, sleep=0.0, log=None, k=3):
+    command = f"{sys.executable} {SIMULATOR} --sleep {sleep}" + (f" --log {log}" if log else "")
+    return [
+        EGTA,
+        "game",
+        "json-lines",
+        "--param",
+        f"command={command}",
+        "--k",
+        str(k),
+        "--steps-per-role",
+        "1",
+        "--cache",
+        str(cache),
+        "--batch-size",
+        "2",
+        "-o",
+        str(out),
+        *options,
+    ]
+
+
+def test_a_build_killed_half_way_resumes_from_the_cache(tmp_path):
+    log = tmp_path / "log"
+    cache = tmp_path / "c.sqlite"
+    process = subprocess.Popen(
+        game_command(tmp_path / "killed.json", cache, sleep=0.05, log=log),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        if log.exists() and len(log.read_text().splitlines()) >= 20:
+            break
+        time.sleep(0.02)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    time.sleep(0.3)  # the orphaned simulator finishes its line, reads end-of-file and exits
+    assert not (tmp_path / "killed.json").exists()
+    first_run = log.read_text().splitlines()
+    assert 20 <= len(first_run) < 64
+    log.unlink()
+    # the same command again (same program, same options: same cache keys)
+    completed = subprocess.run(
+        game_command(tmp_path / "resumed.json", cache, sleep=0.05, log=log), capture_output=True, text=True
+    )
+    assert completed.returncode == 0, completed.stderr
+    second_run = log.read_text().splitlines()
+    stored = 64 - len(second_run)
+    assert stored >= len(first_run) - 2  # at most the unfinished batch (2 profiles) was lost
+    assert len(set(second_run) & set(first_run)) <= 2  # nothing that had been stored was simulated again
+    reference = tmp_path / "reference.json"
+    run_egta(*game_command(reference, tmp_path / "fresh.sqlite")[1:])
+    assert load_game(tmp_path / "resumed.json") == load_game(reference)
+    assert f"{stored} from the cache" in completed.stderr
+
+
+def test_two_processes_building_into_one_cache_agree(tmp_path):
+    cache = tmp_path / "shared.sqlite"
+    processes = [
+        subprocess.Popen(game_command(tmp_path / f"g{i}.json", cache, sleep=0.01), stderr=subprocess.PIPE)
+        for i in range(2)
+    ]
+    assert all(p.wait(timeout=120) == 0 for p in processes)
+    assert load_game(tmp_path / "g0.json") == load_game(tmp_path / "g1.json")
+    info = run_egta("cache", "info", str(cache)).stdout
+    assert "64 profiles in 1 builds" in info
+
+
+def test_failed_profiles_are_reported_by_label_and_exit_1(tmp_path):
+    command = f"{sys.executable} {SIMULATOR} --fail leader|follower"
+    completed = run_egta(
+        "game",
+        "json-lines",
+        "--param",
+        f"command={command}",
+        "--k",
+        "1",
+        "--retries",
+        "1",
+        "--no-cache",
+        "-o",
+        str(tmp_path / "g.json"),
+        check=False,
+    )
+    assert completed.returncode == 1
+    assert "failed profile (leader, follower): the program reported: asked to fail" in completed.stderr
+    data = json.loads((tmp_path / "g.json").read_text())
+    assert data["costs"][0][1] == [None, None]  # marked missing, never a wrong number
+
+
+def test_cache_info_and_clear_commands(tmp_path):
+    cache = tmp_path / "c.sqlite"
+    run_egta(
+        "game",
+        "collaborative-transport",
+        "--k",
+        "2",
+        "--steps-per-role",
+        "3",
+        "--cache",
+        str(cache),
+        "-o",
+        str(tmp_path / "g.json"),
+    )
+    assert "16 profiles in 1 builds" in run_egta("cache", "info", str(cache)).stdout
+    assert "cleared 16 profiles" in run_egta("cache", "clear", str(cache)).stdout
+    assert "0 profiles" in run_egta("cache", "info", str(cache)).stdout
+
+
+def test_a_foreign_cache_file_is_a_clear_error(tmp_path):
+    bad = tmp_path / "x.sqlite"
+    bad.write_text("not a database" * 100)
+    completed = run_egta(
+        "game", "collaborative-transport", "--cache", str(bad), "-o", str(tmp_path / "g.json"), check=False
+    )
+    assert completed.returncode == 2 and "x.sqlite: not an egtakit profile cache" in completed.stderr
+
+
+def test_workers_and_dask_give_the_same_game(tmp_path):
+    run_egta(
+        "game",
+        "collaborative-transport",
+        "--k",
+        "2",
+        "--steps-per-role",
+        "5",
+        "--no-cache",
+        "-o",
+        str(tmp_path / "serial.json"),
+    )
+    run_egta(
+        "game",
+        "collaborative-transport",
+        "--k",
+        "2",
+        "--steps-per-role",
+        "5",
+        "--no-cache",
+        "--workers",
+        "2",
+        "-o",
+        str(tmp_path / "pool.json"),
+    )
+    run_egta(
+        "game",
+        "collaborative-transport",
+        "--k",
+        "2",
+        "--steps-per-role",
+        "5",
+        "--no-cache",
+        "--dask-local",
+        "2",
+        "-o",
+        str(tmp_path / "dask.json"),
+    )
+    serial = load_game(tmp_path / "serial.json")
+    assert load_game(tmp_path / "pool.json").costs.tolist() == serial.costs.tolist()
+    np.testing.assert_array_equal(load_game(tmp_path / "dask.json").costs, serial.costs)
+
+
+def test_without_dask_the_dask_options_say_how_to_install_it(tmp_path, monkeypatch, capsys):
+    monkeypatch.setitem(sys.modules, "distributed", None)  # makes 'import distributed' fail
+    status = main(
+        ["game", "collaborative-transport", "--dask-local", "2", "--no-cache", "-o", str(tmp_path / "g.json")]
+    )
+    assert status == 2
+    assert "pip install 'egtakit[dask]'" in capsys.readouterr().err
+
+
+def test_plan_uses_the_persistent_cache(tmp_path):
+    cache = tmp_path / "c.sqlite"
+    run_egta(
+        "plan",
+        "collaborative-transport",
+        "--mode",
+        "open-loop",
+        "--no-gif",
+        "--cache",
+        str(cache),
+        "--out",
+        str(tmp_path / "run"),
+    )
+    assert "64 profiles" in run_egta("cache", "info", str(cache)).stdout
+    assert os.path.exists(tmp_path / "run" / "summary.json")
