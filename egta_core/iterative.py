@@ -102,6 +102,7 @@ class IterativeSolver:
 
     def solve(self, game: MetaGame, *, seed: int, deadline: float | None) -> SolverOutput:
         """Run the dynamics; see the module docstring."""
+        game.require_complete(f"solver {self.name!r}")
         rng = np.random.default_rng(seed)
         costs = np.ascontiguousarray(game.costs)
         state = self.start(game, rng)

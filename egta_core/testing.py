@@ -1,81 +1,375 @@
-"""Conformance checks that domain authors run in their own test suites.
+"""The conformance kit: checks that plugin authors run in their own test suites.
 
-``check_simulator(simulator, state)`` raises :class:`SimulatorCheckError` naming the
-first broken rule of the :class:`~egta_core.simulator.Simulator` contract: shapes and
-dtypes, no NaN, determinism (same input, same output), zero steps change nothing, a
-batch equals the loop of its singles, and ``advance(s, r, a + b)`` equals two calls.
+Every check is a plain function that raises :class:`ConformanceError` (an
+``AssertionError`` and an :class:`~egta_core.errors.EgtaError`) naming the broken rule.
+
+- :func:`check_simulator` runs every simulator check: shapes and dtypes, finite output,
+  determinism, zero steps change nothing, a batch equals the loop of its singles,
+  ``advance(s, r, a + b)`` equals two calls, bad input raises an egtakit error;
+- :func:`check_solver` runs every solver check on small reference games: the solver's
+  attributes, valid mixed profiles (one probability vector per player), the same answer
+  for the same seed, ``supports()`` honoured, our own error type for an incomplete game,
+  a deadline in the past respected, the prisoner's dilemma solved;
+- :func:`parametrize_with_checks` turns a list of solvers, domains or
+  :class:`SimulatorCase` objects into a ``pytest.mark.parametrize`` with one test id per
+  (plugin, check), as scikit-learn's ``parametrize_with_checks`` does::
+
+      from egta_core.testing import parametrize_with_checks
+
+      @parametrize_with_checks([MySolver(), MyDomain()])
+      def test_conformance(plugin, check):
+          check(plugin)
 """
 
 from __future__ import annotations
 
+import functools
 import itertools
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
 from egta_core.errors import EgtaError
+from egta_core.game import MetaGame
 from egta_core.simulator import Simulator
+from egta_core.solver import SolverOutput, run_solver
 
 
-class SimulatorCheckError(EgtaError, AssertionError):
-    """A simulator breaks the contract; the message says which rule."""
+class ConformanceError(EgtaError, AssertionError):
+    """A plugin breaks the contract; the message says which rule."""
+
+
+#: Kept for code written against the first version of the kit.
+SimulatorCheckError = ConformanceError
 
 
 def _fail(rule: str, detail: str) -> None:
-    raise SimulatorCheckError(f"simulator check {rule!r} failed: {detail}")
+    raise ConformanceError(f"check {rule!r} failed: {detail}")
 
 
-def check_simulator(
-    simulator: Simulator, state: np.ndarray, role_counts: list[int] | None = None, *, steps: int = 3
-) -> None:
-    """Check ``simulator`` against the batch-first contract from ``state``.
+# ------------------------------------------------------------------ simulators
+@dataclass
+class SimulatorCase:
+    """A simulator with a valid start state and each player's number of roles."""
 
-    Parameters
-    ----------
-    simulator : Simulator
-        The simulator to check.
-    state : numpy.ndarray
-        A valid start state, shape ``(n,)``.
-    role_counts : list of int, optional
-        Number of roles of each player (default: 2 each).
-    steps : int
-        Steps per call in the checks.
-    """
-    n_players = simulator.num_players
-    role_counts = role_counts or [2] * n_players
-    if not isinstance(simulator.version, str) or not simulator.version:
+    simulator: Simulator
+    state: np.ndarray
+    role_counts: Sequence[int]
+    name: str = ""
+
+    @classmethod
+    def from_domain(cls, domain) -> SimulatorCase:
+        """The case of a registered domain (its simulator, initial state and roles)."""
+        return cls(
+            domain.simulator,
+            domain.initial_state(),
+            [len(r) for r in domain.roles],
+            getattr(domain, "name", type(domain).__name__),
+        )
+
+
+def _joint(case: SimulatorCase) -> tuple[np.ndarray, np.ndarray]:
+    joints = np.array(list(itertools.product(*(range(c) for c in case.role_counts))), dtype=np.int64)
+    return np.repeat(np.asarray(case.state, dtype=float)[None, :], len(joints), axis=0), joints
+
+
+def check_simulator_attributes(case: SimulatorCase) -> None:
+    """``num_players``, ``state_size`` and a non-empty ``version`` string."""
+    sim = case.simulator
+    if not isinstance(getattr(sim, "version", None), str) or not sim.version:
         _fail("version", "simulator.version must be a non-empty string (it is part of every cache key)")
-    state = np.asarray(state, dtype=float)
-    if state.shape != (simulator.state_size,):
-        _fail("state shape", f"state has shape {state.shape}, state_size is {simulator.state_size}")
-    joints = np.array(list(itertools.product(*(range(c) for c in role_counts))), dtype=np.int64)
-    batch = np.repeat(state[None, :], len(joints), axis=0)
-    out_states, out_costs = simulator.advance(batch.copy(), joints.copy(), steps)
-    out_states, out_costs = np.asarray(out_states), np.asarray(out_costs)
-    if out_states.shape != batch.shape:
-        _fail("shapes", f"advance returned states of shape {out_states.shape}, expected {batch.shape}")
-    if out_costs.shape != (len(joints), n_players):
-        _fail("shapes", f"advance returned costs of shape {out_costs.shape}, expected {(len(joints), n_players)}")
-    if out_states.dtype.kind != "f" or out_costs.dtype.kind != "f":
-        _fail("dtypes", f"states and costs must be float arrays, got {out_states.dtype} and {out_costs.dtype}")
-    if not (np.isfinite(out_states).all() and np.isfinite(out_costs).all()):
+    if sim.num_players != len(case.role_counts):
+        _fail("num_players", f"num_players is {sim.num_players}, the case has {len(case.role_counts)} role lists")
+    if np.shape(case.state) != (sim.state_size,):
+        _fail("state shape", f"state has shape {np.shape(case.state)}, state_size is {sim.state_size}")
+
+
+def check_simulator_shapes(case: SimulatorCase, steps: int = 3) -> None:
+    """``advance`` returns float states ``(B, n)`` and costs ``(B, N)``, all finite."""
+    batch, joints = _joint(case)
+    states, costs = case.simulator.advance(batch.copy(), joints.copy(), steps)
+    states, costs = np.asarray(states), np.asarray(costs)
+    if states.shape != batch.shape:
+        _fail("shapes", f"advance returned states of shape {states.shape}, expected {batch.shape}")
+    if costs.shape != (len(joints), case.simulator.num_players):
+        _fail(
+            "shapes",
+            f"advance returned costs of shape {costs.shape}, expected {(len(joints), case.simulator.num_players)}",
+        )
+    if states.dtype.kind != "f" or costs.dtype.kind != "f":
+        _fail("dtypes", f"states and costs must be float arrays, got {states.dtype} and {costs.dtype}")
+    if not (np.isfinite(states).all() and np.isfinite(costs).all()):
         _fail("finite", "advance returned NaN or inf")
-    again_states, again_costs = simulator.advance(batch.copy(), joints.copy(), steps)
-    if not (np.array_equal(again_states, out_states) and np.array_equal(again_costs, out_costs)):
+
+
+def check_simulator_deterministic(case: SimulatorCase, steps: int = 3) -> None:
+    """Two identical calls give identical results."""
+    batch, joints = _joint(case)
+    first = case.simulator.advance(batch.copy(), joints.copy(), steps)
+    second = case.simulator.advance(batch.copy(), joints.copy(), steps)
+    if not (np.array_equal(first[0], second[0]) and np.array_equal(first[1], second[1])):
         _fail("determinism", "two identical calls gave different results")
+
+
+def check_simulator_batch_equals_singles(case: SimulatorCase, steps: int = 3) -> None:
+    """Each row of a batch equals the same state simulated alone."""
+    batch, joints = _joint(case)
+    states, costs = case.simulator.advance(batch.copy(), joints.copy(), steps)
     for row, joint in enumerate(joints):
-        single_states, single_costs = simulator.advance(state[None, :].copy(), joint[None, :].copy(), steps)
+        alone_states, alone_costs = case.simulator.advance(batch[row : row + 1].copy(), joint[None, :].copy(), steps)
         if not (
-            np.allclose(single_states[0], out_states[row], rtol=1e-12, atol=1e-12)
-            and np.allclose(single_costs[0], out_costs[row], rtol=1e-12, atol=1e-12)
+            np.allclose(alone_states[0], states[row], rtol=1e-12, atol=1e-12)
+            and np.allclose(alone_costs[0], costs[row], rtol=1e-12, atol=1e-12)
         ):
             _fail("batch = loop of singles", f"joint roles {joint.tolist()} differ when simulated alone")
-    zero_states, zero_costs = simulator.advance(batch.copy(), joints.copy(), 0)
-    if not (np.array_equal(zero_states, batch) and not np.any(zero_costs)):
+
+
+def check_simulator_zero_steps(case: SimulatorCase) -> None:
+    """Advancing 0 steps returns the states unchanged and zero costs."""
+    batch, joints = _joint(case)
+    states, costs = case.simulator.advance(batch.copy(), joints.copy(), 0)
+    if not (np.array_equal(states, batch) and not np.any(costs)):
         _fail("zero steps", "advancing 0 steps must return the states unchanged and zero costs")
-    first_states, first_costs = simulator.advance(batch.copy(), joints.copy(), 1)
-    rest_states, rest_costs = simulator.advance(first_states, joints.copy(), steps - 1)
+
+
+def check_simulator_composition(case: SimulatorCase, steps: int = 3) -> None:
+    """``advance(s, r, 1)`` then ``advance(., r, steps - 1)`` equals ``advance(s, r, steps)``."""
+    batch, joints = _joint(case)
+    whole = case.simulator.advance(batch.copy(), joints.copy(), steps)
+    first = case.simulator.advance(batch.copy(), joints.copy(), 1)
+    rest = case.simulator.advance(np.asarray(first[0]).copy(), joints.copy(), steps - 1)
     if not (
-        np.allclose(rest_states, out_states, rtol=1e-12, atol=1e-12)
-        and np.allclose(first_costs + rest_costs, out_costs, rtol=1e-12, atol=1e-12)
+        np.allclose(rest[0], whole[0], rtol=1e-12, atol=1e-12)
+        and np.allclose(np.asarray(first[1]) + rest[1], whole[1], rtol=1e-12, atol=1e-12)
     ):
         _fail("composition", f"advance(s, r, 1) then advance(., r, {steps - 1}) differs from advance(s, r, {steps})")
+
+
+def check_simulator_bad_input(case: SimulatorCase) -> None:
+    """Roles of the wrong shape raise an egtakit error, not an error from deep inside numpy."""
+    batch, joints = _joint(case)
+    try:
+        case.simulator.advance(batch.copy(), joints[:, :1].copy() if joints.shape[1] > 1 else joints[:0], 1)
+    except EgtaError:
+        return
+    except Exception as error:
+        _fail("bad input", f"roles of the wrong shape raised {type(error).__name__}, not an egtakit error")
+    _fail("bad input", "roles of the wrong shape were accepted")
+
+
+SIMULATOR_CHECKS: tuple[Callable[[SimulatorCase], None], ...] = (
+    check_simulator_attributes,
+    check_simulator_shapes,
+    check_simulator_deterministic,
+    check_simulator_batch_equals_singles,
+    check_simulator_zero_steps,
+    check_simulator_composition,
+    check_simulator_bad_input,
+)
+
+
+def check_simulator(simulator, state: np.ndarray | None = None, role_counts: Sequence[int] | None = None) -> None:
+    """Run every simulator check; ``simulator`` may also be a domain or a :class:`SimulatorCase`."""
+    case = _simulator_case(simulator, state, role_counts)
+    for check in SIMULATOR_CHECKS:
+        check(case)
+
+
+def _simulator_case(item, state=None, role_counts=None) -> SimulatorCase:
+    if isinstance(item, SimulatorCase):
+        return item
+    if hasattr(item, "simulator") and hasattr(item, "initial_state") and item.simulator is not None:
+        return SimulatorCase.from_domain(item)
+    if state is None:
+        raise EgtaError("check_simulator needs a start state for a bare simulator")
+    return SimulatorCase(item, np.asarray(state, dtype=float), list(role_counts or [2] * item.num_players))
+
+
+# --------------------------------------------------------------------- solvers
+def reference_games() -> list[MetaGame]:
+    """Small games every solver is checked on (costs): 2-player ones, a 3-player one, an asymmetric one."""
+    rng = np.random.default_rng(20261212)
+    pd = MetaGame(
+        np.array([[[1, 1], [3, 0]], [[0, 3], [2, 2]]], float), [["C", "D"], ["C", "D"]], title="prisoner's dilemma"
+    )
+    pennies = np.array([[1, -1], [-1, 1]], float)
+    mp = MetaGame(np.stack([-pennies, pennies], axis=-1), title="matching pennies")
+    asymmetric = MetaGame(rng.normal(size=(3, 5, 2)).round(2), title="random 3x5")
+    three = MetaGame(rng.normal(size=(2, 3, 2, 3)).round(2), title="random 2x3x2")
+    return [pd, mp, asymmetric, three]
+
+
+def _validate_output(solver, game: MetaGame, output) -> None:
+    if not isinstance(output, SolverOutput):
+        _fail("valid profiles", f"solve returned {type(output).__name__}, not egta_core.solver.SolverOutput")
+    for profile in output.profiles:
+        if len(profile) != game.num_players:
+            _fail(
+                "valid profiles", f"a profile has {len(profile)} entries for {game.num_players} players ({game.title})"
+            )
+        for i, (mix, size) in enumerate(zip(profile, game.shape, strict=True)):
+            mix = np.asarray(mix, dtype=float)
+            if mix.shape != (size,) or not np.isfinite(mix).all() or (mix < -1e-9).any() or abs(mix.sum() - 1) > 1e-6:
+                _fail(
+                    "valid profiles",
+                    f"player {i + 1}'s strategy {mix.tolist()} is not a distribution over "
+                    f"{size} strategies ({game.title})",
+                )
+
+
+def check_solver_attributes(solver) -> None:
+    """``name``, ``summary``, ``requirement`` strings, a boolean ``checks_deadline``, ``supports`` and ``solve``."""
+    for attribute in ("name", "summary", "requirement"):
+        if not isinstance(getattr(solver, attribute, None), str) or not getattr(solver, attribute):
+            _fail("attributes", f"solver.{attribute} must be a non-empty string")
+    if not isinstance(getattr(solver, "checks_deadline", None), bool):
+        _fail("attributes", "solver.checks_deadline must be True or False")
+    for method in ("supports", "solve"):
+        if not callable(getattr(solver, method, None)):
+            _fail("attributes", f"solver.{method} must be callable")
+
+
+def check_solver_supports_is_boolean(solver) -> None:
+    """``supports(game)`` answers True or False for every reference game."""
+    for game in reference_games():
+        answer = solver.supports(game)
+        if not isinstance(answer, bool | np.bool_):
+            _fail("supports()", f"supports() returned {answer!r} for {game.title}, not a bool")
+
+
+def check_solver_valid_profiles(solver) -> None:
+    """On every reference game it supports, each returned profile is a distribution per player."""
+    for game in reference_games():
+        if solver.supports(game):
+            _validate_output(solver, game, solver.solve(game, seed=0, deadline=time.monotonic() + 30))
+
+
+def check_solver_deterministic_under_seed(solver) -> None:
+    """The same seed gives the same profiles."""
+    for game in reference_games():
+        if not solver.supports(game):
+            continue
+        first = solver.solve(game, seed=7, deadline=None)
+        second = solver.solve(game, seed=7, deadline=None)
+        same = len(first.profiles) == len(second.profiles) and all(
+            all(np.array_equal(np.asarray(a), np.asarray(b)) for a, b in zip(p, q, strict=True))
+            for p, q in zip(first.profiles, second.profiles, strict=True)
+        )
+        if not same:
+            _fail("determinism under a seed", f"two solves with seed 7 differ on {game.title}")
+
+
+def check_solver_supports_honoured(solver) -> None:
+    """A supported game is solved without an error; an unsupported one is reported as unsupported."""
+    for game in reference_games():
+        result = run_solver(solver, game, seed=0, time_limit=60)
+        if solver.supports(game) and result.status in ("unsupported", "error"):
+            _fail(
+                "supports() honoured",
+                f"supports() says yes for {game.title} but solving gave {result.status}: {result.message}",
+            )
+        if not solver.supports(game) and result.status != "unsupported":
+            _fail("supports() honoured", f"unsupported game {game.title} gave status {result.status}")
+
+
+def check_solver_refuses_incomplete_games(solver) -> None:
+    """``solve`` on a game with missing profiles raises an egtakit error, not a numpy one."""
+    costs = np.array([[[1, 1], [3, 0]], [[0, 3], [np.nan, np.nan]]])
+    game = MetaGame(costs, title="incomplete")
+    if not solver.supports(game):
+        return
+    try:
+        solver.solve(game, seed=0, deadline=None)
+    except EgtaError:
+        return
+    except Exception as error:
+        _fail("errors of our own types", f"an incomplete game raised {type(error).__name__}: {error}")
+    _fail("errors of our own types", "an incomplete game was solved instead of refused")
+
+
+def check_solver_respects_deadline(solver) -> None:
+    """With ``checks_deadline``, a deadline already past makes ``solve`` return within 2 s."""
+    if not solver.checks_deadline:
+        return
+    game = MetaGame(np.random.default_rng(3).normal(size=(12, 12, 2)), title="random 12x12")
+    if not solver.supports(game):
+        return
+    start = time.perf_counter()
+    output = solver.solve(game, seed=0, deadline=time.monotonic() - 1)
+    if time.perf_counter() - start > 2.0:
+        _fail("deadline", f"solve took {time.perf_counter() - start:.1f} s past a deadline already gone")
+    _validate_output(solver, game, output)
+
+
+def check_solver_solves_prisoners_dilemma(solver) -> None:
+    """What it calls converged on the prisoner's dilemma is (defect, defect), its only equilibrium."""
+    from egta_core.solver import score_profile
+
+    game = reference_games()[0]
+    if not solver.supports(game):
+        return
+    output = solver.solve(game, seed=0, deadline=time.monotonic() + 60)
+    if not output.converged:
+        return
+    for profile in output.profiles:
+        scored = score_profile(game, profile)
+        if scored.regret > 1e-6 or scored.pure_profile() != (1, 1):
+            _fail(
+                "prisoner's dilemma",
+                f"claims convergence at {[np.round(p, 3).tolist() for p in profile]} "
+                f"(regret {scored.regret:.3g}); the only equilibrium is (D, D) — a "
+                "cost/payoff sign error?",
+            )
+
+
+SOLVER_CHECKS: tuple[Callable, ...] = (
+    check_solver_attributes,
+    check_solver_supports_is_boolean,
+    check_solver_valid_profiles,
+    check_solver_deterministic_under_seed,
+    check_solver_supports_honoured,
+    check_solver_refuses_incomplete_games,
+    check_solver_respects_deadline,
+    check_solver_solves_prisoners_dilemma,
+)
+
+
+def check_solver(solver) -> None:
+    """Run every solver check."""
+    for check in SOLVER_CHECKS:
+        check(solver)
+
+
+# ---------------------------------------------------------------- pytest helper
+def plugin_checks(item) -> list[tuple[str, Callable]]:
+    """``(check name, check)`` pairs for a solver, a domain or a :class:`SimulatorCase`."""
+    if isinstance(item, SimulatorCase) or (hasattr(item, "initial_state") and getattr(item, "simulator", None)):
+        _simulator_case(item)  # fail early if the item cannot be checked
+
+        def bind(check):
+            return functools.wraps(check)(lambda plugin, check=check: check(_simulator_case(plugin)))
+
+        return [(c.__name__, bind(c)) for c in SIMULATOR_CHECKS]
+    if hasattr(item, "solve") and hasattr(item, "supports"):
+        return [(c.__name__, c) for c in SOLVER_CHECKS]
+    raise EgtaError(f"{item!r} is neither a solver nor a domain with a simulator")
+
+
+def _plugin_id(item) -> str:
+    if isinstance(item, SimulatorCase):
+        return item.name or type(item.simulator).__name__
+    return getattr(item, "name", None) or type(item).__name__
+
+
+def parametrize_with_checks(items: Sequence):
+    """A ``pytest.mark.parametrize("plugin, check", ...)`` over every check of every item."""
+    import pytest
+
+    parameters, ids = [], []
+    for item in items:
+        for name, check in plugin_checks(item):
+            parameters.append((item, check))
+            ids.append(f"{_plugin_id(item)}-{name}")
+    return pytest.mark.parametrize("plugin, check", parameters, ids=ids)

@@ -63,6 +63,7 @@ class _NashpySolver:
 
     def solve(self, game: MetaGame, *, seed: int = 0, deadline: float | None = None) -> SolverOutput:
         """Run nashpy and check what it returns (``seed`` and ``deadline`` unused)."""
+        game.require_complete(f"solver {self.name!r}")
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             raw = list(self._run(_nashpy_game(game)))

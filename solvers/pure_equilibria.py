@@ -31,6 +31,7 @@ class PureEquilibria:
 
     def solve(self, game: MetaGame, *, seed: int = 0, deadline: float | None = None) -> SolverOutput:
         """All pure equilibria as one-hot mixed profiles (``seed`` is unused)."""
+        game.require_complete(f"solver {self.name!r}")
         found = pure_equilibrium_indices(game.costs, self.tolerance)
         eyes = [np.eye(n) for n in game.shape]  # one-hot rows; the core copies what it keeps
         profiles = [[eyes[i][k] for i, k in enumerate(p)] for p in zip(*found, strict=True)]

@@ -173,6 +173,7 @@ class VertexEnumeration:
 
     def solve(self, game: MetaGame, *, seed: int = 0, deadline: float | None = None) -> SolverOutput:
         """Every extreme equilibrium (``seed`` unused; runs to completion)."""
+        game.require_complete(f"solver {self.name!r}")
         payoffs = game.payoffs
         found, degenerate = extreme_equilibria(payoffs[..., 0], payoffs[..., 1])
         notes = []

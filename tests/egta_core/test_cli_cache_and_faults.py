@@ -208,14 +208,42 @@ def test_plan_uses_the_persistent_cache(tmp_path):
 def test_scheduler_address_of_a_running_dask_cluster(tmp_path):
     distributed = __import__("distributed")
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
-        run_egta("game", "collaborative-transport", "--k", "2", "--steps-per-role", "5", "--no-cache",
-                 "--scheduler", cluster.scheduler_address, "-o", str(tmp_path / "remote.json"))
-    run_egta("game", "collaborative-transport", "--k", "2", "--steps-per-role", "5", "--no-cache",
-             "-o", str(tmp_path / "local.json"))
+        run_egta(
+            "game",
+            "collaborative-transport",
+            "--k",
+            "2",
+            "--steps-per-role",
+            "5",
+            "--no-cache",
+            "--scheduler",
+            cluster.scheduler_address,
+            "-o",
+            str(tmp_path / "remote.json"),
+        )
+    run_egta(
+        "game",
+        "collaborative-transport",
+        "--k",
+        "2",
+        "--steps-per-role",
+        "5",
+        "--no-cache",
+        "-o",
+        str(tmp_path / "local.json"),
+    )
     np.testing.assert_array_equal(load_game(tmp_path / "remote.json").costs, load_game(tmp_path / "local.json").costs)
 
 
 def test_unreachable_scheduler_is_a_clear_error(tmp_path):
-    completed = run_egta("game", "collaborative-transport", "--no-cache", "--scheduler", "tcp://127.0.0.1:9",
-                         "-o", str(tmp_path / "g.json"), check=False)
+    completed = run_egta(
+        "game",
+        "collaborative-transport",
+        "--no-cache",
+        "--scheduler",
+        "tcp://127.0.0.1:9",
+        "-o",
+        str(tmp_path / "g.json"),
+        check=False,
+    )
     assert completed.returncode == 2 and "cannot connect" in completed.stderr

@@ -2,8 +2,17 @@ import numpy as np
 import pytest
 
 from domains.collaborative_transport import CollaborativeTransport
-from egta_core.testing import SimulatorCheckError, check_simulator
-from tests.egta_core.test_builder import Counter
+from egta_core.errors import EgtaError
+from egta_core.solver import SolverOutput
+from egta_core.testing import ConformanceError, SimulatorCheckError, check_simulator, check_solver, plugin_checks
+from tests.egta_core.test_builder import Counter as BaseCounter
+
+
+class Counter(BaseCounter):
+    def advance(self, states, roles, steps):
+        if roles.shape != (len(states), 2):
+            raise EgtaError("roles must have shape (B, 2)")
+        return super().advance(states, roles, steps)
 
 
 def test_builtin_simulators_pass_the_conformance_check():
@@ -42,3 +51,64 @@ def test_wrong_cost_shape_fails():
 
     with pytest.raises(SimulatorCheckError, match="shapes"):
         check_simulator(Flat(), np.zeros(3), [2, 3])
+
+
+def test_a_simulator_that_crashes_on_bad_input_fails_the_kit():
+    with pytest.raises(ConformanceError, match="bad input"):
+        check_simulator(BaseCounter(), np.zeros(3), [2, 3])
+
+
+class UniformSolver:
+    """Returns the uniform profile: valid, but not an equilibrium."""
+
+    name = "uniform"
+    summary = "the uniform profile"
+    requirement = "any game"
+    checks_deadline = True
+
+    def supports(self, game):
+        return True
+
+    def solve(self, game, *, seed, deadline):
+        game.require_complete("uniform")
+        return SolverOutput([[np.full(n, 1.0 / n) for n in game.shape]], converged=False)
+
+
+def test_a_well_behaved_solver_passes():
+    check_solver(UniformSolver())
+
+
+def test_a_solver_returning_non_distributions_fails():
+    class Broken(UniformSolver):
+        def solve(self, game, *, seed, deadline):
+            return SolverOutput([[np.ones(n) for n in game.shape]])
+
+    with pytest.raises(ConformanceError, match="valid profiles"):
+        check_solver(Broken())
+
+
+def test_a_solver_that_maximises_costs_is_caught_on_the_prisoners_dilemma():
+    class SignError(UniformSolver):
+        def solve(self, game, *, seed, deadline):
+            game.require_complete("sign error")
+            return SolverOutput([[np.eye(n)[0] for n in game.shape]], converged=True)  # always cooperate
+
+    with pytest.raises(ConformanceError, match="prisoner's dilemma"):
+        check_solver(SignError())
+
+
+def test_a_random_solver_without_seed_fails_determinism():
+    class Unseeded(UniformSolver):
+        rng = np.random.default_rng()
+
+        def solve(self, game, *, seed, deadline):
+            game.require_complete("unseeded")
+            return SolverOutput([[self.rng.dirichlet(np.ones(n)) for n in game.shape]], converged=False)
+
+    with pytest.raises(ConformanceError, match="determinism under a seed"):
+        check_solver(Unseeded())
+
+
+def test_each_check_has_its_own_name_for_the_test_ids():
+    names = [name for name, _ in plugin_checks(UniformSolver())]
+    assert "check_solver_valid_profiles" in names and len(set(names)) == len(names)
