@@ -130,6 +130,6 @@ def test_main_in_process_returns_status(capsys):
 
 
 def test_every_command_has_help_with_an_example():
-    for command in ("plugins", "solvers", "domains", "solve", "convert"):
+    for command in ("plugins", "solvers", "domains", "solve", "convert", "game", "plan", "reproduce", "cache"):
         out = run(command, "--help").stdout
         assert "example" in out, command

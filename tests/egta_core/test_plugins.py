@@ -162,3 +162,16 @@ def test_no_warning_when_all_plugins_load():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         load_plugins(strict=False, blocked=[])
+
+
+def test_a_plugin_registering_a_domain():
+    from domains.collaborative_transport import CollaborativeTransport
+
+    @hookimpl
+    def egta_register_domains(registry):
+        registry.add("my-transport", CollaborativeTransport, summary="the transport domain again")
+
+    host = PluginHost(strict=True)
+    info = host.register(make_module("domain_plugin", egta_register_domains=egta_register_domains), "domains")
+    assert info.provides == ["domain:my-transport"]
+    assert host.domain("my-transport", control_cost="2").params.control_cost == 2.0

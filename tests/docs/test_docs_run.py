@@ -1,0 +1,50 @@
+"""Every page in docs/ runs as written (see tests/docs/runner.py), and every hook is documented and tested."""
+
+import re
+
+import pytest
+
+from egta_core import hookspecs
+from tests.docs.runner import ROOT, blocks, run_page
+
+PAGES = sorted((ROOT / "docs").glob("*.md"))
+
+
+@pytest.mark.parametrize("page", PAGES, ids=[p.name for p in PAGES])
+def test_page_runs_as_written(page, tmp_path):
+    run_page(page, tmp_path)
+
+
+def hook_names():
+    return sorted(name for name in dir(hookspecs) if name.startswith("egta_") and callable(getattr(hookspecs, name)))
+
+
+def test_there_are_hooks():
+    assert hook_names() == ["egta_register_domains", "egta_register_solvers"]
+
+
+@pytest.mark.parametrize("hook", hook_names())
+def test_every_hook_has_a_reference_section(hook):
+    reference = (ROOT / "docs" / "reference_hooks.md").read_text()
+    assert re.search(rf"^## `{hook}\(", reference, flags=re.M), f"docs/reference_hooks.md has no section for {hook}"
+
+
+@pytest.mark.parametrize("hook", hook_names())
+def test_every_hook_has_a_test(hook):
+    tests = "".join(p.read_text() for p in (ROOT / "tests").rglob("test_*.py") if p.name != "test_docs_run.py")
+    assert f"def {hook}(" in tests, f"no test implements {hook}"
+
+
+@pytest.mark.parametrize(
+    "page",
+    [
+        "tutorial_domain_plugin.md",
+        "howto_solver_plugin.md",
+        "howto_compare_solvers.md",
+        "howto_pandas.md",
+        "quickstart.md",
+        "reference_hooks.md",
+    ],
+)
+def test_tutorials_and_how_tos_have_code_that_runs(page):
+    assert any(b["lang"] in ("python", "console", "bash") for b in blocks(ROOT / "docs" / page))
