@@ -13,7 +13,8 @@ near an equilibrium and drift away (discrete replicator dynamics spirals out of
 rock-paper-scissors' uniform equilibrium). Once one start has
 converged (at iteration ``t``), the others get until iteration ``patience * t`` (at
 least ``t + 256``) to follow, so a start that cycles does not hold the rest to
-``max_iterations``.
+``max_iterations``; and when no start has lowered the best regret by 1 % for
+``stall_iterations`` iterations (4000), the run stops as not converged.
 """
 
 from __future__ import annotations
@@ -51,6 +52,8 @@ class IterativeSolver:
 
     name = "iterative"
     summary = ""
+    #: Iterations without a 1 % better regret after which a run counts as stalled.
+    default_stall_iterations = 4000
     requirement = "any complete game"
     checks_deadline = True
 
@@ -62,6 +65,7 @@ class IterativeSolver:
         starts: int = 8,
         check_every: int = 16,
         patience: float = 2.0,
+        stall_iterations: int | None = None,
     ) -> None:
         if max_iterations < 1:
             raise ValueError("max_iterations must be at least 1")
@@ -72,6 +76,7 @@ class IterativeSolver:
         self.starts = starts
         self.check_every = max(1, check_every)
         self.patience = patience
+        self.stall_iterations = self.default_stall_iterations if stall_iterations is None else stall_iterations
 
     def supports(self, game: MetaGame) -> bool:
         """Iterative dynamics apply to any complete game with any number of players."""
@@ -110,8 +115,9 @@ class IterativeSolver:
         profiles = [p.copy() for p in self.current(state)]
         regrets = batch_regrets(costs, profiles)
         iteration = 0
-        stopped_by_clock = False
+        stopped_by_clock = stalled = False
         limit = self.max_iterations
+        best, best_at = regrets.min(), 0
         while iteration < limit and regrets.max() > self.tolerance:
             for _ in range(min(self.check_every, limit - iteration)):
                 state = self.step(game, state, iteration)
@@ -124,6 +130,11 @@ class IterativeSolver:
                 profiles = [np.where(better[:, None], n, p) for n, p in zip(now, profiles, strict=True)]
             if limit == self.max_iterations and regrets.min() <= self.tolerance:
                 limit = min(self.max_iterations, max(int(self.patience * iteration), iteration + 256))
+            if regrets.min() < 0.99 * best:
+                best, best_at = regrets.min(), iteration
+            elif regrets.min() > self.tolerance and iteration - best_at >= self.stall_iterations:
+                stalled = True  # no start has improved its best regret by 1 % for a while
+                break
             if deadline is not None and time.monotonic() > deadline:
                 stopped_by_clock = True
                 break
@@ -136,6 +147,8 @@ class IterativeSolver:
         else:
             chosen = np.array([int(np.argmin(regrets))])
             reason = "time limit" if stopped_by_clock else f"{iteration} iterations"
+            if stalled:
+                reason += f" (stopped: no 1 % improvement in the last {self.stall_iterations})"
             notes.append(f"did not converge within the {reason}; best regret {regrets.min():.3g} > {self.tolerance:g}")
         output = [[profiles[i][r].copy() for i in range(game.num_players)] for r in chosen]
         return SolverOutput(output, converged=bool(done.size), notes=notes)

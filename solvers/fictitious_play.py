@@ -64,6 +64,7 @@ class RegretMatching(IterativeSolver):
 
     name = "regret-matching"
     summary = "regret matching, average play from seeded random starts (N players)"
+    default_stall_iterations = 10**9  # its average improves like 1/sqrt(t): slow but steady, never "stalled"
 
     def start(self, game: MetaGame, rng: np.random.Generator):
         """Cumulative regrets start at zero; the first play is the seeded initial mix."""

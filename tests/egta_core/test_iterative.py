@@ -57,3 +57,9 @@ def test_time_limit_stops_the_loop():
     result = run_solver(Slow(max_iterations=10**6, check_every=1), prisoners_dilemma(), time_limit=0.2)
     assert result.seconds < 5
     assert "time limit" in result.notes[0]
+
+
+def test_a_stalled_run_stops_early_and_says_so():
+    result = run_solver(StandStill(max_iterations=100_000, stall_iterations=200, check_every=10), prisoners_dilemma())
+    assert result.status == "not-converged"
+    assert "no 1 % improvement in the last 200" in result.notes[0]
