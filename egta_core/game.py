@@ -113,6 +113,8 @@ class MetaGame:
         self.players: tuple[str, ...] = players
         self.strategies: tuple[tuple[str, ...], ...] = strategies
         self.title = str(title)
+        #: Free-text comment (a Gambit file's comment line; not part of equality).
+        self.comment = ""
 
     # ------------------------------------------------------------------ basics
     @property

@@ -64,7 +64,7 @@ def save_game(game: MetaGame, path: str | Path) -> None:
     if suffix == ".csv":
         text = dumps_csv(game)
     elif suffix == ".nfg":
-        text = dumps_nfg(game, comment=getattr(game, "comment", ""))
+        text = dumps_nfg(game, comment=game.comment)
     else:
         text = dumps_json(game)
     write_text_atomic(path, text)

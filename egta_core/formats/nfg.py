@@ -229,7 +229,7 @@ def loads_nfg(text: str, *, source: str = "<nfg>") -> MetaGame:
     # Player 1 varies fastest: Fortran order over the strategy axes.
     payoffs = flat.reshape(shape[::-1] + (n,)).transpose(tuple(range(n - 1, -1, -1)) + (n,))
     game = MetaGame(costs_from_payoffs(payoffs), strategies, players, title)
-    game.comment = comment  # type: ignore[attr-defined]
+    game.comment = comment
     return game
 
 

@@ -136,44 +136,17 @@ def test_a_foreign_cache_file_is_a_clear_error(tmp_path):
     assert completed.returncode == 2 and "x.sqlite: not an egtakit profile cache" in completed.stderr
 
 
+def small_game(out, *options):
+    """The transport game with k=2, T_rs=5 and no cache, through the real command."""
+    return run_egta(
+        "game", "collaborative-transport", "--k", "2", "--steps-per-role", "5", "--no-cache", *options, "-o", str(out)
+    )
+
+
 def test_workers_and_dask_give_the_same_game(tmp_path):
-    run_egta(
-        "game",
-        "collaborative-transport",
-        "--k",
-        "2",
-        "--steps-per-role",
-        "5",
-        "--no-cache",
-        "-o",
-        str(tmp_path / "serial.json"),
-    )
-    run_egta(
-        "game",
-        "collaborative-transport",
-        "--k",
-        "2",
-        "--steps-per-role",
-        "5",
-        "--no-cache",
-        "--workers",
-        "2",
-        "-o",
-        str(tmp_path / "pool.json"),
-    )
-    run_egta(
-        "game",
-        "collaborative-transport",
-        "--k",
-        "2",
-        "--steps-per-role",
-        "5",
-        "--no-cache",
-        "--dask-local",
-        "2",
-        "-o",
-        str(tmp_path / "dask.json"),
-    )
+    small_game(tmp_path / "serial.json")
+    small_game(tmp_path / "pool.json", "--workers", "2")
+    small_game(tmp_path / "dask.json", "--dask-local", "2")
     serial = load_game(tmp_path / "serial.json")
     assert load_game(tmp_path / "pool.json").costs.tolist() == serial.costs.tolist()
     np.testing.assert_array_equal(load_game(tmp_path / "dask.json").costs, serial.costs)
@@ -208,30 +181,8 @@ def test_plan_uses_the_persistent_cache(tmp_path):
 def test_scheduler_address_of_a_running_dask_cluster(tmp_path):
     distributed = __import__("distributed")
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
-        run_egta(
-            "game",
-            "collaborative-transport",
-            "--k",
-            "2",
-            "--steps-per-role",
-            "5",
-            "--no-cache",
-            "--scheduler",
-            cluster.scheduler_address,
-            "-o",
-            str(tmp_path / "remote.json"),
-        )
-    run_egta(
-        "game",
-        "collaborative-transport",
-        "--k",
-        "2",
-        "--steps-per-role",
-        "5",
-        "--no-cache",
-        "-o",
-        str(tmp_path / "local.json"),
-    )
+        small_game(tmp_path / "remote.json", "--scheduler", cluster.scheduler_address)
+    small_game(tmp_path / "local.json")
     np.testing.assert_array_equal(load_game(tmp_path / "remote.json").costs, load_game(tmp_path / "local.json").costs)
 
 
