@@ -3,14 +3,19 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from egta_core.game import MetaGame
+
+# Keep the tests' profile caches out of the user's ~/.cache (subprocesses inherit this).
+os.environ.setdefault("EGTA_CACHE_DIR", tempfile.mkdtemp(prefix="egtakit-test-cache-"))
 
 GAMBIT_DIR = Path(__file__).parent / "data" / "gambit"
 #: The installed ``egta`` console script of the interpreter running the tests.
