@@ -554,12 +554,15 @@ def _command_plan(host: PluginHost, args: argparse.Namespace) -> int:
     _check_counts(args)
     steps = args.steps_per_role or (33 if args.mode == "open-loop" else 5)
     params = _parameters(args.param)
-    host.domain(args.domain, **params)  # validate the name and parameters first
+    world = host.domain(args.domain, **params)  # validates the name and parameters first
+    writer = getattr(world, "write_episode", None)
+    if writer is None:  # say so before running the episode, not after
+        raise EgtaError(f"domain {args.domain!r} cannot write episodes (it has no write_episode method)")
     if args.mode != "random":
         host.solver(args.solver)
     planners = [
         RecedingHorizonPlanner(
-            host.domain(args.domain, **params),
+            host.domain(args.domain, **params),  # each robot its own model of the world
             i,
             solver=host.solver(args.solver) if args.mode != "random" else None,
             k=args.k,
@@ -568,13 +571,9 @@ def _command_plan(host: PluginHost, args: argparse.Namespace) -> int:
             seed=args.seed,
             cache=_open_cache(args),  # each robot its own connection (and, on real robots, its own file)
         )
-        for i in range(len(host.domain(args.domain, **params).roles))
+        for i in range(len(world.roles))
     ]
-    world = host.domain(args.domain, **params)
     episode = run_episode(world, planners, horizon=args.horizon, steps_per_role=steps)
-    writer = getattr(world, "write_episode", None)
-    if writer is None:
-        raise EgtaError(f"domain {args.domain!r} cannot write episodes (it has no write_episode method)")
     summary = writer(episode, args.out, title=f"{args.mode}, k={args.k}, T_rs={steps}", gif=not args.no_gif)
     plans = summary.get("plan_seconds") or [0.0]
     print(
