@@ -118,6 +118,7 @@ def test_finished_batches_go_to_the_cache_and_are_not_simulated_again(tmp_path):
 @pytest.fixture(scope="module")
 def dask_client():
     import distributed  # part of the test install (egtakit[test]): a missing Dask is a failure, not a skip
+
     cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
     client = distributed.Client(cluster)
     yield client
