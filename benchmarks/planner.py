@@ -22,13 +22,13 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from domains.collaborative_transport import CollaborativeTransport  # noqa: E402
-from domains.collaborative_transport.simulator import TransportSimulator  # noqa: E402
 from egta_core.builder import build_domain_metagame, build_metagame_naive  # noqa: E402
 from egta_core.episode import run_episode  # noqa: E402
 from egta_core.planner import RecedingHorizonPlanner, select_equilibrium  # noqa: E402
 from egta_core.plugins import load_plugins  # noqa: E402
 from egta_core.solver import run_solver  # noqa: E402
+from egtakit_domains.collaborative_transport import CollaborativeTransport  # noqa: E402
+from egtakit_domains.collaborative_transport.simulator import TransportSimulator  # noqa: E402
 
 
 def median_time(call, repeats: int) -> float:

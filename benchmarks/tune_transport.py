@@ -28,11 +28,11 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from domains.collaborative_transport import CollaborativeTransport  # noqa: E402
-from domains.collaborative_transport.experiment import run_method  # noqa: E402
-from domains.collaborative_transport.report import summarize  # noqa: E402
 from egta_core.errors import EgtaError  # noqa: E402
 from egta_core.plugins import load_plugins  # noqa: E402
+from egtakit_domains.collaborative_transport import CollaborativeTransport  # noqa: E402
+from egtakit_domains.collaborative_transport.experiment import run_method  # noqa: E402
+from egtakit_domains.collaborative_transport.report import summarize  # noqa: E402
 
 #: name -> (low, high) sampled uniformly
 SPACE = {

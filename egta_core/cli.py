@@ -36,6 +36,7 @@ from egta_core.errors import EgtaError, GameFormatError
 from egta_core.formats import SUFFIXES, load_game, save_game
 from egta_core.game import MetaGame
 from egta_core.plugins import BLOCK_VARIABLE, STRICT_VARIABLE, PluginHost, load_plugins
+from egta_core.registry import missing_optional
 from egta_core.solver import EQUILIBRIUM_TOLERANCE, SolverResult, run_solver
 
 EXIT_USER_ERROR = 2
@@ -265,6 +266,10 @@ def _command_plugins(host: PluginHost, args: argparse.Namespace) -> int:
         return 0
     rows = [(p.name, p.distribution, p.version, ", ".join(p.provides) or "-", p.status) for p in host.plugins]
     sys.stdout.write(_table(["name", "distribution", "version", "provides", "status"], rows))
+    for registry in (host.solvers, host.domains):
+        for entry in registry:
+            for line in missing_optional(entry):
+                print(f"note: {line}")
     print(f"\nSkip plugins with {BLOCK_VARIABLE}=name1,name2; make failures errors with {STRICT_VARIABLE}=1.")
     return 0
 

@@ -10,11 +10,12 @@ from __future__ import annotations
 
 import importlib
 import re
-from collections.abc import Callable, Iterator
-from dataclasses import dataclass
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
 from egta_core.errors import DuplicateNameError, EgtaError, UnknownNameError
+from egta_core.hookspecs import hookimpl
 
 _NAME = re.compile(r"^[a-z0-9][a-z0-9._-]*$")
 
@@ -28,6 +29,7 @@ class RegistryEntry:
     summary: str
     plugin: str
     distribution: str
+    metadata: Mapping[str, Any] = field(default_factory=dict)
 
     def load_factory(self) -> Callable[..., Any]:
         """The factory, importing it first if it was given as ``"module:attr"``."""
@@ -48,6 +50,9 @@ class RegistryEntry:
 class Registry:
     """Names to factories for one kind of plugin object (``"solver"`` or ``"domain"``)."""
 
+    #: Keyword options :meth:`add` accepts besides name, factory and summary.
+    metadata_keys: frozenset[str] = frozenset({"optional"})
+
     def __init__(self, kind: str) -> None:
         self.kind = kind
         self._entries: dict[str, RegistryEntry] = {}
@@ -55,7 +60,7 @@ class Registry:
         self._plugin = ("(direct)", "")
 
     # -- used by plugins ----------------------------------------------------------------
-    def add(self, name: str, factory: Callable[..., Any] | str, summary: str = "") -> None:
+    def add(self, name: str, factory: Callable[..., Any] | str, summary: str = "", **metadata: Any) -> None:
         """Register ``factory`` under ``name``.
 
         Parameters
@@ -67,17 +72,32 @@ class Registry:
             imported only when the object is first created.
         summary : str
             One line for ``egta solvers`` / ``egta domains``; defaults to the
-            factory's ``summary`` attribute or the first line of its docstring.
+            factory's ``summary`` attribute or the first line of its docstring (give it
+            for a ``"module:attr"`` factory: listing must not import the module).
+        **metadata
+            Options of this kind of registry (:attr:`metadata_keys`):
+            ``optional={"module": "what is lost without it; how to install it"}`` names
+            optional imports (``egta plugins`` and ``egta plan`` say when one is missing,
+            without importing anything); ``experiment=True`` marks a domain that provides
+            ``egta reproduce``.
         """
         if not isinstance(name, str) or not _NAME.match(name):
             raise EgtaError(f"invalid {self.kind} name {name!r}: use lower case letters, digits, '-', '_' and '.'")
         if not callable(factory) and not (isinstance(factory, str) and ":" in factory):
             raise EgtaError(f"{self.kind} {name!r}: factory must be a callable or a 'module:attr' string")
+        unknown = sorted(set(metadata) - self.metadata_keys)
+        if unknown:
+            raise EgtaError(
+                f"{self.kind} {name!r}: unknown registration option(s) {unknown}; "
+                f"known: {sorted(self.metadata_keys) or 'none'}"
+            )
         if not summary:
             summary = getattr(factory, "summary", "") or ""
             if not summary and callable(factory) and factory.__doc__:
                 summary = factory.__doc__.strip().splitlines()[0]
-        entry = RegistryEntry(name, factory, str(summary).strip().splitlines()[0] if summary else "", *self._plugin)
+        entry = RegistryEntry(
+            name, factory, str(summary).strip().splitlines()[0] if summary else "", *self._plugin, dict(metadata)
+        )
         if self._staged is not None:
             if any(e.name == name for e in self._staged):
                 raise DuplicateNameError(f"plugin {self._plugin[0]!r} registers {self.kind} {name!r} twice")
@@ -152,6 +172,21 @@ class Registry:
         return instance
 
 
+def missing_optional(entry: RegistryEntry) -> list[str]:
+    """One line per optional module of ``entry`` that is not installed (found without importing it)."""
+    import importlib.util
+
+    lines = []
+    for module, consequence in sorted(dict(entry.metadata.get("optional", {})).items()):
+        try:
+            found = importlib.util.find_spec(module) is not None
+        except (ImportError, ValueError):
+            found = False
+        if not found:
+            lines.append(f"{entry.name}: {module} is not installed: {consequence}")
+    return lines
+
+
 class SolverRegistry(Registry):
     """The registry handed to ``egta_register_solvers``."""
 
@@ -160,7 +195,67 @@ class SolverRegistry(Registry):
 
 
 class DomainRegistry(Registry):
-    """The registry handed to ``egta_register_domains``."""
+    """The registry handed to ``egta_register_domains``.
+
+    ``add`` takes ``experiment=True`` for a domain that provides an experiment
+    (:class:`egta_core.contracts.Experiment`) for ``egta reproduce``.
+    """
+
+    metadata_keys = frozenset({"optional", "experiment"})
 
     def __init__(self) -> None:
         super().__init__("domain")
+
+
+@dataclass(frozen=True)
+class LazyEntry:
+    """One name a plugin registers without importing its code.
+
+    Attributes
+    ----------
+    name : str
+        The registry name.
+    factory : str
+        ``"module:attr"``, imported only when the object is first built.
+    summary : str
+        The one-line summary ``egta solvers`` / ``egta domains`` shows (it cannot be
+        read from a class that is not imported yet, so it is given here).
+    options : Mapping[str, Any]
+        Extra keyword arguments for :meth:`Registry.add` (``experiment=True`` for a domain).
+    """
+
+    name: str
+    factory: str
+    summary: str
+    options: Mapping[str, Any] = field(default_factory=dict)
+
+
+class LazySolvers:
+    """A plugin object registering solvers by ``"module:attr"`` (nothing is imported at load).
+
+    Name it from an entry point as ``"package.module:object"``::
+
+        my_solvers = LazySolvers([LazyEntry("my-solver", "my_package.algo:MySolver", "one line")])
+    """
+
+    def __init__(self, entries: Sequence[LazyEntry]) -> None:
+        self.entries = tuple(entries)
+
+    @hookimpl
+    def egta_register_solvers(self, registry: SolverRegistry) -> None:
+        """Add every entry, lazily."""
+        for entry in self.entries:
+            registry.add(entry.name, entry.factory, entry.summary, **entry.options)
+
+
+class LazyDomains:
+    """A plugin object registering domains by ``"module:attr"``; see :class:`LazySolvers`."""
+
+    def __init__(self, entries: Sequence[LazyEntry]) -> None:
+        self.entries = tuple(entries)
+
+    @hookimpl
+    def egta_register_domains(self, registry: DomainRegistry) -> None:
+        """Add every entry, lazily."""
+        for entry in self.entries:
+            registry.add(entry.name, entry.factory, entry.summary, **entry.options)

@@ -9,10 +9,10 @@ any seed. Only a game without a pure equilibrium pays for replicator dynamics.
 from __future__ import annotations
 
 from egta_core.game import MetaGame
-from egta_core.hookspecs import hookimpl
 from egta_core.solver import SolverOutput
-from solvers.pure_equilibria import PureEquilibria
-from solvers.replicator_dynamics import ReplicatorDynamics
+
+from .pure_equilibria import PureEquilibria
+from .replicator_dynamics import ReplicatorDynamics
 
 
 class PureThenReplicator:
@@ -39,9 +39,3 @@ class PureThenReplicator:
         fallback = self.replicator.solve(game, seed=seed, deadline=deadline)
         fallback.notes.insert(0, "no pure equilibrium: replicator dynamics was used")
         return fallback
-
-
-@hookimpl
-def egta_register_solvers(registry) -> None:
-    """Register ``pure-then-replicator``."""
-    registry.add("pure-then-replicator", PureThenReplicator)

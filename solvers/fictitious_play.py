@@ -18,7 +18,6 @@ from __future__ import annotations
 import numpy as np
 
 from egta_core.game import MetaGame, deviation_costs
-from egta_core.hookspecs import hookimpl
 from egta_core.iterative import IterativeSolver, batch_regrets
 
 
@@ -95,10 +94,3 @@ class RegretMatching(IterativeSolver):
         """Per start, the average play or the current play, whichever has the lower regret."""
         costs, _, average, play, _ = state
         return _lower_regret(costs, average, play)
-
-
-@hookimpl
-def egta_register_solvers(registry) -> None:
-    """Register ``fictitious-play`` and ``regret-matching``."""
-    registry.add("fictitious-play", FictitiousPlay)
-    registry.add("regret-matching", RegretMatching)

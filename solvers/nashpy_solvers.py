@@ -20,7 +20,6 @@ import warnings
 import numpy as np
 
 from egta_core.game import MetaGame
-from egta_core.hookspecs import hookimpl
 from egta_core.solver import SolverOutput
 
 
@@ -114,11 +113,3 @@ class NashpyLemkeHowson(_NashpySolver):
 
     def _run(self, nashpy_game):
         return [nashpy_game.lemke_howson(initial_dropped_label=self.initial_dropped_label)]
-
-
-@hookimpl
-def egta_register_solvers(registry) -> None:
-    """Register the three nashpy adapters."""
-    registry.add("nashpy-support-enumeration", NashpySupportEnumeration)
-    registry.add("nashpy-vertex-enumeration", NashpyVertexEnumeration)
-    registry.add("nashpy-lemke-howson", NashpyLemkeHowson)

@@ -10,7 +10,6 @@ from __future__ import annotations
 import numpy as np
 
 from egta_core.game import DEFAULT_TOLERANCE, MetaGame, pure_equilibrium_indices
-from egta_core.hookspecs import hookimpl
 from egta_core.solver import SolverOutput
 
 
@@ -37,9 +36,3 @@ class PureEquilibria:
         profiles = [[eyes[i][k] for i, k in enumerate(p)] for p in zip(*found, strict=True)]
         notes = [] if len(found[0]) else ["the game has no pure-strategy equilibrium"]
         return SolverOutput(profiles, converged=True, notes=notes)
-
-
-@hookimpl
-def egta_register_solvers(registry) -> None:
-    """Register ``pure-equilibria``."""
-    registry.add("pure-equilibria", PureEquilibria)

@@ -19,7 +19,6 @@ import numpy as np
 
 from egta_core.convention import positive_payoffs
 from egta_core.game import MetaGame, deviation_costs
-from egta_core.hookspecs import hookimpl
 from egta_core.iterative import IterativeSolver
 
 
@@ -72,9 +71,3 @@ class ReplicatorDynamics(IterativeSolver):
     def current(self, state):
         """The current mixes of every start."""
         return state[1]
-
-
-@hookimpl
-def egta_register_solvers(registry) -> None:
-    """Register ``replicator-dynamics``."""
-    registry.add("replicator-dynamics", ReplicatorDynamics)

@@ -38,7 +38,6 @@ import math
 import numpy as np
 
 from egta_core.game import MetaGame
-from egta_core.hookspecs import hookimpl
 from egta_core.solver import SolverOutput
 
 #: Feasibility and tightness tolerance on the rescaled polytopes.
@@ -180,9 +179,3 @@ class VertexEnumeration:
         if degenerate:
             notes.append("the game is degenerate: equilibria form connected sets; these are their extreme points")
         return SolverOutput([[x, y] for x, y in found], converged=True, notes=notes)
-
-
-@hookimpl
-def egta_register_solvers(registry) -> None:
-    """Register ``vertex-enumeration``."""
-    registry.add("vertex-enumeration", VertexEnumeration)

@@ -1,64 +1,19 @@
-"""The paper's case study: two robots carry a rod past two humans (roles: leader, follower)."""
+"""The paper's case study: two robots carry a rod past two humans (roles: leader, follower).
+
+The domain class lives in :mod:`.domain`; importing this package imports nothing heavy
+(``CollaborativeTransport`` is loaded on first access).
+"""
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from typing import Any
 
-import numpy as np
-
-from domains.collaborative_transport.parameters import TransportParameters
-from domains.collaborative_transport.simulator import ROLES, TransportSimulator
-from egta_core.hookspecs import hookimpl
-from egta_core.simulator import RoleSet
+__all__ = ["CollaborativeTransport"]
 
 
-class CollaborativeTransport:
-    """The collaborative-transport domain (Yang, Mehr, Schwager, Section V).
+def __getattr__(name: str) -> Any:
+    if name == "CollaborativeTransport":
+        from .domain import CollaborativeTransport
 
-    Parameters
-    ----------
-    **overrides
-        Any :class:`TransportParameters` field, as a number or a string.
-    """
-
-    summary = "two robots carry a rod past two humans; roles leader and follower (the paper's case study)"
-    name = "collaborative-transport"
-    players = ("robot 1", "robot 2")
-    roles = RoleSet([ROLES, ROLES])
-
-    def __init__(self, **overrides: Any) -> None:
-        self.params = TransportParameters().with_overrides(overrides)
-        self.simulator = TransportSimulator(self.params)
-
-    @property
-    def parameters(self) -> Mapping[str, float]:
-        """Every parameter (part of each cache key)."""
-        return self.params.as_dict()
-
-    def initial_state(self) -> np.ndarray:
-        """The start state (rod bottom-left, humans at their starts)."""
-        return self.simulator.initial_state()
-
-    def write_episode(self, episode, out, title: str = "", gif: bool = True) -> dict:
-        """Write ``trajectory.csv``, ``summary.json``, ``trajectory.png`` and ``trajectory.gif``."""
-        from domains.collaborative_transport.report import write_episode
-
-        return write_episode(self, episode, out, title=title, gif=gif)
-
-    def reproduce(self, solver_factory, out, *, seeds: int = 20, gif: bool = True) -> list[dict]:
-        """The paper's experiment with this domain's parameters; see ``experiment.reproduce``."""
-        from domains.collaborative_transport.experiment import reproduce
-
-        overrides = self.parameters
-        return reproduce(lambda: CollaborativeTransport(**overrides), solver_factory, out, seeds=seeds, gif=gif)
-
-    def is_done(self, state: np.ndarray) -> bool:
-        """Whether the rod has reached its goal (the episode ends)."""
-        return bool(state[14] > 0.5)
-
-
-@hookimpl
-def egta_register_domains(registry) -> None:
-    """Register ``collaborative-transport``."""
-    registry.add("collaborative-transport", CollaborativeTransport)
+        return CollaborativeTransport
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -51,7 +51,7 @@ def reproduce(
 
     Returns the rows of the cost table.
     """
-    from domains.collaborative_transport.report import plot_trajectory, summarize, write_episode
+    from .report import plot_trajectory, summarize, write_episode
 
     out.mkdir(parents=True, exist_ok=True)
     rows = []

@@ -45,9 +45,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from domains.collaborative_transport import kernel
-from domains.collaborative_transport.parameters import TransportParameters
 from egta_core.errors import EgtaError
+
+from . import kernel
+from .parameters import TransportParameters
 
 STATE_SIZE = 15
 ROLES = ("leader", "follower")

@@ -21,7 +21,6 @@ import numpy as np
 
 from egta_core.blackbox import JsonLinesSimulator
 from egta_core.errors import EgtaError, UnknownNameError
-from egta_core.hookspecs import hookimpl
 from egta_core.simulator import RoleSet
 
 PARAMETERS = ("command", "roles", "players", "state", "time_limit", "version")
@@ -71,9 +70,3 @@ class JsonLinesDomain:
     def initial_state(self) -> np.ndarray:
         """The start state given by ``--param state=...``."""
         return self.state.copy()
-
-
-@hookimpl
-def egta_register_domains(registry) -> None:
-    """Register ``json-lines``."""
-    registry.add("json-lines", JsonLinesDomain)

@@ -1,10 +1,10 @@
 import numpy as np
 import pytest
 
-from domains.collaborative_transport import CollaborativeTransport
 from egta_core.builder import build_domain_metagame, build_metagame, build_metagame_naive, sequence_labels
 from egta_core.cache import MemoryCache, context_key
 from egta_core.errors import EgtaError
+from egtakit_domains.collaborative_transport import CollaborativeTransport
 
 
 class Counter:

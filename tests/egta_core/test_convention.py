@@ -5,8 +5,8 @@ import numpy as np
 from egta_core.convention import costs_from_payoffs, payoffs_from_costs, positive_payoffs
 from egta_core.formats import dumps_nfg, loads_nfg
 from egta_core.solver import run_solver
-from solvers.nashpy_solvers import NashpySupportEnumeration
-from solvers.vertex_enumeration import VertexEnumeration
+from egtakit_solvers.nashpy_solvers import NashpySupportEnumeration
+from egtakit_solvers.vertex_enumeration import VertexEnumeration
 from tests.conftest import chicken, prisoners_dilemma
 
 

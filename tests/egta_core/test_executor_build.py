@@ -8,11 +8,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from domains.collaborative_transport import CollaborativeTransport
 from egta_core.blackbox import JsonLinesSimulator
 from egta_core.builder import build_domain_metagame
 from egta_core.executor_build import SimulatorEvaluator, build_with_executor
 from egta_core.sqlite_cache import SQLiteCache
+from egtakit_domains.collaborative_transport import CollaborativeTransport
 
 SIMULATOR = Path(__file__).resolve().parents[1] / "data" / "external_simulator.py"
 ROLES = [["leader", "follower"], ["leader", "follower"]]

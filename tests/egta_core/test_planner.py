@@ -3,12 +3,12 @@ import multiprocessing
 import numpy as np
 import pytest
 
-from domains.collaborative_transport import CollaborativeTransport
 from egta_core.episode import run_episode
 from egta_core.errors import EgtaError
 from egta_core.planner import RecedingHorizonPlanner, select_equilibrium
 from egta_core.plugins import load_plugins
 from egta_core.solver import run_solver
+from egtakit_domains.collaborative_transport import CollaborativeTransport
 from tests.conftest import battle_of_sexes, chicken, matching_pennies
 
 HOST = load_plugins(strict=True)

@@ -10,7 +10,7 @@ import pytest
 from egta_core.errors import DuplicateNameError, PluginLoadError, UnknownNameError
 from egta_core.hookspecs import hookimpl
 from egta_core.plugins import PluginHost, PluginWarning, load_plugins
-from solvers.pure_equilibria import PureEquilibria
+from egtakit_solvers.pure_equilibria import PureEquilibria
 
 
 def make_module(name, **functions):
@@ -165,7 +165,7 @@ def test_no_warning_when_all_plugins_load():
 
 
 def test_a_plugin_registering_a_domain():
-    from domains.collaborative_transport import CollaborativeTransport
+    from egtakit_domains.collaborative_transport import CollaborativeTransport
 
     @hookimpl
     def egta_register_domains(registry):

@@ -5,9 +5,9 @@ import sys
 import numpy as np
 import pytest
 
-from domains.collaborative_transport import CollaborativeTransport
 from egta_core.builder import build_domain_metagame
 from egta_core.sqlite_cache import CacheError, SQLiteCache, default_cache_path
+from egtakit_domains.collaborative_transport import CollaborativeTransport
 
 SCHEDULES = np.array([[[0, 1], [1, 0]], [[1, 1], [0, 0]]], dtype=np.int8)
 

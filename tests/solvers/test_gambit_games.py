@@ -6,7 +6,7 @@ import pytest
 from egta_core.formats import load_game
 from egta_core.plugins import load_plugins
 from egta_core.solver import run_solver
-from solvers.vertex_enumeration import is_degenerate
+from egtakit_solvers.vertex_enumeration import is_degenerate
 from tests.conftest import GAMBIT_DIR, GAMBIT_GAMES, gambit_answers
 
 HOST = load_plugins(strict=True)

@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from domains.collaborative_transport import CollaborativeTransport
-from domains.collaborative_transport.experiment import run_method
-from domains.collaborative_transport.report import summarize
 from egta_core.plugins import load_plugins
+from egtakit_domains.collaborative_transport import CollaborativeTransport
+from egtakit_domains.collaborative_transport.experiment import run_method
+from egtakit_domains.collaborative_transport.report import summarize
 
 HOST = load_plugins(strict=True)
 

@@ -1,10 +1,10 @@
 import numpy as np
 import pytest
 
-from domains.collaborative_transport import CollaborativeTransport
-from domains.collaborative_transport.parameters import TransportParameters
-from domains.collaborative_transport.simulator import FOLLOWER, LEADER, TransportSimulator
 from egta_core.errors import EgtaError, UnknownNameError
+from egtakit_domains.collaborative_transport import CollaborativeTransport
+from egtakit_domains.collaborative_transport.parameters import TransportParameters
+from egtakit_domains.collaborative_transport.simulator import FOLLOWER, LEADER, TransportSimulator
 
 
 def free_simulator(**overrides):
@@ -158,7 +158,7 @@ def test_bad_roles_are_refused():
 
 
 def test_compiled_kernel_gives_the_reference_numbers():
-    from domains.collaborative_transport import kernel
+    from egtakit_domains.collaborative_transport import kernel
 
     if not kernel.AVAILABLE:
         pytest.fail("numba is a dependency: the compiled kernel must be available in the test install")
