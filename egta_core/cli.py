@@ -4,17 +4,23 @@ Stable forms (scripts depend on them)::
 
     egta plugins [--format table|json]
     egta solvers
-    egta domains
-    egta solve GAME [--solver NAME]... [--seed N] [--format table|csv|json]
+    egta domains [--params DOMAIN]
+    egta solve GAME [--solver NAME[:key=value,...]]... [--seed N] [--format table|csv|json]
     egta convert IN OUT
     egta game DOMAIN [--k K] [--steps-per-role S] [--param name=value]... -o GAME
-    egta plan DOMAIN [--mode open-loop|closed-loop|random] [--solver NAME] [--k K]
+    egta plan DOMAIN [--mode open-loop|closed-loop|random] [--solver NAME[:key=value,...]] [--k K]
               [--steps-per-role S] [--horizon T] [--seed N] [--param name=value]... --out DIR
-    egta reproduce [--out DIR] [--seeds N]
+    egta reproduce [DOMAIN] [--out DIR] [--seeds N]
     egta cache info|clear [PATH]
 
-User errors (a bad file, an unknown name) print one line, ``egta: error: ...``,
-and exit with status 2; no traceback.
+Exit status: 0 success; 1 the command ran but its result is incomplete (profiles failed
+for good in ``egta game``; no requested solver produced a profile in ``egta solve``);
+2 a user error (a bad file, option or name: one line ``egta: error: ...``, no traceback);
+3 a plugin's bug (its traceback, then one line naming the plugin).
+
+This module names no domain: every default that depends on one (``--k``,
+``--steps-per-role``, ``--horizon``) comes from the domain
+(:class:`~egta_core.contracts.PlanningDefaults`).
 """
 
 from __future__ import annotations
@@ -23,29 +29,91 @@ import argparse
 import csv
 import io
 import json
+import math
+import os
 import sys
 import time
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from egta_core import __version__
-from egta_core.errors import EgtaError, GameFormatError
+from egta_core.contracts import (
+    GENERIC_DEFAULTS,
+    MODES,
+    Closeable,
+    DescribesParameters,
+    Domain,
+    Experiment,
+    HasEvaluator,
+    HasPlanningDefaults,
+    PlanningDefaults,
+    implements,
+)
+from egta_core.errors import EgtaError, GameFormatError, PluginBugError
 from egta_core.formats import SUFFIXES, load_game, save_game
 from egta_core.game import MetaGame
+from egta_core.options import convert_options, parse_spec
 from egta_core.plugins import BLOCK_VARIABLE, STRICT_VARIABLE, PluginHost, load_plugins
-from egta_core.registry import missing_optional
-from egta_core.solver import EQUILIBRIUM_TOLERANCE, SolverResult, run_solver
+from egta_core.registry import Registry, missing_optional
+from egta_core.solver import EQUILIBRIUM_TOLERANCE, Solver, SolverResult
 
+EXIT_OK = 0
+EXIT_INCOMPLETE = 1
 EXIT_USER_ERROR = 2
+EXIT_PLUGIN_BUG = 3
+#: The solver ``egta plan`` and ``egta reproduce`` use by default.
+DEFAULT_PLAN_SOLVER = "pure-then-replicator"
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # argparse's own errors: exit 2, one line + usage
+    def error(self, message: str) -> Any:  # argparse's own errors: exit 2, one line + usage
         self.print_usage(sys.stderr)
         self.exit(EXIT_USER_ERROR, f"egta: error: {message}\n")
+
+
+# ------------------------------------------------------------------------ option types
+def _count(minimum: int) -> Callable[[str], int]:
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"must be at least {minimum}, got {value}")
+        return value
+
+    parse.__name__ = "whole number"
+    return parse
+
+
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+    if not math.isfinite(value) or value <= 0:
+        raise argparse.ArgumentTypeError(f"must be a finite number of seconds > 0, got {text!r}")
+    return value
+
+
+def _tolerance(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(value) or value < 0:
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text!r}")
+    return value
+
+
+_SOLVER_HELP = (
+    "NAME or NAME:key=value,... with options of the solver's factory, e.g. "
+    "replicator-dynamics:max_iterations=5000,tolerance=1e-9"
+)
 
 
 def _build_parser() -> argparse.ArgumentParser:
@@ -53,7 +121,8 @@ def _build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="egta",
         description="Empirical game-theoretic analysis: meta-games, solvers, plugins.",
-        epilog="Run 'egta COMMAND --help' for a command's options and an example.",
+        epilog="Exit status: 0 ok; 1 incomplete result; 2 user error; 3 a plugin's bug.\n"
+        "Run 'egta COMMAND --help' for a command's options and an example.",
         formatter_class=formatter,
     )
     parser.add_argument("--version", action="version", version=f"egtakit {__version__}")
@@ -63,7 +132,7 @@ def _build_parser() -> argparse.ArgumentParser:
         "plugins",
         help="list installed plugins and their status",
         description="List every plugin of the 'egta' entry-point group: name, distribution, version, "
-        "what it provides and whether it loaded.",
+        "what it provides and whether it loaded; and optional packages a plugin lacks.",
         epilog=f"Skip plugins with {BLOCK_VARIABLE}=name1,name2; make any plugin failure an error with "
         f"{STRICT_VARIABLE}=1.\n\nexample:\n  egta plugins --format json",
         formatter_class=formatter,
@@ -77,21 +146,23 @@ def _build_parser() -> argparse.ArgumentParser:
         epilog="example:\n  egta solvers",
         formatter_class=formatter,
     )
-    commands.add_parser(
+    domains = commands.add_parser(
         "domains",
-        help="list available domains",
-        description="List every registered domain (simulator and roles) with a one-line summary.",
-        epilog="example:\n  egta domains",
+        help="list available domains, or one domain's parameters",
+        description="List every registered domain (simulator and roles) with a one-line summary; with --params, "
+        "list one domain's parameters (default, unit, meaning) and its planning defaults.",
+        epilog="examples:\n  egta domains\n  egta domains --params collaborative-transport",
         formatter_class=formatter,
     )
+    domains.add_argument("--params", metavar="DOMAIN", help="show this domain's parameters")
 
     solve = commands.add_parser(
         "solve",
         help="solve a meta-game with one or more solvers",
         description="Solve GAME (a .csv, .nfg or .json file) with the chosen solvers, or every solver that "
         "supports it, and print one row per (solver, equilibrium). Every profile is scored by the same "
-        "regret computation, whatever solver found it.",
-        epilog="examples:\n  egta solve game.nfg\n  egta solve game.csv --solver replicator-dynamics "
+        "regret computation, whatever solver found it. Exits 1 when no solver produced a profile.",
+        epilog="examples:\n  egta solve game.nfg\n  egta solve game.csv --solver replicator-dynamics:starts=16 "
         "--solver vertex-enumeration --format json",
         formatter_class=formatter,
     )
@@ -100,18 +171,21 @@ def _build_parser() -> argparse.ArgumentParser:
         "--solver",
         action="append",
         metavar="NAME",
-        help="solver to run (repeatable; default: all that support the game)",
+        help=_SOLVER_HELP + " (repeatable; default: every solver that supports the game)",
     )
-    solve.add_argument("--seed", type=int, default=0, help="seed for every random choice (default: 0)")
+    solve.add_argument("--seed", type=_count(0), default=0, help="seed for every random choice (default: 0)")
     solve.add_argument(
-        "--format", choices=["table", "csv", "json"], default="table", help="output format (default: table)"
+        "--format",
+        choices=["table", "csv", "json"],
+        default="table",
+        help="output format (default: table); csv has one labelled column per strategy probability",
     )
     solve.add_argument(
-        "--time-limit", type=float, default=60.0, metavar="SECONDS", help="per-solver time limit (default: 60)"
+        "--time-limit", type=_seconds, default=60.0, metavar="SECONDS", help="per-solver time limit (default: 60)"
     )
     solve.add_argument(
         "--tolerance",
-        type=float,
+        type=_tolerance,
         default=EQUILIBRIUM_TOLERANCE,
         help=f"regret at or below which a profile is an equilibrium (default: {EQUILIBRIUM_TOLERANCE:g})",
     )
@@ -137,73 +211,83 @@ def _build_parser() -> argparse.ArgumentParser:
         )
         group.add_argument("--no-cache", action="store_true", help="do not read or write a persistent cache")
 
-    def domain_options(sub: argparse.ArgumentParser, k_default: int | None, steps_default: int | None) -> None:
+    def domain_options(sub: argparse.ArgumentParser) -> None:
         sub.add_argument("domain", metavar="DOMAIN", help="a registered domain (see 'egta domains')")
-        sub.add_argument("--k", type=int, default=k_default, help=f"role switches looked ahead (default: {k_default})")
+        sub.add_argument("--k", type=_count(1), help="role switches looked ahead (default: the domain's)")
         sub.add_argument(
             "--steps-per-role",
-            type=int,
-            default=steps_default,
+            type=_count(1),
             metavar="S",
-            help="steps each role is held, T_rs" + (f" (default: {steps_default})" if steps_default else ""),
+            help="steps each role is held, T_rs (default: the domain's)",
         )
         sub.add_argument(
             "--param",
             action="append",
             default=[],
             metavar="NAME=VALUE",
-            help="override a domain parameter (repeatable); see docs/collaborative_transport.md",
+            help="override a domain parameter (repeatable); 'egta domains --params DOMAIN' lists them",
         )
 
     game = commands.add_parser(
         "game",
         help="build the meta-game of role sequences at a domain's initial state",
         description="Simulate every profile of role sequences (k segments of S steps) from the domain's initial "
-        "state and write the meta-game (costs) to GAME (.csv, .nfg or .json).",
-        epilog="example:\n  egta game collaborative-transport --k 3 --steps-per-role 33 -o game.nfg",
+        "state and write the meta-game (costs) to GAME (.csv, .nfg or .json). Finished work is kept in the "
+        "profile cache as it goes, so a killed build resumes. Profiles that fail for good are reported by label "
+        "and left out (exit status 1).",
+        epilog="examples:\n  egta game collaborative-transport -o game.nfg\n"
+        "  egta game collaborative-transport --k 3 --steps-per-role 33 --workers 2 -o game.json",
         formatter_class=formatter,
     )
-    domain_options(game, 3, 33)
+    domain_options(game)
     game.add_argument("-o", "--output", required=True, metavar="GAME", help="output file: " + ", ".join(SUFFIXES))
     cache_options(game)
     scale = game.add_argument_group("scale and faults")
-    scale.add_argument("--workers", type=int, metavar="N", help="evaluate batches in a local pool of N processes")
+    scale.add_argument("--workers", type=_count(1), metavar="N", help="run work units in a local pool of N processes")
     scale.add_argument(
-        "--dask-local", type=int, metavar="N", help="start a Dask LocalCluster of N workers (needs egtakit[dask])"
+        "--dask-local", type=_count(1), metavar="N", help="start a Dask LocalCluster of N workers (needs egtakit[dask])"
     )
     scale.add_argument("--scheduler", metavar="ADDRESS", help="use the Dask scheduler at ADDRESS (needs egtakit[dask])")
     scale.add_argument(
-        "--batch-size", type=int, default=16, metavar="N", help="profiles per unit of work (default: 16)"
+        "--unit-size",
+        "--batch-size",
+        dest="unit_size",
+        type=_count(1),
+        metavar="N",
+        help="profiles per unit of work (whole sub-trees of the prefix tree; default: 4096 in process, "
+        "else 4 units per worker)",
     )
     scale.add_argument(
-        "--retries", type=int, default=2, metavar="N", help="extra attempts for a failed profile (default: 2)"
+        "--retries", type=_count(0), default=2, metavar="N", help="extra attempts for a failed profile (default: 2)"
     )
 
     plan = commands.add_parser(
         "plan",
         help="run one episode with each robot planning its own role",
         description="Run one episode of DOMAIN in which each robot has its own receding-horizon planner (own "
-        "cache, no communication) and takes its own role from the selected equilibrium. Writes "
-        "trajectory.csv, summary.json, trajectory.png and trajectory.gif to DIR.",
+        "cache, no communication) and takes its own role from the selected equilibrium. Writes the domain's "
+        "episode files to DIR (at least trajectory.csv and summary.json; figures with matplotlib).",
         epilog="examples:\n  egta plan collaborative-transport --mode closed-loop --out runs/closed\n"
         "  egta plan collaborative-transport --mode open-loop --param control_cost=2 --out runs/open",
         formatter_class=formatter,
     )
-    domain_options(plan, 3, None)
+    domain_options(plan)
     plan.add_argument(
         "--mode",
-        choices=["closed-loop", "open-loop", "random"],
+        choices=list(MODES),
         default="closed-loop",
         help="replan every switch, plan once, or uniform random roles (default: closed-loop)",
     )
     plan.add_argument(
         "--solver",
-        default="pure-then-replicator",
+        default=DEFAULT_PLAN_SOLVER,
         metavar="NAME",
-        help="solver (default: pure-then-replicator: every pure equilibrium, else replicator dynamics)",
+        help=f"{_SOLVER_HELP} (default: {DEFAULT_PLAN_SOLVER}: every pure equilibrium, else replicator dynamics)",
     )
-    plan.add_argument("--horizon", type=int, default=100, metavar="T", help="episode length in steps (default: 100)")
-    plan.add_argument("--seed", type=int, default=0, help="seed of the solver and the random baseline (default: 0)")
+    plan.add_argument("--horizon", type=_count(1), metavar="T", help="episode length in steps (default: the domain's)")
+    plan.add_argument(
+        "--seed", type=_count(0), default=0, help="seed of the solver and the random baseline (default: 0)"
+    )
     plan.add_argument("--no-gif", action="store_true", help="skip the animation (faster)")
     plan.add_argument("--out", required=True, type=Path, metavar="DIR", help="output folder")
     cache_options(plan)
@@ -220,28 +304,68 @@ def _build_parser() -> argparse.ArgumentParser:
 
     reproduce = commands.add_parser(
         "reproduce",
-        help="run the paper's experiment: random, open-loop and closed-loop roles, Table 1 and figures",
-        description="Run the paper's case study (collaborative transport): random roles averaged over N seeds, "
-        "open-loop (k=3, T_rs=33) and closed-loop (k=3, T_rs=5) planning over T=100 steps. Writes "
-        "DIR/costs.csv and DIR/costs.md (the paper's numbers beside ours) and each run's figures.",
-        epilog="example:\n  egta reproduce --out results --seeds 20",
+        help="run a domain's experiment (default: the paper's case study), with its table and figures",
+        description="Run the experiment a domain provides. The default domain is the one that registers the "
+        "paper's case study (collaborative transport): random roles over N seeds, open-loop and closed-loop "
+        "planning; it writes DIR/costs.csv and DIR/costs.md (the paper's numbers beside ours) and each run's "
+        "files and figures.",
+        epilog="examples:\n  egta reproduce --out results --seeds 20\n"
+        "  egta reproduce collaborative-transport --param control_cost=2 --out results-p3",
         formatter_class=formatter,
+    )
+    reproduce.add_argument(
+        "domain", nargs="?", metavar="DOMAIN", help="a domain that provides an experiment (default: see above)"
     )
     reproduce.add_argument(
         "--out", type=Path, default=Path("results"), metavar="DIR", help="output folder (default: results)"
     )
-    reproduce.add_argument("--seeds", type=int, default=20, metavar="N", help="random-baseline seeds (default: 20)")
+    reproduce.add_argument(
+        "--seeds", type=_count(1), default=20, metavar="N", help="random-baseline seeds (default: 20)"
+    )
     reproduce.add_argument(
         "--solver",
-        default="pure-then-replicator",
+        default=DEFAULT_PLAN_SOLVER,
         metavar="NAME",
-        help="solver (default: pure-then-replicator: every pure equilibrium, else replicator dynamics)",
+        help=f"{_SOLVER_HELP} (default: {DEFAULT_PLAN_SOLVER})",
     )
     reproduce.add_argument(
         "--param", action="append", default=[], metavar="NAME=VALUE", help="override a domain parameter"
     )
     reproduce.add_argument("--no-gif", action="store_true", help="skip the animations (faster)")
     return parser
+
+
+# ------------------------------------------------------------------------ output paths
+def _check_output_file(path: str | Path) -> Path:
+    """Refuse, before any work, an output file that cannot be written: bad suffix, a folder, no parent folder."""
+    path = Path(path)
+    if path.suffix.lower() not in SUFFIXES:
+        raise GameFormatError(
+            f"unknown file type {path.suffix or '(no suffix)'!r}; use one of {', '.join(SUFFIXES)}", source=str(path)
+        )
+    if path.is_dir():
+        raise EgtaError(f"{path}: is a folder; give a file name")
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise EgtaError(f"{path}: the folder {parent} does not exist (create it first)")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise EgtaError(f"{path}: the folder {parent} is not writable")
+    if path.exists() and not os.access(path, os.W_OK):
+        raise EgtaError(f"{path}: exists and is not writable")
+    return path
+
+
+def _prepare_output_folder(path: Path) -> Path:
+    """Create the output folder now (or refuse in one line), before any work is done."""
+    if path.exists() and not path.is_dir():
+        raise EgtaError(f"--out {path}: exists and is not a folder")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise EgtaError(f"--out {path}: cannot create the folder ({error.strerror or error})") from None
+    if not os.access(path, os.W_OK | os.X_OK):
+        raise EgtaError(f"--out {path}: the folder is not writable")
+    return path
 
 
 # ------------------------------------------------------------------------ output
@@ -260,10 +384,32 @@ def _support_text(strategy: np.ndarray, labels: Sequence[str]) -> str:
     return " + ".join(f"{strategy[k]:.4g} {labels[k]}" for k in support)
 
 
+def _progress_printer(label: str, *, always: bool = False, stream: Any = None) -> Callable[[int, int], None]:
+    """Progress on stderr: one updating line on a terminal; whole lines (every 10 %) in a log."""
+    stream = stream or sys.stderr
+    terminal = hasattr(stream, "isatty") and stream.isatty()
+    state = {"shown": False, "last_tenth": -1}
+
+    def progress(done: int, total: int) -> None:
+        if not (always or total >= 256 or state["shown"]):
+            return
+        state["shown"] = True
+        text = f"{label}: {done}/{total} profiles"
+        if terminal:
+            print(f"\r{text}", end="" if done < total else "\n", file=stream, flush=True)
+            return
+        tenth = 10 if done >= total else (10 * done) // max(total, 1)
+        if tenth > state["last_tenth"]:
+            state["last_tenth"] = tenth
+            print(text, file=stream, flush=True)
+
+    return progress
+
+
 def _command_plugins(host: PluginHost, args: argparse.Namespace) -> int:
     if args.format == "json":
         print(json.dumps({"plugins": [p.as_dict() for p in host.plugins]}, indent=1))
-        return 0
+        return EXIT_OK
     rows = [(p.name, p.distribution, p.version, ", ".join(p.provides) or "-", p.status) for p in host.plugins]
     sys.stdout.write(_table(["name", "distribution", "version", "provides", "status"], rows))
     for registry in (host.solvers, host.domains):
@@ -271,30 +417,67 @@ def _command_plugins(host: PluginHost, args: argparse.Namespace) -> int:
             for line in missing_optional(entry):
                 print(f"note: {line}")
     print(f"\nSkip plugins with {BLOCK_VARIABLE}=name1,name2; make failures errors with {STRICT_VARIABLE}=1.")
-    return 0
+    return EXIT_OK
 
 
-def _command_list(registry, kind: str) -> int:
+def _command_list(registry: Registry, kind: str) -> int:
     entries = list(registry)
     if not entries:
         print(f"no {kind}s installed (see 'egta plugins')")
-        return 0
+        return EXIT_OK
     sys.stdout.write(_table(["name", "summary"], [(e.name, e.summary) for e in entries]))
-    return 0
+    return EXIT_OK
 
 
-def _game_json(game: MetaGame) -> dict:
-    return {"players": list(game.players), "strategies": [list(s) for s in game.strategies], "shape": list(game.shape)}
+def _defaults_of(domain: object) -> PlanningDefaults:
+    return domain.planning_defaults if implements(domain, HasPlanningDefaults) else GENERIC_DEFAULTS
 
 
-def _result_json(result: SolverResult) -> dict:
+def _command_domain_params(host: PluginHost, name: str) -> int:
+    entry = host.domains.entry(name)
+    factory = entry.load_factory()
+    print(f"{name}: {entry.summary}")
+    if implements(factory, DescribesParameters):
+        rows = [
+            (p.name, "required" if p.default is None else p.default, p.unit or "-", p.description)
+            for p in factory.parameter_info()
+        ]
+        print()
+        sys.stdout.write(_table(["parameter", "default", "unit", "meaning"], rows))
+        print("\nSet any of them with --param NAME=VALUE (egta game, egta plan, egta reproduce).")
+    else:
+        print("\nThis domain does not describe its parameters (it has no parameter_info()); see its documentation.")
+    if implements(factory, HasPlanningDefaults) and isinstance(factory.planning_defaults, PlanningDefaults):
+        defaults = factory.planning_defaults
+        steps = ", ".join(f"{use} {value}" for use, value in defaults.steps_per_role.items())
+        print(f"Defaults: k={defaults.k}, steps per role: {steps}; horizon {defaults.horizon} steps.")
+    return EXIT_OK
+
+
+def _solver_factory(host: PluginHost, spec: str) -> Callable[[], Solver]:
+    """A factory for ``NAME[:key=value,...]``, checked now (name, option names and values)."""
+    name, raw = parse_spec(spec)
+    entry = host.solvers.entry(name)
+    options = convert_options("solver", name, entry.load_factory(), raw)
+    host.solver(name, **options)  # build once now: bad values are the user's error before any work
+
+    def build() -> Solver:
+        return host.solver(name, **options)
+
+    return build
+
+
+def _result_json(result: SolverResult) -> dict[str, Any]:
     return {
         "solver": result.solver,
+        "concept": result.concept,
         "equilibria": [
             {
                 "strategies": [s.tolist() for s in e.strategies],
                 "costs": e.costs.tolist(),
                 "regret": e.regret,
+                "player_regrets": e.player_regrets.tolist(),
+                "concept_gap": e.concept_gap,
             }
             for e in result.equilibria
         ],
@@ -306,51 +489,50 @@ def _result_json(result: SolverResult) -> dict:
     }
 
 
+def _csv_cell(value: object) -> str:
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return ""
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)
+
+
 def _command_solve(host: PluginHost, args: argparse.Namespace) -> int:
+    from egta_core.api import result_columns, result_rows, run_many
+
     game = load_game(args.game)
     game.require_complete("solving")
-    if args.time_limit <= 0:
-        raise EgtaError(f"--time-limit must be positive, got {args.time_limit:g}")
+    solvers: list[Solver] | None = None
     if args.solver:
-        solvers = [host.solver(name) for name in args.solver]
-    else:
-        solvers = [host.solver(entry.name) for entry in host.solvers]
-        solvers = [s for s in solvers if s.supports(game)]
-        if not solvers:
-            raise EgtaError(f"{args.game}: no installed solver supports this game (see 'egta solvers')")
-    results = []
-    for solver in solvers:
-        if args.format == "table":
-            print(f"running {solver.name} ...", file=sys.stderr, flush=True)
-        results.append(run_solver(solver, game, seed=args.seed, time_limit=args.time_limit, tolerance=args.tolerance))
+        specs = list(dict.fromkeys(args.solver))  # a repeated --solver runs once
+        solvers = [_solver_factory(host, spec)() for spec in specs]
+    if args.format == "table":
+        print(f"solving {args.game} ...", file=sys.stderr, flush=True)
+    results = run_many(game, solvers, seed=args.seed, time_limit=args.time_limit, tolerance=args.tolerance, host=host)
+    status = EXIT_OK if any(r.equilibria for r in results) else EXIT_INCOMPLETE
     if args.format == "json":
         print(json.dumps({"game": _game_json(game), "results": [_result_json(r) for r in results]}, indent=1))
-        return 0
-    players = list(game.players)
-    if args.format == "csv":
+    elif args.format == "csv":
         buffer = io.StringIO()
         writer = csv.writer(buffer, lineterminator="\n")
-        writer.writerow(
-            ["solver", "equilibrium"]
-            + [f"strategy:{p}" for p in players]
-            + [f"cost:{p}" for p in players]
-            + ["max_regret", "converged", "seconds", "status"]
-        )
-        for r in results:
-            if not r.equilibria:
-                writer.writerow(
-                    [r.solver, ""] + [""] * (2 * len(players)) + ["", r.converged, f"{r.seconds:.6g}", r.status]
-                )
-            for k, e in enumerate(r.equilibria):
-                writer.writerow(
-                    [r.solver, k]
-                    + [" ".join(repr(float(v)) for v in s) for s in e.strategies]
-                    + [repr(float(c)) for c in e.costs]
-                    + [repr(e.regret), r.converged, f"{r.seconds:.6g}", r.status]
-                )
+        writer.writerow(result_columns(game))
+        for row in result_rows(game, results):
+            writer.writerow([_csv_cell(v) for v in row])
         sys.stdout.write(buffer.getvalue())
-        return 0
-    rows = []
+    else:
+        _print_solve_table(game, results)
+    if status != EXIT_OK:
+        print("egta: no solver produced a profile (see the status and notes above)", file=sys.stderr)
+    return status
+
+
+def _game_json(game: MetaGame) -> dict[str, Any]:
+    return {"players": list(game.players), "strategies": [list(s) for s in game.strategies], "shape": list(game.shape)}
+
+
+def _print_solve_table(game: MetaGame, results: Sequence[SolverResult]) -> None:
+    players = list(game.players)
+    rows: list[list[object]] = []
     for r in results:
         if not r.equilibria:
             rows.append([r.solver, "-"] + ["-"] * (2 * len(players)) + ["-", r.converged, f"{r.seconds:.4f}", r.status])
@@ -374,19 +556,14 @@ def _command_solve(host: PluginHost, args: argparse.Namespace) -> int:
     for r in results:
         for line in ([r.message] if r.message else []) + r.notes:
             print(f"note: {r.solver}: {line}")
-    return 0
 
 
 def _command_convert(args: argparse.Namespace) -> int:
-    if Path(args.output).suffix.lower() not in SUFFIXES:  # fail before reading a large input
-        raise GameFormatError(
-            f"unknown file type {Path(args.output).suffix or '(no suffix)'!r}; use one of {', '.join(SUFFIXES)}",
-            source=args.output,
-        )
+    output = _check_output_file(args.output)  # fail before reading a large input
     game = load_game(args.input)
-    save_game(game, args.output)
-    print(f"wrote {args.output} ({game!r})", file=sys.stderr)
-    return 0
+    save_game(game, output)
+    print(f"wrote {output} ({game!r})", file=sys.stderr)
+    return EXIT_OK
 
 
 def _parameters(pairs: Sequence[str]) -> dict[str, str]:
@@ -399,25 +576,7 @@ def _parameters(pairs: Sequence[str]) -> dict[str, str]:
     return out
 
 
-def _check_counts(args: argparse.Namespace) -> None:
-    for option in ("k", "steps_per_role", "horizon", "seeds"):
-        value = getattr(args, option, None)
-        if value is not None and value < 1:
-            raise EgtaError(f"--{option.replace('_', '-')} must be at least 1, got {value}")
-
-
-def _progress_printer(label: str, always: bool = False):
-    state = {"start": time.perf_counter(), "shown": False}
-
-    def progress(done: int, total: int) -> None:
-        if always or total >= 256 or state["shown"]:
-            state["shown"] = True
-            print(f"\r{label}: {done}/{total} profiles", end="" if done < total else "\n", file=sys.stderr, flush=True)
-
-    return progress
-
-
-def _open_cache(args: argparse.Namespace):
+def _open_cache(args: argparse.Namespace) -> Any:
     from egta_core.sqlite_cache import SQLiteCache, default_cache_path
 
     if getattr(args, "no_cache", False):
@@ -425,113 +584,56 @@ def _open_cache(args: argparse.Namespace):
     return SQLiteCache(args.cache or default_cache_path())
 
 
-def _make_executor(args: argparse.Namespace):
-    """The executor the options ask for, and a function that shuts it down."""
-    chosen = [name for name in ("workers", "dask_local", "scheduler") if getattr(args, name, None)]
-    if len(chosen) > 1:
-        raise EgtaError("choose one of --workers, --dask-local and --scheduler")
-    if args.workers:
-        import concurrent.futures
-        import multiprocessing
-
-        pool = concurrent.futures.ProcessPoolExecutor(args.workers, mp_context=multiprocessing.get_context("spawn"))
-        return pool, pool.shutdown
-    if args.dask_local or args.scheduler:
-        try:
-            from distributed import Client, LocalCluster
-        except ImportError:
-            raise EgtaError("Dask is not installed; install it with: pip install 'egtakit[dask]'") from None
-        if args.dask_local:
-            cluster = LocalCluster(
-                n_workers=args.dask_local, threads_per_worker=1, processes=True, dashboard_address=None
-            )
-            client = Client(cluster)
-
-            def close() -> None:
-                client.close()
-                cluster.close()
-        else:
-            try:
-                client = Client(args.scheduler, timeout=10)
-            except OSError as error:
-                raise EgtaError(f"--scheduler {args.scheduler}: cannot connect ({error})") from None
-            close = client.close
-        return client.get_executor(), close
-    return None, lambda: None
+def _notes_for_domain(host: PluginHost, name: str) -> None:
+    for line in missing_optional(host.domains.entry(name)):
+        print(f"note: {line}", file=sys.stderr)
 
 
 def _command_game(host: PluginHost, args: argparse.Namespace) -> int:
-    from egta_core.builder import build_domain_metagame
-    from egta_core.cache import context_key
-    from egta_core.executor_build import SimulatorEvaluator, build_with_executor
+    from egta_core.builder import build_domain_game
+    from egta_core.executors import open_executor
 
-    _check_counts(args)
-    for option in ("workers", "dask_local", "batch_size"):
-        value = getattr(args, option)
-        if value is not None and value < 1:
-            raise EgtaError(f"--{option.replace('_', '-')} must be at least 1, got {value}")
-    if args.retries < 0:
-        raise EgtaError(f"--retries must be >= 0, got {args.retries}")
-    if Path(args.output).suffix.lower() not in SUFFIXES:
-        raise GameFormatError(
-            f"unknown file type {Path(args.output).suffix or '(no suffix)'!r}; use one of {', '.join(SUFFIXES)}",
-            source=args.output,
-        )
-    domain = host.domain(args.domain, **_parameters(args.param))
+    output = _check_output_file(args.output)
+    domain: Domain = host.domain(args.domain, **_parameters(args.param))
+    defaults = _defaults_of(domain)
+    k = args.k or defaults.k
+    steps = args.steps_per_role or defaults.steps_for("game")
     cache = _open_cache(args)
     start = time.perf_counter()
-    evaluator = getattr(domain, "evaluator", None)
-    if evaluator is None and not (args.workers or args.dask_local or args.scheduler):
-        game = build_domain_metagame(
-            domain, k=args.k, steps_per_role=args.steps_per_role, cache=cache, progress=_progress_printer(args.domain)
-        )
-        failed = {}
-        line = f"{game.num_profiles} profiles"
-    else:
-        if evaluator is None:
-            evaluator = SimulatorEvaluator(domain.simulator)
-        state = domain.initial_state()
-        version = getattr(domain, "version", None) or domain.simulator.version
-        context = context_key(domain.name, domain.parameters, version, state, args.steps_per_role)
-        executor, close = _make_executor(args)
+    with open_executor(args.workers, args.dask_local, args.scheduler) as chosen:
         try:
-            game, report = build_with_executor(
-                evaluator,
-                domain.roles,
-                state,
-                k=args.k,
-                steps_per_role=args.steps_per_role,
-                players=domain.players,
-                executor=executor,
+            game, report = build_domain_game(
+                domain,
+                k=k,
+                steps_per_role=steps,
                 cache=cache,
-                cache_context=context,
-                batch_size=args.batch_size,
+                executor=chosen.executor,
+                parallelism=chosen.workers,
+                unit_size=args.unit_size,
                 retries=args.retries,
-                progress=_progress_printer(args.domain, always=True),
-                title=f"{domain.name} role sequences, k={args.k}, steps per role={args.steps_per_role}",
+                progress=_progress_printer(args.domain, always=chosen.executor is not None),
             )
         finally:
-            close()
-            if hasattr(evaluator, "close"):
-                evaluator.close()
-        failed = report.failed
-        line = report.summary()
-    if not game.is_complete and Path(args.output).suffix.lower() == ".nfg":
+            if implements(domain, HasEvaluator) and implements(domain.evaluator, Closeable):
+                domain.evaluator.close()
+    if not game.is_complete and output.suffix.lower() == ".nfg":
+        for label, message in report.failed.items():
+            print(f"egta: failed profile {label}: {message}", file=sys.stderr)
         raise EgtaError(
-            f"{args.output}: the game is incomplete ({len(failed)} profiles failed) and .nfg cannot "
-            "hold missing profiles; write .json or .csv"
+            f"{output}: {len(report.failed)} profiles failed and .nfg cannot hold missing profiles; "
+            "nothing was written (the finished profiles are in the cache: rerun with -o GAME.json or .csv)"
         )
-    save_game(game, args.output)
-    print(f"wrote {args.output}: {game!r}; {line}; {time.perf_counter() - start:.3f} s", file=sys.stderr)
-    if failed:
-        for label, message in failed.items():
+    save_game(game, output)
+    print(f"wrote {output}: {game!r}; {report.summary()}; {time.perf_counter() - start:.3f} s", file=sys.stderr)
+    if report.failed:
+        for label, message in report.failed.items():
             print(f"egta: failed profile {label}: {message}", file=sys.stderr)
         print(
-            f"egta: {len(failed)} profiles failed after {args.retries} retries; the game is marked incomplete",
+            f"egta: {len(report.failed)} profiles failed after {args.retries} retries; the game is marked incomplete",
             file=sys.stderr,
         )
-        return 1
-    return 0
+        return EXIT_INCOMPLETE
+    return EXIT_OK
 
 
 def _command_cache(args: argparse.Namespace) -> int:
@@ -549,28 +651,31 @@ def _command_cache(args: argparse.Namespace) -> int:
             )
         else:
             print(f"{path}: cleared {cache.clear()} profiles")
-    return 0
+    return EXIT_OK
 
 
 def _command_plan(host: PluginHost, args: argparse.Namespace) -> int:
     from egta_core.episode import run_episode
+    from egta_core.episode_files import write_episode
     from egta_core.planner import RecedingHorizonPlanner
 
-    _check_counts(args)
-    steps = args.steps_per_role or (33 if args.mode == "open-loop" else 5)
+    out = _prepare_output_folder(args.out)
     params = _parameters(args.param)
-    world = host.domain(args.domain, **params)  # validates the name and parameters first
-    writer = getattr(world, "write_episode", None)
-    if writer is None:  # say so before running the episode, not after
-        raise EgtaError(f"domain {args.domain!r} cannot write episodes (it has no write_episode method)")
-    if args.mode != "random":
-        host.solver(args.solver)
+    world: Domain = host.domain(args.domain, **params)  # validates the name and parameters first
+    if world.simulator is None:
+        raise EgtaError(f"domain {args.domain!r} has no batch-first simulator, so it cannot run episodes")
+    defaults = _defaults_of(world)
+    k = args.k or defaults.k
+    steps = args.steps_per_role or defaults.steps_for(args.mode)
+    horizon = args.horizon or defaults.horizon
+    make_solver = _solver_factory(host, args.solver) if args.mode != "random" else None
+    _notes_for_domain(host, args.domain)
     planners = [
         RecedingHorizonPlanner(
             host.domain(args.domain, **params),  # each robot its own model of the world
             i,
-            solver=host.solver(args.solver) if args.mode != "random" else None,
-            k=args.k,
+            solver=make_solver() if make_solver else None,
+            k=k,
             steps_per_role=steps,
             mode=args.mode,
             seed=args.seed,
@@ -578,27 +683,54 @@ def _command_plan(host: PluginHost, args: argparse.Namespace) -> int:
         )
         for i in range(len(world.roles))
     ]
-    episode = run_episode(world, planners, horizon=args.horizon, steps_per_role=steps)
-    summary = writer(episode, args.out, title=f"{args.mode}, k={args.k}, T_rs={steps}", gif=not args.no_gif)
-    plans = summary.get("plan_seconds") or [0.0]
-    print(
-        f"{args.mode}: player costs {[round(c, 2) for c in summary['player_costs']]}, team cost "
-        f"{summary.get('team_cost', float('nan')):.2f}, success {summary.get('success')}, collisions "
-        f"{summary.get('collisions')}, median plan {1e3 * sorted(plans)[len(plans) // 2]:.2f} ms; wrote {args.out}/"
+    episode = run_episode(world, planners, horizon=horizon, steps_per_role=steps)
+    summary = write_episode(world, episode, out, title=f"{args.mode}, k={k}, T_rs={steps}", gif=not args.no_gif)
+    for note in summary.get("notes", []):
+        print(f"note: {note}", file=sys.stderr)
+    plans = sorted(summary["plan_seconds"]) or [0.0]
+    extra = "".join(
+        f", {key.replace('_', ' ')} {summary[key]:.2f}"
+        if isinstance(summary[key], float)
+        else f", {key} {summary[key]}"
+        for key in ("team_cost", "success", "collisions")
+        if key in summary
     )
-    return 0
+    print(
+        f"{args.mode}: player costs {[round(float(c), 2) for c in summary['player_costs']]}{extra}, "
+        f"median plan {1e3 * plans[len(plans) // 2]:.2f} ms; wrote {out}/"
+    )
+    return EXIT_OK
+
+
+def _experiment_domain(host: PluginHost) -> str:
+    """The domain ``egta reproduce`` runs when none is named: the one registered with ``experiment=True``."""
+    marked = [e for e in host.domains if e.metadata.get("experiment")]
+    if not marked:
+        raise EgtaError("no installed domain provides an experiment; name one: egta reproduce DOMAIN")
+    own = [e for e in marked if e.distribution == "egtakit"]
+    if len(own) == 1:
+        return own[0].name
+    if len(marked) == 1:
+        return marked[0].name
+    raise EgtaError("several domains provide experiments: " + ", ".join(e.name for e in marked) + "; name one")
 
 
 def _command_reproduce(host: PluginHost, args: argparse.Namespace) -> int:
-    _check_counts(args)
-    domain = host.domain("collaborative-transport", **_parameters(args.param))
-    host.solver(args.solver)
-    domain.reproduce(lambda: host.solver(args.solver), args.out, seeds=args.seeds, gif=not args.no_gif)
-    print((args.out / "costs.md").read_text())
-    return 0
+    name = args.domain or _experiment_domain(host)
+    domain = host.domain(name, **_parameters(args.param))
+    if not implements(domain, Experiment):
+        raise EgtaError(f"domain {name!r} provides no experiment (it has no reproduce method)")
+    out = _prepare_output_folder(args.out)
+    make_solver = _solver_factory(host, args.solver)
+    _notes_for_domain(host, name)
+    domain.reproduce(make_solver, out, seeds=args.seeds, gif=not args.no_gif)
+    table = out / "costs.md"
+    if table.exists():
+        print(table.read_text(encoding="utf-8"))
+    return EXIT_OK
 
 
-def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+def _show_warning(message: Any, category: Any, filename: Any, lineno: Any, file: Any = None, line: Any = None) -> None:
     print(f"egta: warning: {message}", file=sys.stderr)
 
 
@@ -621,7 +753,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "solvers":
             return _command_list(host.solvers, "solver")
         if args.command == "domains":
-            return _command_list(host.domains, "domain")
+            return _command_domain_params(host, args.params) if args.params else _command_list(host.domains, "domain")
         if args.command == "solve":
             return _command_solve(host, args)
         if args.command == "game":
@@ -630,11 +762,16 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _command_plan(host, args)
         if args.command == "reproduce":
             return _command_reproduce(host, args)
+    except PluginBugError as error:
+        if error.traceback_text:
+            sys.stderr.write(error.traceback_text)
+        print(f"egta: plugin error: {error}", file=sys.stderr)
+        return EXIT_PLUGIN_BUG
     except EgtaError as error:
         print(f"egta: error: {error}", file=sys.stderr)
         return EXIT_USER_ERROR
     except BrokenPipeError:
-        return 0
+        return EXIT_OK
     parser.error(f"unknown command {args.command!r}")
     return EXIT_USER_ERROR
 

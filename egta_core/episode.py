@@ -14,7 +14,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from egta_core.simulator import Domain
+from egta_core.contracts import Domain, EpisodeEnd, PlanningProvider, implements
+from egta_core.errors import EgtaError
 
 RoleProvider = Callable[[np.ndarray, int], int]
 
@@ -77,11 +78,13 @@ def run_episode(
         Steps between role switches.
     is_done : callable, optional
         ``is_done(state) -> bool`` ends the episode early; default: the domain's
-        ``is_done`` method if it has one.
+        ``is_done`` method if it has one (:class:`~egta_core.contracts.EpisodeEnd`).
     """
     simulator = domain.simulator
-    if is_done is None:
-        is_done = getattr(domain, "is_done", None)
+    if simulator is None:
+        raise EgtaError(f"domain {domain.name!r} has no batch-first simulator, so it cannot run episodes")
+    if is_done is None and implements(domain, EpisodeEnd):
+        is_done = domain.is_done
     state = domain.initial_state()
     states, roles, costs = [state], [], []
     switches, plan_seconds = [], []
@@ -95,7 +98,7 @@ def run_episode(
                 before = time.perf_counter()
                 current[i] = int(provider(state.copy(), step))
                 seconds.append(time.perf_counter() - before)
-            if any(getattr(p, "mode", "") != "random" and _replanned(p, step) for p in providers):
+            if any(implements(p, PlanningProvider) and p.replanned_at(step) for p in providers):
                 plan_seconds.append(max(seconds))
             switches.append({"step": step, "roles": [domain.roles[i][r] for i, r in enumerate(current)]})
         new_state, cost = simulator.advance(state[None, :], current[None, :].copy(), 1)
@@ -111,8 +114,3 @@ def run_episode(
         switches,
         plan_seconds,
     )
-
-
-def _replanned(provider, step: int) -> bool:
-    history = getattr(provider, "history", None)
-    return bool(history) and history[-1].step == step

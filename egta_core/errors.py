@@ -61,10 +61,6 @@ class IncompleteGameError(EgtaError):
     """A game has profiles without costs (NaN) and the operation needs all of them."""
 
 
-class UnsupportedGameError(EgtaError):
-    """A solver was asked to solve a game it declares it does not support."""
-
-
 class UnknownNameError(EgtaError, KeyError):
     """A solver, domain or parameter name is not known; the message suggests close ones."""
 
@@ -96,5 +92,13 @@ class PluginLoadError(EgtaError):
     """A plugin failed to import or register (raised in strict mode only)."""
 
 
-class SolverTimeoutError(EgtaError):
-    """A solver did not return within its time limit."""
+class PluginBugError(EgtaError):
+    """A plugin's own code failed while egtakit used it as documented (not the user's fault).
+
+    The ``egta`` command prints :attr:`traceback_text` and the message, and exits with
+    status 3, so the report can go to the plugin's authors.
+    """
+
+    def __init__(self, message: str, traceback_text: str = "") -> None:
+        super().__init__(message)
+        self.traceback_text = traceback_text

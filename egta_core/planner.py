@@ -36,12 +36,10 @@ import numpy as np
 
 from egta_core.builder import build_domain_metagame
 from egta_core.cache import MemoryCache
+from egta_core.contracts import MODES, Domain, Mode
 from egta_core.errors import EgtaError
 from egta_core.game import MetaGame
-from egta_core.simulator import Domain
 from egta_core.solver import EQUILIBRIUM_TOLERANCE, Equilibrium, Solver, SolverResult, run_solver
-
-MODES = ("closed-loop", "open-loop", "random")
 
 
 def select_equilibrium(result: SolverResult, tolerance: float = EQUILIBRIUM_TOLERANCE) -> Equilibrium:
@@ -100,7 +98,7 @@ class RecedingHorizonPlanner:
     solver: Solver | None = None
     k: int = 3
     steps_per_role: int = 5
-    mode: str = "closed-loop"
+    mode: Mode = "closed-loop"
     seed: int = 0
     time_limit: float | None = None
     cache: MemoryCache | None = None
@@ -157,3 +155,7 @@ class RecedingHorizonPlanner:
         return self._sequence[min(segment, self.k - 1)]
 
     __call__ = role
+
+    def replanned_at(self, step: int) -> bool:
+        """Whether this planner ran a plan at ``step`` (:class:`~egta_core.contracts.PlanningProvider`)."""
+        return self.mode != "random" and bool(self.history) and self.history[-1].step == step

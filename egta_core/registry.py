@@ -10,12 +10,14 @@ from __future__ import annotations
 
 import importlib
 import re
+import traceback
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from egta_core.errors import DuplicateNameError, EgtaError, UnknownNameError
+from egta_core.errors import DuplicateNameError, EgtaError, PluginBugError, UnknownNameError
 from egta_core.hookspecs import hookimpl
+from egta_core.options import check_options
 
 _NAME = re.compile(r"^[a-z0-9][a-z0-9._-]*$")
 
@@ -158,13 +160,31 @@ class Registry:
             raise UnknownNameError(self.kind, name, self._entries) from None
 
     def create(self, name: str, **parameters: Any) -> Any:
-        """Build the object registered as ``name`` with ``parameters``."""
+        """Build the object registered as ``name`` with ``parameters``.
+
+        Option names are checked against the factory's signature first (a user error,
+        :class:`~egta_core.errors.UnknownNameError`); a ``ValueError`` or
+        :class:`~egta_core.errors.EgtaError` from the factory is the user's too (a bad
+        value). Anything else the factory raises — a ``TypeError`` from inside a factory
+        that accepted its options, say — is that plugin's bug:
+        :class:`~egta_core.errors.PluginBugError`, with the traceback.
+        """
         entry = self.entry(name)
         factory = entry.load_factory()
+        check_options(self.kind, name, factory, parameters)
         try:
             instance = factory(**parameters)
-        except TypeError as error:
-            raise EgtaError(f"{self.kind} {name!r}: bad parameters {sorted(parameters)}: {error}") from None
+        except EgtaError:
+            raise
+        except ValueError as error:
+            raise EgtaError(f"{self.kind} {name!r}: {error}") from None
+        except Exception as error:
+            raise PluginBugError(
+                f"{self.kind} {name!r} from plugin {entry.plugin!r} (distribution {entry.distribution or 'unknown'!r}) "
+                f"raised {type(error).__name__}: {error} while being built with {dict(parameters)!r}; "
+                "this is a bug in that plugin: please report it to its authors",
+                traceback.format_exc(),
+            ) from error
         try:
             instance.name = name  # the registered name is the one users see and type
         except AttributeError:

@@ -11,39 +11,20 @@ Array conventions:
   player holding its role, and returns the new states and each player's accumulated
   cost, ``(B, N)``, lower is better.
 
-The builder (:mod:`egta_core.builder`), not the domain, enumerates profiles and batches
-them; :func:`egta_core.testing.check_simulator` checks a simulator against this contract.
+The protocols themselves live in :mod:`egta_core.contracts` (re-exported here). The builder
+(:mod:`egta_core.builder`), not the domain, enumerates profiles and batches them;
+:func:`egta_core.testing.check_simulator` checks a simulator against this contract.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
-from typing import Any, Protocol, runtime_checkable
+from collections.abc import Sequence
 
 import numpy as np
 
+from egta_core.contracts import Domain, Simulator, TerminalCost, implements
 
-@runtime_checkable
-class Simulator(Protocol):
-    """A batch-first, deterministic simulator of a dynamic game.
-
-    Attributes
-    ----------
-    num_players : int
-        ``N``.
-    state_size : int
-        Length ``n`` of a state vector.
-    version : str
-        Changes whenever the simulator's numbers could change; part of every cache key.
-    """
-
-    num_players: int
-    state_size: int
-    version: str
-
-    def advance(self, states: np.ndarray, roles: np.ndarray, steps: int) -> tuple[np.ndarray, np.ndarray]:
-        """Advance ``states (B, n)`` by ``steps`` with ``roles (B, N)`` held; return ``(states, costs (B, N))``."""
-        ...
+__all__ = ["Domain", "RoleSet", "Simulator", "terminal_costs"]
 
 
 class RoleSet(tuple):
@@ -72,37 +53,8 @@ class RoleSet(tuple):
         return tuple(len(r) for r in self)
 
 
-@runtime_checkable
-class Domain(Protocol):
-    """A registered domain: a simulator, each player's roles, and an initial state.
-
-    Attributes
-    ----------
-    name : str
-        The registry name.
-    simulator : Simulator
-    roles : RoleSet (or any sequence of sequences of str)
-        ``roles[i]`` are player ``i``'s role names (players may have different roles).
-    players : sequence of str
-        Player names.
-    parameters : Mapping[str, Any]
-        Every parameter that changes the simulation (part of every cache key).
-    """
-
-    name: str
-    simulator: Simulator
-    roles: Sequence[Sequence[str]]
-    players: Sequence[str]
-    parameters: Mapping[str, Any]
-
-    def initial_state(self) -> np.ndarray:
-        """The state at time 0, shape ``(n,)``."""
-        ...
-
-
 def terminal_costs(simulator: Simulator, states: np.ndarray) -> np.ndarray:
     """The simulator's cost-to-go estimate at the end of a look-ahead, ``(B, N)`` (zeros if it has none)."""
-    method = getattr(simulator, "terminal_cost", None)
-    if method is None:
+    if not implements(simulator, TerminalCost):
         return np.zeros((len(states), simulator.num_players))
-    return np.asarray(method(states), dtype=float)
+    return np.asarray(simulator.terminal_cost(states), dtype=float)

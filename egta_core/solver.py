@@ -7,7 +7,11 @@ A solver is any object with
 - ``requirement: str``: what ``supports`` demands, in words (for the "unsupported"
   message);
 - ``solve(game, *, seed, deadline) -> SolverOutput``: candidate mixed profiles;
-- optionally ``prepare()``: one-off set-up (imports), run before the timed call.
+- optionally ``prepare()``: one-off set-up (imports), run before the timed call
+  (:class:`~egta_core.contracts.Preparable`);
+- optionally ``concept``: the solution concept it computes
+  (:class:`~egta_core.contracts.SolutionConcept`, default :data:`egta_core.concepts.NASH`);
+  ``converged`` is judged by that concept's gap, and Nash regret is reported for all.
 
 ``seed`` is an int for every random choice; ``deadline`` is a
 :func:`time.monotonic` value (or ``None``) the solver should stop by. A solver that
@@ -26,12 +30,18 @@ import time
 import traceback
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Protocol, runtime_checkable
+from typing import Literal, Protocol, runtime_checkable
 
 import numpy as np
 
+from egta_core.concepts import NASH
+from egta_core.contracts import DeclaresConcept, Preparable, SolutionConcept, implements
 from egta_core.errors import EgtaError, InvalidProfileError
 from egta_core.game import MetaGame
+
+#: What :attr:`SolverResult.status` may be.
+Status = Literal["ok", "not-converged", "timeout", "unsupported", "error"]
+STATUSES: tuple[Status, ...] = ("ok", "not-converged", "timeout", "unsupported", "error")
 
 #: Two equilibria closer than this (max-norm over all probabilities) are one.
 DEDUPLICATION_DISTANCE = 1e-6
@@ -89,13 +99,16 @@ class Equilibrium:
     player_regrets : numpy.ndarray
         Each player's gain from its best deviation, shape ``(N,)``.
     regret : float
-        ``max(player_regrets)``.
+        ``max(player_regrets)`` (Nash regret, whatever the solver's concept).
+    concept_gap : float
+        The gap under the solver's solution concept (equal to ``regret`` for Nash).
     """
 
     strategies: tuple[np.ndarray, ...]
     costs: np.ndarray
     player_regrets: np.ndarray
     regret: float
+    concept_gap: float = float("nan")
 
     @property
     def is_pure(self) -> bool:
@@ -111,28 +124,41 @@ class Equilibrium:
 class SolverResult:
     """A solver's judged answer on one game.
 
-    ``status`` is one of ``"ok"``, ``"not-converged"``, ``"timeout"``,
-    ``"unsupported"``, ``"error"``.
+    ``status`` is one of :data:`STATUSES`: ``"ok"``, ``"not-converged"``, ``"timeout"``,
+    ``"unsupported"``, ``"error"``; ``concept`` names the solution concept the answers
+    were judged by (``"nash"`` unless the solver declares another).
     """
 
     solver: str
     equilibria: list[Equilibrium]
     converged: bool
     seconds: float
-    status: str = "ok"
+    status: Status = "ok"
     message: str = ""
     notes: list[str] = field(default_factory=list)
+    concept: str = "nash"
 
 
-def score_profile(game: MetaGame, profile: Sequence[np.ndarray]) -> Equilibrium:
-    """Validate one profile and compute its expected costs and regrets."""
+def solution_concept(solver: object) -> SolutionConcept:
+    """The concept ``solver`` declares (:class:`~egta_core.contracts.DeclaresConcept`), else Nash."""
+    if not implements(solver, DeclaresConcept):
+        return NASH
+    if not implements(solver.concept, SolutionConcept):
+        raise EgtaError(f"solver's concept {solver.concept!r} is not a SolutionConcept (name and gap(game, profile))")
+    return solver.concept
+
+
+def score_profile(game: MetaGame, profile: Sequence[np.ndarray], concept: SolutionConcept = NASH) -> Equilibrium:
+    """Validate one profile and compute its expected costs, regrets and gap under ``concept``."""
     mixed = game.mixed_profile(profile)
     deviations = game.deviation_costs(mixed)
     costs = np.array([d @ m for d, m in zip(deviations, mixed, strict=True)])
     regrets = np.array([max(0.0, float(c - d.min())) for c, d in zip(costs, deviations, strict=True)])
     for array in (*mixed, costs, regrets):
         array.flags.writeable = False
-    return Equilibrium(tuple(mixed), costs, regrets, float(regrets.max()))
+    regret = float(regrets.max())
+    gap = regret if concept is NASH or concept.name == "nash" else float(concept.gap(game, mixed))
+    return Equilibrium(tuple(mixed), costs, regrets, regret, gap)
 
 
 def deduplicate(equilibria: Sequence[Equilibrium], distance: float = DEDUPLICATION_DISTANCE) -> list[Equilibrium]:
@@ -224,6 +250,7 @@ def run_solver(
     SolverResult
     """
     game.require_complete(f"solver {solver.name!r}")
+    concept = solution_concept(solver)
     if not solver.supports(game):
         return SolverResult(
             solver.name,
@@ -231,14 +258,14 @@ def run_solver(
             False,
             0.0,
             status="unsupported",
+            concept=concept.name,
             message=f"{solver.name} does not support this game ({solver.requirement})",
         )
-    prepare = getattr(solver, "prepare", None)
-    if callable(prepare):
-        prepare()  # imports and set-up, outside the timed call and before any fork
+    if implements(solver, Preparable):
+        solver.prepare()  # imports and set-up, outside the timed call and before any fork
     start = time.perf_counter()
     try:
-        if time_limit is not None and not getattr(solver, "checks_deadline", True):
+        if time_limit is not None and not solver.checks_deadline:
             output = _solve_in_child(solver, game, seed, time_limit)
             if output is None:
                 seconds = time.perf_counter() - start
@@ -248,13 +275,22 @@ def run_solver(
                     False,
                     seconds,
                     status="timeout",
+                    concept=concept.name,
                     message=f"{solver.name} did not return within {time_limit:g} s and was stopped",
                 )
         else:
             deadline = None if time_limit is None else time.monotonic() + time_limit
             output = solver.solve(game, seed=seed, deadline=deadline)
     except EgtaError as error:
-        return SolverResult(solver.name, [], False, time.perf_counter() - start, status="error", message=str(error))
+        return SolverResult(
+            solver.name,
+            [],
+            False,
+            time.perf_counter() - start,
+            status="error",
+            concept=concept.name,
+            message=str(error),
+        )
     except Exception as error:  # a plugin's bug must not take the other solvers down
         return SolverResult(
             solver.name,
@@ -262,11 +298,12 @@ def run_solver(
             False,
             time.perf_counter() - start,
             status="error",
+            concept=concept.name,
             message=f"{type(error).__name__}: {error}".strip().splitlines()[0],
         )
     seconds = time.perf_counter() - start
     try:
-        scored = [score_profile(game, profile) for profile in output.profiles]
+        scored = [score_profile(game, profile, concept) for profile in output.profiles]
     except InvalidProfileError as error:
         return SolverResult(
             solver.name,
@@ -274,18 +311,22 @@ def run_solver(
             False,
             seconds,
             status="error",
+            concept=concept.name,
             message=f"{solver.name} returned an invalid profile: {error}",
         )
     equilibria = deduplicate(scored)
-    converged = bool(output.converged) and all(e.regret <= tolerance for e in equilibria)
+    converged = bool(output.converged) and all(e.concept_gap <= tolerance for e in equilibria)
     notes = list(output.notes)
     if output.converged and not converged:
-        worst = max(e.regret for e in equilibria)
-        notes.append(f"returned a profile with regret {worst:.3g} > {tolerance:g}: not an equilibrium")
-    status = "ok" if converged else "not-converged"
+        worst = max(e.concept_gap for e in equilibria)
+        if concept.name == "nash":
+            notes.append(f"returned a profile with regret {worst:.3g} > {tolerance:g}: not an equilibrium")
+        else:
+            notes.append(f"returned a profile with {concept.name} gap {worst:.3g} > {tolerance:g}: not a solution")
+    status: Status = "ok" if converged else "not-converged"
     if not equilibria:
         notes.append("found no equilibrium")
-    return SolverResult(solver.name, equilibria, converged, seconds, status=status, notes=notes)
+    return SolverResult(solver.name, equilibria, converged, seconds, status=status, notes=notes, concept=concept.name)
 
 
 def run_solvers(

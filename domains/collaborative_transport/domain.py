@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from egta_core.contracts import ParameterInfo, PlanningDefaults
+from egta_core.episode import Episode
 from egta_core.simulator import RoleSet
+from egta_core.solver import Solver
 
 from .parameters import TransportParameters
 from .simulator import ROLES, TransportSimulator
@@ -40,13 +44,25 @@ class CollaborativeTransport:
         """The start state (rod bottom-left, humans at their starts)."""
         return self.simulator.initial_state()
 
-    def write_episode(self, episode, out, title: str = "", gif: bool = True) -> dict:
+    #: The paper's settings: open-loop plans k = 3 segments of 33 steps, closed-loop replans every 5, T = 100.
+    planning_defaults = PlanningDefaults(
+        k=3, steps_per_role={"game": 33, "open-loop": 33, "closed-loop": 5, "random": 5}, horizon=100
+    )
+
+    @classmethod
+    def parameter_info(cls) -> list[ParameterInfo]:
+        """Every ``--param`` with its default, unit and meaning."""
+        return TransportParameters.info()
+
+    def write_episode(self, episode: Episode, out: Path, *, title: str = "", gif: bool = True) -> dict[str, Any]:
         """Write ``trajectory.csv``, ``summary.json``, ``trajectory.png`` and ``trajectory.gif``."""
         from .report import write_episode
 
         return write_episode(self, episode, out, title=title, gif=gif)
 
-    def reproduce(self, solver_factory, out, *, seeds: int = 20, gif: bool = True) -> list[dict]:
+    def reproduce(
+        self, solver_factory: Callable[[], Solver], out: Path, *, seeds: int = 20, gif: bool = True
+    ) -> list[dict[str, Any]]:
         """The paper's experiment with this domain's parameters; see ``experiment.reproduce``."""
         from .experiment import reproduce
 

@@ -51,25 +51,22 @@ def reproduce(
 
     Returns the rows of the cost table.
     """
-    from .report import plot_trajectory, summarize, write_episode
+    from .report import write_episode
 
     out.mkdir(parents=True, exist_ok=True)
     rows = []
     random_summaries = []
+    notes: set[str] = set()
     start = time.perf_counter()
     for seed in range(seeds):
         domain, episode = run_method(domain_factory, "random", solver_factory, seed=seed)
-        summary = summarize(domain, episode)
-        random_summaries.append(summary)
         folder = out / f"random-seed{seed}"
-        if seed == 0:
-            write_episode(domain, episode, folder, title=f"random roles (seed {seed})", gif=gif)
-        else:
-            folder.mkdir(parents=True, exist_ok=True)
-            plot_trajectory(domain, episode, folder / "trajectory.png", f"random roles (seed {seed})")
+        summary = write_episode(domain, episode, folder, title=f"random roles (seed {seed})", gif=gif)
+        notes.update(summary.get("notes", []))
+        random_summaries.append(summary)
         print(
-            f"random seed {seed + 1}/{seeds}: costs {np.round(summary['player_costs'], 1).tolist()}, "
-            f"success {summary['success']}",
+            f"random seed {seed} ({seed + 1} of {seeds}): costs {np.round(summary['player_costs'], 1).tolist()}, "
+            f"success {summary['success']}; wrote {folder}/",
             file=log,
             flush=True,
         )
@@ -88,6 +85,7 @@ def reproduce(
     for mode in ("open-loop", "closed-loop"):
         domain, episode = run_method(domain_factory, mode, solver_factory)
         summary = write_episode(domain, episode, out / mode, title=mode, gif=gif)
+        notes.update(summary.get("notes", []))
         rows.append(
             _row(
                 mode,
@@ -108,6 +106,8 @@ def reproduce(
         )
     write_text_atomic(out / "costs.csv", _csv(rows))
     write_text_atomic(out / "costs.md", _markdown(rows))
+    for note in sorted(notes):
+        print(f"note: {note}", file=log)
     print(f"wrote {out}/costs.csv, costs.md and figures in {time.perf_counter() - start:.1f} s", file=log)
     return rows
 

@@ -16,6 +16,7 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
+from egta_core.contracts import ParameterInfo
 from egta_core.errors import EgtaError, UnknownNameError
 
 
@@ -131,3 +132,52 @@ class TransportParameters:
     def as_dict(self) -> dict[str, float]:
         """Every parameter, by name."""
         return dataclasses.asdict(self)
+
+    @classmethod
+    def info(cls) -> list[ParameterInfo]:
+        """Every parameter with its default, unit and meaning (``egta domains --params``)."""
+        defaults = cls()
+        return [ParameterInfo(name, getattr(defaults, name), *DESCRIPTIONS[name]) for name in cls.names()]
+
+
+#: Unit and meaning of every parameter (a test checks that each field has an entry).
+DESCRIPTIONS: dict[str, tuple[str, str]] = {
+    "dt": ("s", "integration time step"),
+    "rod_length": ("m", "length of the carried rod"),
+    "rod_mass": ("kg", "rod mass; its inertia is rod_mass * rod_length**2 / 12 (the paper's rod is massless)"),
+    "rod_drag": ("N s/m", "friction on the carried rod (not in the paper)"),
+    "rod_angular_drag": ("N m s", "rotational friction of the rod (not in the paper)"),
+    "start_x": ("m", "rod midpoint at t = 0, x"),
+    "start_y": ("m", "rod midpoint at t = 0, y"),
+    "start_angle": ("rad", "rod angle at t = 0, from the horizontal"),
+    "goal_x": ("m", "rod midpoint goal, x (each robot's goal is its end of the rod placed there, level)"),
+    "goal_y": ("m", "rod midpoint goal, y"),
+    "goal_radius": ("m", "the episode ends when the midpoint is this close to its goal"),
+    "human1_start_x": ("m", "human 1 start, x (walks left to right)"),
+    "human1_start_y": ("m", "human 1 start, y"),
+    "human1_goal_x": ("m", "human 1 goal, x"),
+    "human1_goal_y": ("m", "human 1 goal, y"),
+    "human2_start_x": ("m", "human 2 start, x (walks from bottom-right to top-left)"),
+    "human2_start_y": ("m", "human 2 start, y"),
+    "human2_goal_x": ("m", "human 2 goal, x"),
+    "human2_goal_y": ("m", "human 2 goal, y"),
+    "human_attraction": ("N/m", "p^h_1 of the paper: attraction of each human to its goal"),
+    "human_repulsion": ("N m", "p^h_2 of the paper: repulsion of each human from each robot"),
+    "human_damping": ("1/s", "velocity damping of the humans (not in the paper)"),
+    "human_max_speed": ("m/s", "speed cap of the humans"),
+    "goal_gain": ("N", "magnitude of u^g, the push toward the robot's own goal"),
+    "velocity_damping": ("N s/m", "damping of the robot end's velocity in u^g"),
+    "orientation_gain": ("N m/rad", "gain of u^o, which levels the rod"),
+    "orientation_damping": ("N m s/rad", "angular damping in u^o"),
+    "avoidance_gain": ("N m", "gain of u^ca, the potential-field push away from humans"),
+    "avoidance_radius": ("m", "humans farther than this are ignored by u^ca"),
+    "weight_distance": ("m", "w = clip(1 - distance to goal / weight_distance, 0, 1) blends the leader's terms"),
+    "beta": ("", "the follower copies beta of its leader's control (0 < beta < 1)"),
+    "max_force": ("N", "each robot's force is saturated to this norm"),
+    "time_cost": ("1/step", "p1: cost per step"),
+    "proximity_cost": ("m/step", "p2: cost per step times 1 / (least rod-human distance)"),
+    "control_cost": ("1/(N step)", "p3: cost per step times the norm of the robot's own force"),
+    "min_distance": ("m", "d_h is floored at this inside 1 / d_h"),
+    "collision_distance": ("m", "a rod-human distance below this counts as a collision"),
+    "terminal_speed": ("m/s", "cost-to-go at the look-ahead end = p1 * distance left / (terminal_speed * dt)"),
+}

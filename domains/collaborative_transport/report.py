@@ -10,6 +10,7 @@ import numpy as np
 
 from egta_core.atomic import write_bytes_atomic, write_text_atomic
 from egta_core.episode import Episode
+from egta_core.episode_files import NO_MATPLOTLIB, matplotlib_available
 
 ROLE_COLOURS = {"leader": "#d62728", "follower": "#1f77b4"}
 HUMAN_COLOURS = ("#e6b800", "#2ca02c")
@@ -184,6 +185,8 @@ def write_episode(domain, episode: Episode, out: Path, title: str = "", gif: boo
     summary = summarize(domain, episode)
     write_text_atomic(out / "trajectory.csv", trajectory_csv(domain, episode))
     write_text_atomic(out / "summary.json", json.dumps(summary, indent=1) + "\n")
+    if not matplotlib_available():
+        return {**summary, "notes": [NO_MATPLOTLIB]}
     plot_trajectory(domain, episode, out / "trajectory.png", title)
     if gif:
         animate_trajectory(domain, episode, out / "trajectory.gif", title)

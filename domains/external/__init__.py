@@ -20,6 +20,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from egta_core.blackbox import JsonLinesSimulator
+from egta_core.contracts import ParameterInfo
 from egta_core.errors import EgtaError, UnknownNameError
 from egta_core.simulator import RoleSet
 
@@ -31,7 +32,21 @@ class JsonLinesDomain:
 
     name = "json-lines"
     summary = "any program speaking JSON lines on stdin/stdout: one profile in, one line of costs out"
-    simulator = None  # profile-level only: built through egta_core.executor_build
+    simulator = None  # profile-level only: its evaluator runs whole profiles
+
+    @classmethod
+    def parameter_info(cls) -> list[ParameterInfo]:
+        """Every ``--param`` of the domain (all strings on the command line)."""
+        return [
+            ParameterInfo("command", None, "", "the program and its arguments (required)"),
+            ParameterInfo(
+                "roles", "leader,follower;leader,follower", "", "role names: players split by ';', roles by ','"
+            ),
+            ParameterInfo("players", "P1,P2,...", "", "player names split by ','"),
+            ParameterInfo("state", "0", "", "the start state: numbers split by ',' (sent to the program as is)"),
+            ParameterInfo("time_limit", 60.0, "s", "seconds one profile may take before the program is restarted"),
+            ParameterInfo("version", "1", "", "the program's version; change it whenever its numbers may change"),
+        ]
 
     def __init__(self, **parameters: str) -> None:
         for key in parameters:

@@ -50,7 +50,16 @@ def test_solve_json_has_the_documented_shape(tmp_path):
     assert data["game"] == {"players": ["Alice", "Bob"], "strategies": [["C", "D"], ["C", "D"]], "shape": [2, 2]}
     (result,) = data["results"]
     assert result["solver"] == "vertex-enumeration" and result["converged"] is True
-    assert result["equilibria"] == [{"strategies": [[0.0, 1.0], [0.0, 1.0]], "costs": [2.0, 2.0], "regret": 0.0}]
+    assert result["concept"] == "nash"
+    assert result["equilibria"] == [
+        {
+            "strategies": [[0.0, 1.0], [0.0, 1.0]],
+            "costs": [2.0, 2.0],
+            "regret": 0.0,
+            "player_regrets": [0.0, 0.0],
+            "concept_gap": 0.0,
+        }
+    ]
     assert isinstance(result["seconds"], float)
 
 
@@ -75,9 +84,62 @@ def test_solve_csv_one_row_per_solver_and_equilibrium():
         "csv",
     ).stdout.splitlines()
     assert out[0] == (
-        "solver,equilibrium,strategy:Row,strategy:Column,cost:Row,cost:Column,max_regret,converged,seconds,status"
+        "solver,equilibrium,probability:Row:1,probability:Row:2,probability:Column:1,probability:Column:2,"
+        "cost:Row,cost:Column,regret:Row,regret:Column,regret,concept,concept_gap,pure,converged,seconds,status,message"
     )
     assert len(out) == 1 + 2 + 3
+
+
+def test_solve_csv_has_the_columns_and_values_of_compare(tmp_path):
+    import io
+
+    import pandas as pd
+
+    from egta_core import compare
+
+    game = load_game(GAMBIT_DIR / "bos_2x2.nfg")
+    solvers = ["pure-equilibria", "vertex-enumeration"]
+    text = run(
+        "solve", str(GAMBIT_DIR / "bos_2x2.nfg"), *[a for s in solvers for a in ("--solver", s)], "--format", "csv"
+    )
+    from_cli = pd.read_csv(io.StringIO(text.stdout))
+    from_python = compare(game, solvers)
+    assert list(from_cli.columns) == list(from_python.columns)
+    probability = [c for c in from_cli.columns if c.startswith(("probability:", "cost:", "regret"))]
+    pd.testing.assert_frame_equal(from_cli[probability], from_python[probability], check_dtype=False)
+    assert from_cli["solver"].tolist() == from_python["solver"].tolist()
+
+
+def test_a_repeated_solver_runs_once(tmp_path):
+    out = run(
+        "solve",
+        str(GAMBIT_DIR / "bos_2x2.nfg"),
+        "--solver",
+        "pure-equilibria",
+        "--solver",
+        "pure-equilibria",
+        "--format",
+        "json",
+    ).stdout
+    assert [r["solver"] for r in json.loads(out)["results"]] == ["pure-equilibria"]
+
+
+def test_solve_exits_1_when_no_solver_produced_a_profile():
+    three_player = GAMBIT_DIR / "three_player_2x3x4.nfg"
+    completed = run("solve", str(three_player), "--solver", "vertex-enumeration", check=False)
+    assert completed.returncode == 1, completed.stderr
+    assert "unsupported" in completed.stdout and "no solver produced a profile" in completed.stderr
+
+
+def test_solver_options_on_the_command_line_are_validated(tmp_path):
+    game = str(GAMBIT_DIR / "bos_2x2.nfg")
+    ok = run("solve", game, "--solver", "replicator-dynamics:max_iterations=50,starts=2", "--format", "json")
+    assert json.loads(ok.stdout)["results"][0]["solver"] == "replicator-dynamics"
+    misspelt = run("solve", game, "--solver", "replicator-dynamics:max_iteration=50", check=False)
+    assert misspelt.returncode == 2 and "did you mean 'max_iterations'" in misspelt.stderr
+    assert len(misspelt.stderr.strip().splitlines()) == 1
+    bad_value = run("solve", game, "--solver", "replicator-dynamics:starts=many", check=False)
+    assert bad_value.returncode == 2 and "starts='many'" in bad_value.stderr
 
 
 def test_solve_table_is_readable():

@@ -1,4 +1,4 @@
-"""Builds through executors: equal games, faults retried and reported, Dask, a killed worker."""
+"""The one build engine through executors: equal games, faults retried and reported, Dask, a killed worker."""
 
 import concurrent.futures
 import multiprocessing
@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from egta_core.blackbox import JsonLinesSimulator
-from egta_core.builder import build_domain_metagame
-from egta_core.executor_build import SimulatorEvaluator, build_with_executor
+from egta_core.builder import build_domain_metagame, build_game
+from egta_core.executors import local_pool
 from egta_core.sqlite_cache import SQLiteCache
 from egtakit_domains.collaborative_transport import CollaborativeTransport
 
@@ -20,8 +20,8 @@ ROLES = [["leader", "follower"], ["leader", "follower"]]
 
 def transport_build(executor=None, **options):
     domain = CollaborativeTransport()
-    return build_with_executor(
-        SimulatorEvaluator(domain.simulator),
+    return build_game(
+        domain.simulator,
         domain.roles,
         domain.initial_state(),
         k=3,
@@ -32,17 +32,27 @@ def transport_build(executor=None, **options):
     )
 
 
-def test_in_process_batches_equal_the_prefix_sharing_build():
-    game, report = transport_build(batch_size=5)
+@pytest.mark.parametrize("unit_size", [1, 5, 16, 64])
+def test_units_of_any_size_give_the_game_of_one_whole_tree(unit_size):
+    game, report = transport_build(unit_size=unit_size)
     reference = build_domain_metagame(CollaborativeTransport(), k=3, steps_per_role=10)
     np.testing.assert_array_equal(game.costs, reference.costs)
     assert report.simulated == 64 and not report.failed
+    assert report.units == {1: 64, 5: 16, 16: 4, 64: 1}[unit_size]  # whole sub-trees of 4 leaves, at most unit_size
 
 
-def test_a_process_pool_gives_the_same_game():
-    with concurrent.futures.ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as pool:
-        game, _ = transport_build(pool, batch_size=8)
+@pytest.mark.parametrize("method", ["fork", "spawn"])
+def test_a_process_pool_gives_the_same_game(method):
+    with concurrent.futures.ProcessPoolExecutor(2, mp_context=multiprocessing.get_context(method)) as pool:
+        game, _ = transport_build(pool, unit_size=8)
     np.testing.assert_array_equal(game.costs, transport_build()[0].costs)
+
+
+def test_the_local_pool_gives_the_same_game():
+    with local_pool(2) as pool:
+        game, report = transport_build(pool, parallelism=2)
+    np.testing.assert_array_equal(game.costs, transport_build()[0].costs)
+    assert report.units == 8  # 4 units per worker
 
 
 def external(*options, time_limit=10.0):
@@ -52,7 +62,7 @@ def external(*options, time_limit=10.0):
 def test_failing_profiles_are_retried_then_reported_and_the_game_is_incomplete(tmp_path):
     sim = external("--fail", "leader>follower|follower>leader", "--flaky", str(tmp_path / "seen"))
     try:
-        game, report = build_with_executor(sim, ROLES, np.zeros(1), k=2, steps_per_role=1, retries=2, batch_size=4)
+        game, report = build_game(sim, ROLES, np.zeros(1), k=2, steps_per_role=1, retries=2, unit_size=4)
     finally:
         sim.close()
     assert report.failed == {"(leader>follower, follower>leader)": "the program reported: asked to fail"}
@@ -65,7 +75,7 @@ def test_failing_profiles_are_retried_then_reported_and_the_game_is_incomplete(t
 def test_a_flaky_profile_that_succeeds_on_retry_is_kept(tmp_path):
     sim = external("--flaky", str(tmp_path / "seen"))
     try:
-        game, report = build_with_executor(sim, ROLES, np.zeros(1), k=1, steps_per_role=1, retries=1)
+        game, report = build_game(sim, ROLES, np.zeros(1), k=1, steps_per_role=1, retries=1)
     finally:
         sim.close()
     assert game.is_complete and not report.failed and report.retried == 4
@@ -74,7 +84,7 @@ def test_a_flaky_profile_that_succeeds_on_retry_is_kept(tmp_path):
 def test_a_hanging_profile_hits_its_time_limit_and_is_reported():
     sim = external("--hang", "leader|follower", time_limit=0.5)
     try:
-        game, report = build_with_executor(sim, ROLES, np.zeros(1), k=1, steps_per_role=1, retries=1)
+        game, report = build_game(sim, ROLES, np.zeros(1), k=1, steps_per_role=1, retries=1)
     finally:
         sim.close()
     assert list(report.failed) == ["(leader, follower)"]
@@ -91,9 +101,7 @@ def test_a_simulator_that_raises_is_reported_per_profile():
         def advance(self, states, roles, steps):
             raise RuntimeError("boom")
 
-    game, report = build_with_executor(
-        SimulatorEvaluator(Broken()), ROLES, np.zeros(1), k=1, steps_per_role=1, retries=0
-    )
+    game, report = build_game(Broken(), ROLES, np.zeros(1), k=1, steps_per_role=1, retries=0)
     assert len(report.failed) == 4 and all("RuntimeError: boom" in m for m in report.failed.values())
     assert len(game.missing_profiles()) == 4
 
@@ -103,10 +111,8 @@ def test_finished_batches_go_to_the_cache_and_are_not_simulated_again(tmp_path):
     with SQLiteCache(tmp_path / "c.sqlite") as cache:
         sim = external("--log", str(log))
         try:
-            first, _ = build_with_executor(
-                sim, ROLES, np.zeros(1), k=2, steps_per_role=1, cache=cache, cache_context="ctx"
-            )
-            second, report = build_with_executor(
+            first, _ = build_game(sim, ROLES, np.zeros(1), k=2, steps_per_role=1, cache=cache, cache_context="ctx")
+            second, report = build_game(
                 sim, ROLES, np.zeros(1), k=2, steps_per_role=1, cache=cache, cache_context="ctx"
             )
         finally:
@@ -127,7 +133,7 @@ def dask_client():
 
 
 def test_a_dask_local_cluster_gives_the_same_game(dask_client):
-    game, report = transport_build(dask_client.get_executor(), batch_size=8)
+    game, report = transport_build(dask_client.get_executor(), unit_size=8)
     np.testing.assert_array_equal(game.costs, transport_build()[0].costs)
     assert report.simulated == 64
 
@@ -147,9 +153,9 @@ def test_a_dask_worker_killed_during_a_build_does_not_change_the_game(dask_clien
 
     killer = threading.Thread(target=kill_one_worker)
     killer.start()
-    game, report = build_with_executor(
-        sim, ROLES, np.zeros(1), k=3, steps_per_role=1, executor=dask_client.get_executor(), batch_size=4
+    game, report = build_game(
+        sim, ROLES, np.zeros(1), k=3, steps_per_role=1, executor=dask_client.get_executor(), unit_size=4
     )
     killer.join()
-    reference, _ = build_with_executor(external(), ROLES, np.zeros(1), k=3, steps_per_role=1)
+    reference, _ = build_game(external(), ROLES, np.zeros(1), k=3, steps_per_role=1)
     assert game == reference and not report.failed

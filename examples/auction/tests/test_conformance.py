@@ -1,6 +1,7 @@
 """The plugin's own CI: egtakit's conformance kit over its domain and solver."""
 
 from egta_auction import BestResponseDynamics, FirstPriceAuction
+
 from egta_core.testing import parametrize_with_checks
 
 

@@ -1,0 +1,201 @@
+"""The Python API, as short as the command line: load, save, solve, compare.
+
+>>> from egta_core import load_game, solve, compare           # doctest: +SKIP
+>>> game = load_game("game.csv")                              # doctest: +SKIP
+>>> solve(game, "replicator-dynamics", max_iterations=5000)   # doctest: +SKIP
+>>> compare(game)                                             # doctest: +SKIP
+
+Solvers are named as on the command line (``egta solvers``) or passed as objects; every
+answer is scored by :func:`egta_core.solver.run_solver`, whichever solver found it.
+:func:`compare` returns the same labelled columns as ``egta solve --format csv``.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from egta_core.errors import EgtaError
+from egta_core.formats import load_game
+from egta_core.game import MetaGame
+from egta_core.plugins import PluginHost, load_plugins
+from egta_core.solver import EQUILIBRIUM_TOLERANCE, Solver, SolverResult, run_solver
+
+if TYPE_CHECKING:
+    import pandas
+
+#: The solver :func:`solve` uses when none is named.
+DEFAULT_SOLVER = "pure-then-replicator"
+
+
+@functools.cache
+def default_host() -> PluginHost:
+    """The installed plugins, loaded once per process."""
+    return load_plugins()
+
+
+def _game(game: MetaGame | str | Path) -> MetaGame:
+    return game if isinstance(game, MetaGame) else load_game(game)
+
+
+def _solver(solver: str | Solver, options: dict[str, Any], host: PluginHost) -> Solver:
+    if isinstance(solver, str):
+        return host.solver(solver, **options)
+    if options:
+        raise EgtaError("options go with a solver name; build a solver object with its options yourself")
+    return solver
+
+
+def solve(
+    game: MetaGame | str | Path,
+    solver: str | Solver = DEFAULT_SOLVER,
+    *,
+    seed: int = 0,
+    time_limit: float | None = None,
+    tolerance: float = EQUILIBRIUM_TOLERANCE,
+    host: PluginHost | None = None,
+    **options: Any,
+) -> SolverResult:
+    """Solve ``game`` (a game or a file) with one solver, scored by the core.
+
+    Parameters
+    ----------
+    game : MetaGame or path
+        The game, or a ``.csv`` / ``.nfg`` / ``.json`` file.
+    solver : str or Solver
+        A registered name (``egta solvers``) or a solver object.
+    seed : int
+        Seed for every random choice.
+    time_limit : float, optional
+        Seconds.
+    tolerance : float
+        Regret (or the solver's concept gap) at or below which a profile is a solution.
+    host : PluginHost, optional
+        Plugins to take the solver from (default: the installed ones).
+    **options
+        Keyword options for the solver's factory (``max_iterations=5000``), checked
+        against its signature.
+
+    Returns
+    -------
+    SolverResult
+    """
+    host = host or default_host()
+    return run_solver(
+        _solver(solver, dict(options), host), _game(game), seed=seed, time_limit=time_limit, tolerance=tolerance
+    )
+
+
+def result_columns(game: MetaGame) -> list[str]:
+    """The labelled columns of :func:`compare` and ``egta solve --format csv``."""
+    columns = ["solver", "equilibrium"]
+    for player, labels in zip(game.players, game.strategies, strict=True):
+        columns += [f"probability:{player}:{label}" for label in labels]
+    columns += [f"cost:{p}" for p in game.players] + [f"regret:{p}" for p in game.players]
+    return columns + ["regret", "concept", "concept_gap", "pure", "converged", "seconds", "status", "message"]
+
+
+def result_rows(game: MetaGame, results: Sequence[SolverResult]) -> list[list[Any]]:
+    """One row per (solver, equilibrium) in :func:`result_columns` order; a solver with none gets one empty row."""
+    width = sum(game.shape) + 2 * game.num_players
+    rows = []
+    for result in results:
+        message = "; ".join(([result.message] if result.message else []) + list(result.notes))
+        if not result.equilibria:
+            rows.append(
+                [result.solver, None]
+                + [math.nan] * width
+                + [math.nan, result.concept, math.nan, None, result.converged, result.seconds, result.status, message]
+            )
+        for index, equilibrium in enumerate(result.equilibria):
+            rows.append(
+                [result.solver, index]
+                + [float(v) for s in equilibrium.strategies for v in s]
+                + [float(c) for c in equilibrium.costs]
+                + [float(r) for r in equilibrium.player_regrets]
+                + [
+                    equilibrium.regret,
+                    result.concept,
+                    equilibrium.concept_gap,
+                    equilibrium.is_pure,
+                    result.converged,
+                    result.seconds,
+                    result.status,
+                    message,
+                ]
+            )
+    return rows
+
+
+def run_many(
+    game: MetaGame,
+    solvers: Sequence[str | Solver] | None,
+    *,
+    seed: int = 0,
+    time_limit: float | None = 60.0,
+    tolerance: float = EQUILIBRIUM_TOLERANCE,
+    host: PluginHost | None = None,
+) -> list[SolverResult]:
+    """Run each solver once (a repeated name runs once); ``None``: every installed solver that supports the game."""
+    host = host or default_host()
+    game.require_complete("solving")
+    if solvers is None:
+        chosen: list[Solver] = [s for s in (host.solver(e.name) for e in host.solvers) if s.supports(game)]
+        if not chosen:
+            raise EgtaError("no installed solver supports this game (see 'egta solvers')")
+    else:
+        chosen, seen = [], set()
+        for item in solvers:
+            key = item if isinstance(item, str) else id(item)
+            if key in seen:
+                continue
+            seen.add(key)
+            chosen.append(_solver(item, {}, host))
+    return [run_solver(s, game, seed=seed, time_limit=time_limit, tolerance=tolerance) for s in chosen]
+
+
+def compare(
+    game: MetaGame | str | Path,
+    solvers: Sequence[str | Solver] | None = None,
+    *,
+    seed: int = 0,
+    time_limit: float | None = 60.0,
+    tolerance: float = EQUILIBRIUM_TOLERANCE,
+    host: PluginHost | None = None,
+) -> pandas.DataFrame:
+    """Run several solvers on one game; one row per solver × equilibrium, scored the same way.
+
+    Parameters
+    ----------
+    game : MetaGame or path
+        The game, or a ``.csv`` / ``.nfg`` / ``.json`` file.
+    solvers : sequence of str or Solver, optional
+        Default: every installed solver that supports the game.
+    seed : int
+        Seed for every random choice.
+    time_limit : float, optional
+        Seconds per solver (default 60).
+    tolerance : float
+        As in :func:`solve`.
+    host : PluginHost, optional
+        As in :func:`solve`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns :func:`result_columns`: ``solver``, ``equilibrium`` (index within the
+        solver, empty when it found none), ``probability:<player>:<strategy>`` for every
+        strategy, ``cost:<player>``, ``regret:<player>``, ``regret`` (Nash regret, the
+        largest), ``concept`` and ``concept_gap`` (the solver's own measure), ``pure``,
+        ``converged``, ``seconds``, ``status`` and ``message``.
+    """
+    import pandas
+
+    game = _game(game)
+    results = run_many(game, solvers, seed=seed, time_limit=time_limit, tolerance=tolerance, host=host)
+    frame = pandas.DataFrame(result_rows(game, results), columns=result_columns(game))
+    frame["equilibrium"] = frame["equilibrium"].astype("Int64")
+    return frame

@@ -1,0 +1,374 @@
+"""Every contract between the core and a plugin, in one place.
+
+A plugin author implements these structurally (no base class to inherit): the core
+checks them with ``isinstance(obj, Protocol)`` (all are ``runtime_checkable``), never by
+probing for undeclared attributes. ``docs/reference_hooks.md`` documents each with what
+the core does when an optional one is missing, and :func:`egta_core.testing.check_domain`
+exercises them.
+
+Required:
+
+- :class:`Simulator` — a batch-first simulator (``advance``);
+- :class:`Domain` — what a domain plugin's factory returns;
+- :class:`~egta_core.solver.Solver` — what a solver plugin's factory returns
+  (declared in :mod:`egta_core.solver`, with :class:`SolutionConcept` here);
+- :class:`ProfileCache` — where built profiles are kept (``MemoryCache``, ``SQLiteCache``).
+
+Optional members, each its own protocol:
+
+==========================  ===================================  ===========================================
+protocol                    member                               without it
+==========================  ===================================  ===========================================
+:class:`TerminalCost`       ``simulator.terminal_cost(states)``  no cost-to-go is added at the look-ahead end
+:class:`ProfileEvaluator`   ``domain.evaluator``                 the domain's ``simulator`` evaluates profiles
+:class:`Closeable`          ``evaluator.close()``                nothing is closed after a build
+:class:`Versioned`          ``domain.version``                   ``simulator.version`` keys the cache
+:class:`EpisodeEnd`         ``domain.is_done(state)``            episodes run to the horizon
+:class:`EpisodeWriter`      ``domain.write_episode(...)``        the core's generic episode files
+:class:`Experiment`         ``domain.reproduce(...)``            ``egta reproduce DOMAIN`` refuses the domain
+:class:`PlanningDefaults`   ``domain.planning_defaults``         :data:`GENERIC_DEFAULTS`
+:class:`DescribesParameters`  ``factory.parameter_info()``       ``egta domains --params`` lists no parameters
+:class:`Preparable`         ``solver.prepare()``                 nothing is set up before the timed call
+:class:`DeclaresConcept`    ``solver.concept``                   answers are judged as Nash equilibria
+==========================  ===================================  ===========================================
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Literal, Protocol, runtime_checkable
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from egta_core.episode import Episode
+    from egta_core.game import MetaGame
+
+
+@functools.cache
+def protocol_members(protocol: type) -> tuple[str, ...]:
+    """The member names a protocol declares (its annotations and its public functions)."""
+    names: set[str] = set()
+    for klass in protocol.__mro__:
+        if klass in (object, Protocol) or klass.__module__ == "typing":
+            continue
+        names.update(getattr(klass, "__annotations__", {}))
+        names.update(name for name, value in vars(klass).items() if not name.startswith("_") and callable(value))
+        names.update(name for name, value in vars(klass).items() if isinstance(value, property))
+    return tuple(sorted(names))
+
+
+def implements(obj: object, protocol: type) -> bool:
+    """``isinstance(obj, protocol)`` for a runtime-checkable protocol, without typing's per-call cost.
+
+    Like ``isinstance`` on a ``runtime_checkable`` protocol, it checks that every declared
+    member is present (not its signature); used on hot paths such as every replan's build.
+    """
+    return all(hasattr(obj, name) for name in protocol_members(protocol))
+
+
+#: The planner's modes.
+Mode = Literal["closed-loop", "open-loop", "random"]
+MODES: tuple[Mode, ...] = ("closed-loop", "open-loop", "random")
+
+
+# --------------------------------------------------------------------------- simulation
+@runtime_checkable
+class Simulator(Protocol):
+    """A batch-first, deterministic simulator of a dynamic game.
+
+    Attributes
+    ----------
+    num_players : int
+        ``N``.
+    state_size : int
+        Length ``n`` of a state vector.
+    version : str
+        Changes whenever the simulator's numbers could change; part of every cache key.
+    """
+
+    num_players: int
+    state_size: int
+    version: str
+
+    def advance(self, states: np.ndarray, roles: np.ndarray, steps: int) -> tuple[np.ndarray, np.ndarray]:
+        """Advance ``states (B, n)`` by ``steps`` with ``roles (B, N)`` held; return ``(states, costs (B, N))``."""
+        ...
+
+
+@runtime_checkable
+class TerminalCost(Protocol):
+    """Optional on a :class:`Simulator`: a cost-to-go estimate at the end of a look-ahead."""
+
+    def terminal_cost(self, states: np.ndarray) -> np.ndarray:
+        """Each player's cost-to-go from ``states (B, n)``, shape ``(B, N)``."""
+        ...
+
+
+@runtime_checkable
+class ProfileEvaluator(Protocol):
+    """Evaluates whole profiles (no shared prefixes): an external program, a remote service.
+
+    A domain offers one as ``domain.evaluator`` when it has no batch-first simulator
+    (the ``json-lines`` domain). It must pickle if builds run through ``--workers`` or Dask.
+    """
+
+    def evaluate(
+        self, state: np.ndarray, schedules: np.ndarray, steps_per_role: int
+    ) -> tuple[np.ndarray, Sequence[str | None]]:
+        """Costs ``(P, N)`` of ``schedules (P, k, N)`` from ``state``, and one error (or None) per profile.
+
+        A profile whose error is not None, or whose costs are not finite, is retried and
+        then reported as failed; it is never stored.
+        """
+        ...
+
+
+@runtime_checkable
+class Closeable(Protocol):
+    """Optional on a :class:`ProfileEvaluator`: release programs or connections after a build."""
+
+    def close(self) -> None:
+        """Release every resource; called once when the build ends (also on errors)."""
+        ...
+
+
+@runtime_checkable
+class ProfileCache(Protocol):
+    """Where built profiles are kept: ``(context key, role schedule) -> costs (N,)``."""
+
+    def get_many(self, context: str, schedules: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Look up ``schedules (P, k, N)``; return ``(found (P,) bool, costs (P, N))`` (NaN where not found)."""
+        ...
+
+    def put_many(self, context: str, schedules: np.ndarray, costs: np.ndarray) -> None:
+        """Store the finite ``costs (P, N)`` of ``schedules (P, k, N)`` (committed when it returns)."""
+        ...
+
+
+# --------------------------------------------------------------------------- domains
+@runtime_checkable
+class Domain(Protocol):
+    """What a domain plugin's factory returns.
+
+    Attributes
+    ----------
+    name : str
+        The registry name.
+    roles : sequence of sequence of str
+        ``roles[i]`` are player ``i``'s role names (a :class:`~egta_core.simulator.RoleSet`).
+    players : sequence of str
+        Player names.
+    parameters : Mapping[str, Any]
+        Every parameter that changes the numbers (part of every cache key).
+    simulator : Simulator or None
+        The batch-first simulator; ``None`` for a domain that offers a
+        :class:`ProfileEvaluator` as ``evaluator`` instead.
+    """
+
+    name: str
+    roles: Sequence[Sequence[str]]
+    players: Sequence[str]
+    simulator: Simulator | None
+
+    @property
+    def parameters(self) -> Mapping[str, Any]:
+        """Every parameter (part of each cache key)."""
+        ...
+
+    def initial_state(self) -> np.ndarray:
+        """The state at time 0, shape ``(n,)``."""
+        ...
+
+
+@runtime_checkable
+class HasEvaluator(Protocol):
+    """Optional on a :class:`Domain`: evaluate profiles with ``evaluator`` rather than ``simulator``."""
+
+    evaluator: ProfileEvaluator
+
+
+@runtime_checkable
+class Versioned(Protocol):
+    """Optional on a :class:`Domain`: its own version string for the cache key."""
+
+    version: str
+
+
+@runtime_checkable
+class EpisodeEnd(Protocol):
+    """Optional on a :class:`Domain`: episodes may end before the horizon."""
+
+    def is_done(self, state: np.ndarray) -> bool:
+        """Whether the episode is over at ``state (n,)``."""
+        ...
+
+
+@runtime_checkable
+class EpisodeWriter(Protocol):
+    """Optional on a :class:`Domain`: its own episode files and summary.
+
+    The summary must hold at least what :func:`egta_core.episode_files.validate_summary`
+    checks: ``player_costs`` (one finite number per player), ``roles`` (the switches) and
+    ``plan_seconds``; ``team_cost``, ``success`` and ``collisions`` are shown when present.
+    An optional ``notes`` list of strings is printed by ``egta plan``.
+    """
+
+    def write_episode(self, episode: Episode, out: Path, *, title: str = "", gif: bool = True) -> dict[str, Any]:
+        """Write the episode's files into the folder ``out`` (it exists) and return its summary."""
+        ...
+
+
+@runtime_checkable
+class Experiment(Protocol):
+    """Optional on a :class:`Domain`: a whole experiment, run by ``egta reproduce DOMAIN``."""
+
+    def reproduce(self, solver_factory: Any, out: Path, *, seeds: int = 20, gif: bool = True) -> list[dict[str, Any]]:
+        """Run it with solvers from ``solver_factory()``; write into ``out``, including ``out/costs.md``."""
+        ...
+
+
+@dataclass(frozen=True)
+class PlanningDefaults:
+    """A domain's defaults for ``egta game`` and ``egta plan``.
+
+    Attributes
+    ----------
+    k : int
+        Role switches looked ahead.
+    steps_per_role : Mapping[str, int]
+        ``T_rs`` per use: ``"game"`` (``egta game``) and each planner mode; a missing key
+        takes ``"game"``'s value.
+    horizon : int
+        Episode length in steps.
+    """
+
+    k: int = 3
+    steps_per_role: Mapping[str, int] = field(default_factory=lambda: {"game": 1})
+    horizon: int = 100
+
+    def steps_for(self, use: str) -> int:
+        """``T_rs`` for ``use`` (``"game"`` or a mode)."""
+        return int(self.steps_per_role.get(use, self.steps_per_role.get("game", 1)))
+
+
+#: What the core uses for a domain that declares no :class:`PlanningDefaults`.
+GENERIC_DEFAULTS = PlanningDefaults()
+
+
+@runtime_checkable
+class HasPlanningDefaults(Protocol):
+    """Optional on a :class:`Domain`: ``planning_defaults`` (see :class:`PlanningDefaults`)."""
+
+    planning_defaults: PlanningDefaults
+
+
+@dataclass(frozen=True)
+class ParameterInfo:
+    """One domain parameter, for ``egta domains --params DOMAIN``.
+
+    Attributes
+    ----------
+    name : str
+        As given to ``--param name=value``.
+    default : object
+        The default value (``None``: required).
+    unit : str
+        Its unit (``""`` for none).
+    description : str
+        What it means, in one line.
+    """
+
+    name: str
+    default: Any
+    unit: str
+    description: str
+
+
+@runtime_checkable
+class DescribesParameters(Protocol):
+    """Optional on a domain *factory* (the registered class): describe its parameters without building it."""
+
+    def parameter_info(self) -> Sequence[ParameterInfo]:
+        """Every parameter the factory accepts."""
+        ...
+
+
+# --------------------------------------------------------------------------- solvers
+@runtime_checkable
+class Preparable(Protocol):
+    """Optional on a solver: one-off set-up (imports) run before the timed call and any fork."""
+
+    def prepare(self) -> None:
+        """Set up; called once per :func:`~egta_core.solver.run_solver` call."""
+        ...
+
+
+@runtime_checkable
+class SolutionConcept(Protocol):
+    """What a solver computes, and the measure its answers are judged by.
+
+    A solver declares it as ``solver.concept`` (default: :data:`egta_core.concepts.NASH`).
+    :func:`~egta_core.solver.run_solver` calls ``gap`` on every returned profile; an
+    answer *converged* when its gap is at most the tolerance. Nash regret is reported for
+    every profile whatever the concept.
+    """
+
+    name: str
+
+    def gap(self, game: MetaGame, profile: Sequence[np.ndarray]) -> float:
+        """How far ``profile`` is from satisfying the concept (0 exactly at a solution)."""
+        ...
+
+
+@runtime_checkable
+class DeclaresConcept(Protocol):
+    """Optional on a solver: ``concept``, the :class:`SolutionConcept` it computes (default Nash)."""
+
+    concept: SolutionConcept
+
+
+@runtime_checkable
+class PlanningProvider(Protocol):
+    """A role provider that plans (:class:`~egta_core.planner.RecedingHorizonPlanner`).
+
+    :func:`~egta_core.episode.run_episode` records a switch's planning time only for
+    providers that follow this protocol and replanned at that switch.
+    """
+
+    mode: str
+
+    def replanned_at(self, step: int) -> bool:
+        """Whether this provider ran a plan at ``step``."""
+        ...
+
+
+__all__ = [
+    "GENERIC_DEFAULTS",
+    "MODES",
+    "Closeable",
+    "DeclaresConcept",
+    "DescribesParameters",
+    "Domain",
+    "EpisodeEnd",
+    "EpisodeWriter",
+    "Experiment",
+    "HasEvaluator",
+    "HasPlanningDefaults",
+    "Mode",
+    "ParameterInfo",
+    "PlanningDefaults",
+    "PlanningProvider",
+    "Preparable",
+    "ProfileCache",
+    "ProfileEvaluator",
+    "Simulator",
+    "SolutionConcept",
+    "TerminalCost",
+    "Versioned",
+    "implements",
+    "protocol_members",
+]
