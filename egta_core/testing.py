@@ -10,6 +10,10 @@ Every check is a plain function that raises :class:`ConformanceError` (an
   attributes, valid mixed profiles (one probability vector per player), the same answer
   for the same seed, ``supports()`` honoured, our own error type for an incomplete game,
   a deadline in the past respected, the prisoner's dilemma solved;
+- :func:`check_domain` runs every domain check: the required members of
+  :class:`~egta_core.contracts.Domain`, a cache key, and each optional member the domain
+  has (``version``, ``is_done``, ``planning_defaults``, ``parameter_info``,
+  ``write_episode`` on a short episode, ``evaluator``), then the simulator checks;
 - :func:`parametrize_with_checks` turns a list of solvers, domains or
   :class:`SimulatorCase` objects into a ``pytest.mark.parametrize`` with one test id per
   (plugin, check), as scikit-learn's ``parametrize_with_checks`` does::
@@ -26,7 +30,7 @@ from __future__ import annotations
 import functools
 import itertools
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -187,6 +191,120 @@ def _simulator_case(item, state=None, role_counts=None) -> SimulatorCase:
     return SimulatorCase(item, np.asarray(state, dtype=float), list(role_counts or [2] * item.num_players))
 
 
+# --------------------------------------------------------------------- domains
+def check_domain_members(domain) -> None:
+    """The required members of :class:`~egta_core.contracts.Domain`, with consistent sizes."""
+    from egta_core.contracts import Domain, HasEvaluator, ProfileEvaluator, implements
+
+    missing = [
+        m for m in ("name", "roles", "players", "parameters", "initial_state", "simulator") if not hasattr(domain, m)
+    ]
+    if missing or not implements(domain, Domain):
+        _fail("domain members", f"missing {missing} (see egta_core.contracts.Domain)")
+    if not isinstance(domain.name, str) or not domain.name:
+        _fail("domain members", f"name must be a non-empty string, got {domain.name!r}")
+    if len(domain.players) != len(domain.roles) or not all(len(r) >= 1 for r in domain.roles):
+        _fail("domain members", f"{len(domain.players)} players for {len(domain.roles)} role lists")
+    if not isinstance(domain.parameters, Mapping):
+        _fail("domain members", f"parameters must be a mapping, got {type(domain.parameters).__name__}")
+    state = np.asarray(domain.initial_state())
+    if state.ndim != 1 or not np.issubdtype(state.dtype, np.floating) or not np.isfinite(state).all():
+        _fail("domain members", f"initial_state() must be a finite 1-D float array, got {state.dtype} {state.shape}")
+    has_evaluator = implements(domain, HasEvaluator) and domain.evaluator is not None
+    if domain.simulator is None and not has_evaluator:
+        _fail("domain members", "neither a simulator nor an evaluator")
+    if has_evaluator and not implements(domain.evaluator, ProfileEvaluator):
+        _fail("domain members", "evaluator has no evaluate(state, schedules, steps_per_role) method")
+
+
+def check_domain_cache_key(domain) -> None:
+    """A cache key can be made (a version is declared) and it changes with the start state."""
+    from egta_core.builder import build_context
+
+    state = np.asarray(domain.initial_state(), dtype=float)
+    try:
+        key = build_context(domain, state, 1)
+    except EgtaError as error:
+        _fail("cache key", str(error))
+    if build_context(domain, state + 1.0, 1) == key or build_context(domain, state, 2) == key:
+        _fail("cache key", "the key does not change with the start state or the steps per role")
+
+
+def check_domain_optional_members(domain) -> None:
+    """Each optional member the domain has follows its contract (``egta_core.contracts``)."""
+    from egta_core.contracts import (
+        DescribesParameters,
+        EpisodeEnd,
+        HasPlanningDefaults,
+        ParameterInfo,
+        PlanningDefaults,
+        Versioned,
+        implements,
+    )
+
+    if implements(domain, Versioned) and (not isinstance(domain.version, str) or not domain.version):
+        _fail("optional members", f"version must be a non-empty string, got {domain.version!r}")
+    if implements(domain, EpisodeEnd) and not isinstance(domain.is_done(domain.initial_state()), bool | np.bool_):
+        _fail("optional members", "is_done(state) must return a bool")
+    if implements(domain, HasPlanningDefaults):
+        defaults = domain.planning_defaults
+        if not isinstance(defaults, PlanningDefaults):
+            _fail("optional members", "planning_defaults must be an egta_core.contracts.PlanningDefaults")
+        numbers = [defaults.k, defaults.horizon, *defaults.steps_per_role.values()]
+        if not all(isinstance(v, int) and v >= 1 for v in numbers):
+            _fail("optional members", f"planning_defaults must hold whole numbers >= 1, got {defaults}")
+        unknown = set(defaults.steps_per_role) - {"game", "closed-loop", "open-loop", "random"}
+        if unknown:
+            _fail("optional members", f"planning_defaults.steps_per_role has unknown uses {sorted(unknown)}")
+    factory = type(domain)
+    if implements(factory, DescribesParameters):
+        info = list(factory.parameter_info())
+        if not all(isinstance(p, ParameterInfo) for p in info):
+            _fail("optional members", "parameter_info() must return egta_core.contracts.ParameterInfo items")
+        names = [p.name for p in info]
+        if len(set(names)) != len(names):
+            _fail("optional members", f"parameter_info() repeats names: {names}")
+
+
+def check_domain_writes_episodes(domain) -> None:
+    """``write_episode`` (the domain's own, else the core's) writes files and a valid summary for a short episode."""
+    import tempfile
+    from pathlib import Path
+
+    from egta_core.episode import run_episode
+    from egta_core.episode_files import write_episode
+
+    if domain.simulator is None:
+        return  # profile-level domains cannot run episodes
+    providers = [lambda state, step: 0 for _ in domain.roles]
+    episode = run_episode(domain, providers, horizon=3, steps_per_role=1)
+    with tempfile.TemporaryDirectory() as folder:
+        try:
+            summary = write_episode(domain, episode, Path(folder), title="conformance", gif=False)
+        except EgtaError as error:
+            _fail("episode files", str(error))
+        if not any(Path(folder).iterdir()):
+            _fail("episode files", "write_episode wrote no file")
+    if len(summary["player_costs"]) != len(domain.roles):
+        _fail("episode files", "summary player_costs has the wrong length")
+
+
+DOMAIN_CHECKS = (
+    check_domain_members,
+    check_domain_cache_key,
+    check_domain_optional_members,
+    check_domain_writes_episodes,
+)
+
+
+def check_domain(domain) -> None:
+    """Run every domain check, then every simulator check if the domain has a batch simulator."""
+    for check in DOMAIN_CHECKS:
+        check(domain)
+    if domain.simulator is not None:
+        check_simulator(domain)
+
+
 # --------------------------------------------------------------------- solvers
 def reference_games() -> list[MetaGame]:
     """Small games every solver is checked on (costs): 2-player ones, a 3-player one, an asymmetric one."""
@@ -293,9 +411,10 @@ def check_solver_respects_deadline(solver) -> None:
     """With ``checks_deadline``, a deadline already past makes ``solve`` return within 2 s."""
     if not solver.checks_deadline:
         return
-    game = MetaGame(np.random.default_rng(3).normal(size=(12, 12, 2)), title="random 12x12")
+    # A small 2-player game: every solver accepts it, so no solver skips this check.
+    game = MetaGame(np.random.default_rng(3).normal(size=(8, 8, 2)), title="random 8x8")
     if not solver.supports(game):
-        return
+        _fail("deadline", "the deadline check's 2-player 8x8 game is refused by supports()")
     start = time.perf_counter()
     output = solver.solve(game, seed=0, deadline=time.monotonic() - 1)
     if time.perf_counter() - start > 2.0:
@@ -345,16 +464,21 @@ def check_solver(solver) -> None:
 # ---------------------------------------------------------------- pytest helper
 def plugin_checks(item) -> list[tuple[str, Callable]]:
     """``(check name, check)`` pairs for a solver, a domain or a :class:`SimulatorCase`."""
-    if isinstance(item, SimulatorCase) or (hasattr(item, "initial_state") and getattr(item, "simulator", None)):
-        _simulator_case(item)  # fail early if the item cannot be checked
+    from egta_core.contracts import Domain, implements
+
+    if isinstance(item, SimulatorCase) or implements(item, Domain):
 
         def bind(check):
             return functools.wraps(check)(lambda plugin, check=check: check(_simulator_case(plugin)))
 
-        return [(c.__name__, bind(c)) for c in SIMULATOR_CHECKS]
+        domain_checks = [] if isinstance(item, SimulatorCase) else [(c.__name__, c) for c in DOMAIN_CHECKS]
+        if isinstance(item, SimulatorCase) or item.simulator is not None:
+            _simulator_case(item)  # fail early if the item cannot be checked
+            return domain_checks + [(c.__name__, bind(c)) for c in SIMULATOR_CHECKS]
+        return domain_checks
     if hasattr(item, "solve") and hasattr(item, "supports"):
         return [(c.__name__, c) for c in SOLVER_CHECKS]
-    raise EgtaError(f"{item!r} is neither a solver nor a domain with a simulator")
+    raise EgtaError(f"{item!r} is neither a solver nor a domain")
 
 
 def _plugin_id(item) -> str:

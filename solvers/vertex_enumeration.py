@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import time
 
 import numpy as np
 
@@ -54,19 +55,31 @@ def _rescale(matrix: np.ndarray) -> np.ndarray:
     return 1.0 + (matrix - low) / (high - low)
 
 
-def _polytope_vertices(tight: np.ndarray) -> np.ndarray:
+class DeadlinePassedError(Exception):
+    """The deadline passed during the enumeration."""
+
+
+def _check_clock(deadline: float | None) -> None:
+    if deadline is not None and time.monotonic() > deadline:
+        raise DeadlinePassedError
+
+
+def _polytope_vertices(tight: np.ndarray, deadline: float | None = None) -> np.ndarray:
     """Non-zero vertices of ``{z >= 0, tight^T z <= 1}`` for ``tight`` of shape ``(k, l)``.
 
     ``z`` has ``k`` coordinates and there are ``rows`` inequality rows (columns of
-    ``tight``). Returns an array of shape ``(V, k)``.
+    ``tight``). Returns an array of shape ``(V, k)``. Raises :class:`DeadlinePassedError` when
+    ``deadline`` (a :func:`time.monotonic` value) passes; it is checked per chunk of bases.
     """
     k, rows = tight.shape
     found = []
     for size in range(1, min(k, rows) + 1):
+        _check_clock(deadline)
         supports = np.array(list(itertools.combinations(range(k), size)))
         columns = np.array(list(itertools.combinations(range(rows), size)))
         pairs = np.array(np.meshgrid(np.arange(len(supports)), np.arange(len(columns)), indexing="ij")).reshape(2, -1).T
         for begin in range(0, len(pairs), _CHUNK):
+            _check_clock(deadline)
             chunk = pairs[begin : begin + _CHUNK]
             rows_s = supports[chunk[:, 0]]  # (b, size)
             cols_t = columns[chunk[:, 1]]  # (b, size)
@@ -103,8 +116,12 @@ def _label_masks(points: np.ndarray, slack: np.ndarray, zero_first: bool) -> tup
     return labels, labels.sum(axis=1)
 
 
-def extreme_equilibria(payoff_a: np.ndarray, payoff_b: np.ndarray) -> tuple[list[tuple[np.ndarray, np.ndarray]], bool]:
+def extreme_equilibria(
+    payoff_a: np.ndarray, payoff_b: np.ndarray, deadline: float | None = None
+) -> tuple[list[tuple[np.ndarray, np.ndarray]], bool]:
     """All extreme equilibria of the bimatrix game ``(A, B)`` of *payoffs*.
+
+    Raises :class:`DeadlinePassedError` if ``deadline`` (:func:`time.monotonic`) passes first.
 
     Returns
     -------
@@ -115,8 +132,8 @@ def extreme_equilibria(payoff_a: np.ndarray, payoff_b: np.ndarray) -> tuple[list
     """
     a, b = _rescale(np.asarray(payoff_a, float)), _rescale(np.asarray(payoff_b, float))
     m, n = a.shape
-    vertices_p = _polytope_vertices(b)  # x with B^T x <= 1
-    vertices_q = _polytope_vertices(a.T)  # y with A y <= 1
+    vertices_p = _polytope_vertices(b, deadline)  # x with B^T x <= 1
+    vertices_q = _polytope_vertices(a.T, deadline)  # y with A y <= 1
     labels_p, count_p = _label_masks(vertices_p, vertices_p @ b, zero_first=True)  # [x_i = 0 | (B^T x)_j = 1]
     labels_q, count_q = _label_masks(vertices_q, vertices_q @ a.T, zero_first=False)  # [(A y)_i = 1 | y_j = 0]
     degenerate = bool((count_p > m).any() or (count_q > n).any())
@@ -171,10 +188,15 @@ class VertexEnumeration:
         return math.comb(m + n, m) <= self.max_bases
 
     def solve(self, game: MetaGame, *, seed: int = 0, deadline: float | None = None) -> SolverOutput:
-        """Every extreme equilibrium (``seed`` unused; runs to completion)."""
+        """Every extreme equilibrium (``seed`` unused); none, marked not converged, if ``deadline`` passes first."""
         game.require_complete(f"solver {self.name!r}")
         payoffs = game.payoffs
-        found, degenerate = extreme_equilibria(payoffs[..., 0], payoffs[..., 1])
+        try:
+            found, degenerate = extreme_equilibria(payoffs[..., 0], payoffs[..., 1], deadline)
+        except DeadlinePassedError:
+            return SolverOutput(
+                [], converged=False, notes=["stopped at the time limit before the enumeration finished"]
+            )
         notes = []
         if degenerate:
             notes.append("the game is degenerate: equilibria form connected sets; these are their extreme points")

@@ -120,6 +120,8 @@ def read_json(path: str | Path) -> MetaGame:
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise GameFormatError("not a UTF-8 text file", source=str(path)) from None
     except OSError as error:
         raise GameFormatError(f"cannot read: {error.strerror}", source=str(path)) from None
     return loads_json(text, source=str(path))

@@ -1,0 +1,306 @@
+"""Files and exits as users expect: permissions, output paths checked first, exit codes, plugin bugs."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import stat
+import subprocess
+import sys
+import time
+import types
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from egta_core import cli
+from egta_core.formats import save_game
+from egta_core.hookspecs import hookimpl
+from egta_core.plugins import PluginHost, load_plugins
+from egta_core.simulator import RoleSet
+from tests.conftest import EGTA, prisoners_dilemma, run_egta
+
+SIMULATOR = Path(__file__).resolve().parents[1] / "data" / "external_simulator.py"
+
+
+# ------------------------------------------------------------------ permissions
+def test_files_get_the_permissions_the_umask_gives(tmp_path):
+    game = tmp_path / "pd.json"
+    save_game(prisoners_dilemma(), game)
+    for name in ("pd.csv", "pd.nfg"):
+        subprocess.run([EGTA, "convert", str(game), str(tmp_path / name)], check=True, umask=0o022)
+        assert stat.S_IMODE((tmp_path / name).stat().st_mode) == 0o644, name
+    subprocess.run(
+        [EGTA, "plan", "first-price-auction", "--horizon", "2", "--no-cache", "--out", str(tmp_path / "run")],
+        check=True,
+        umask=0o022,
+        capture_output=True,
+    )
+    written = [p for p in (tmp_path / "run").iterdir() if p.is_file()]
+    assert written and all(stat.S_IMODE(p.stat().st_mode) == 0o644 for p in written), written
+    subprocess.run([EGTA, "convert", str(game), str(tmp_path / "private.csv")], check=True, umask=0o077)
+    assert stat.S_IMODE((tmp_path / "private.csv").stat().st_mode) == 0o600
+
+
+# ------------------------------------------------------------------ output paths, before any work
+def _fails_fast(*args: str) -> subprocess.CompletedProcess:
+    start = time.perf_counter()
+    completed = run_egta(*args, check=False)
+    assert completed.returncode == 2, completed.stderr
+    assert len(completed.stderr.strip().splitlines()) == 1, completed.stderr
+    assert "Traceback" not in completed.stderr
+    assert time.perf_counter() - start < 10
+    return completed
+
+
+def test_game_into_a_missing_folder_is_refused_before_building(tmp_path):
+    out = _fails_fast("game", "collaborative-transport", "--no-cache", "-o", str(tmp_path / "nowhere" / "g.json"))
+    assert "does not exist" in out.stderr
+
+
+def test_game_onto_an_existing_folder_is_refused(tmp_path):
+    (tmp_path / "g.json").mkdir()
+    assert "is a folder" in _fails_fast("game", "collaborative-transport", "-o", str(tmp_path / "g.json")).stderr
+
+
+def test_plan_and_reproduce_refuse_an_out_that_is_a_file_or_cannot_be_created(tmp_path):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("x")
+    for command in (["plan", "collaborative-transport", "--no-cache"], ["reproduce", "--seeds", "1"]):
+        assert "not a folder" in _fails_fast(*command, "--out", str(blocker)).stderr
+        assert "cannot create" in _fails_fast(*command, "--out", str(blocker / "sub")).stderr
+
+
+def test_convert_checks_the_output_before_reading(tmp_path):
+    assert "does not exist" in _fails_fast("convert", "missing.csv", str(tmp_path / "no" / "g.json")).stderr
+
+
+def test_a_json_game_that_is_not_utf8_is_one_line(tmp_path):
+    path = tmp_path / "latin1.json"
+    path.write_bytes('{"format": "egtakit-metagame", "title": "caf\xe9"}'.encode("latin-1"))
+    assert "not a UTF-8 text file" in _fails_fast("solve", str(path)).stderr
+
+
+# ------------------------------------------------------------------ exits and progress
+def test_vertex_enumeration_honours_the_time_limit(tmp_path):
+    path = tmp_path / "big.json"
+    save_game(prisoners_dilemma().__class__(np.random.default_rng(0).normal(size=(10, 10, 2))), path)
+    start = time.perf_counter()
+    completed = run_egta(
+        "solve", str(path), "--solver", "vertex-enumeration", "--time-limit", "0.05", "--format", "json", check=False
+    )
+    assert time.perf_counter() - start < 5
+    result = json.loads(completed.stdout)["results"][0]
+    assert result["status"] == "not-converged" and "time limit" in " ".join(result["notes"])
+    assert completed.returncode == 1  # no profile produced
+
+
+def test_progress_lines_end_with_a_newline_in_a_log(tmp_path):
+    completed = run_egta(
+        "game",
+        "collaborative-transport",
+        "--k",
+        "2",
+        "--steps-per-role",
+        "2",
+        "--workers",
+        "1",
+        "--no-cache",
+        "-o",
+        str(tmp_path / "g.json"),
+    )
+    progress = [line for line in completed.stderr.splitlines() if line.startswith("collaborative-transport: ")]
+    assert "\r" not in completed.stderr
+    assert progress[0].endswith("0/16 profiles") and progress[-1].endswith("16/16 profiles")
+
+
+def test_reproduce_writes_the_same_files_for_every_run_and_numbers_seeds_alike(tmp_path):
+    completed = run_egta("reproduce", "--seeds", "2", "--no-gif", "--out", str(tmp_path))
+    for folder in ("random-seed0", "random-seed1", "open-loop", "closed-loop"):
+        names = {p.name for p in (tmp_path / folder).iterdir()}
+        assert {"summary.json", "trajectory.csv", "trajectory.png"} <= names, folder
+    assert "random seed 0 (1 of 2)" in completed.stderr and "random seed 1 (2 of 2)" in completed.stderr
+    assert "random-seed0" in completed.stderr
+
+
+def test_a_killed_parallel_build_leaves_no_process_behind(tmp_path):
+    """SIGKILL of egta game --workers 2: every process it started is gone soon after."""
+    command = f"{sys.executable} {SIMULATOR} --sleep 0.05"
+    process = subprocess.Popen(
+        [
+            EGTA,
+            "game",
+            "json-lines",
+            "--param",
+            f"command={command}",
+            "--k",
+            "3",
+            "--workers",
+            "2",
+            "--no-cache",
+            "-o",
+            str(tmp_path / "g.json"),
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    descendants: set[int] = set()
+    deadline = time.monotonic() + 20
+    while time.monotonic() < deadline and len(descendants) < 4:  # 2 workers and their 2 simulators
+        descendants |= _descendants(process.pid)
+        time.sleep(0.05)
+    assert len(descendants) >= 2, descendants
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    left = descendants
+    for _ in range(60):
+        left = {pid for pid in left if _alive(pid)}
+        if not left:
+            break
+        time.sleep(0.1)
+    assert not left, f"still running after the parent was killed: {sorted(left)}"
+
+
+def _descendants(root: int) -> set[int]:
+    children: dict[int, list[int]] = {}
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                fields = Path(f"/proc/{entry}/stat").read_text().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            children.setdefault(int(fields[1]), []).append(int(entry))
+    found, todo = set(), [root]
+    while todo:
+        for child in children.get(todo.pop(), []):
+            if child not in found:
+                found.add(child)
+                todo.append(child)
+    return found
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"
+
+
+# ------------------------------------------------------------------ contracts through the real CLI code
+class _Steps:
+    """A 2-player counter: state = steps taken per player; cost = 1 + role per step."""
+
+    num_players = 2
+    state_size = 2
+    version = "steps/1"
+
+    def advance(self, states, roles, steps):
+        return states + steps, np.asarray(roles, float) * steps + steps
+
+
+class PlainDomain:
+    """A domain with only the required members (no write_episode, no defaults)."""
+
+    name = "plain"
+    summary = "only the required members"
+    players = ("A", "B")
+    roles = RoleSet([["x", "y"], ["x", "y"]])
+
+    def __init__(self) -> None:
+        self.simulator = _Steps()
+        self.parameters: dict = {}
+
+    def initial_state(self):
+        return np.zeros(2)
+
+
+class MalformedWriter(PlainDomain):
+    """Its write_episode returns a summary without player_costs."""
+
+    name = "malformed"
+
+    def write_episode(self, episode, out, *, title="", gif=True):
+        return {"cost": 1}
+
+
+def _buggy_factory(**options):
+    raise TypeError("this factory has a bug")
+
+
+def _host() -> PluginHost:
+    host = load_plugins(strict=True)
+    plugin = types.ModuleType("test_plugin")
+
+    @hookimpl
+    def egta_register_domains(registry):
+        registry.add("plain", PlainDomain)
+        registry.add("malformed", MalformedWriter)
+
+    @hookimpl
+    def egta_register_solvers(registry):
+        registry.add("buggy", _buggy_factory, summary="raises TypeError when built")
+
+    plugin.egta_register_domains = egta_register_domains
+    plugin.egta_register_solvers = egta_register_solvers
+    host.register(plugin, "test-plugin", distribution="test-distribution")
+    return host
+
+
+@pytest.fixture
+def with_test_plugins(monkeypatch):
+    monkeypatch.setattr(cli, "load_plugins", _host)
+
+
+def test_a_domain_without_write_episode_runs_under_plan(tmp_path, with_test_plugins, capsys):
+    assert cli.main(["plan", "plain", "--k", "2", "--horizon", "6", "--no-cache", "--out", str(tmp_path)]) == 0
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert len(summary["player_costs"]) == 2 and summary["steps"] == 6
+    assert [s["step"] for s in summary["roles"]] == list(range(6))  # generic default: one step per role
+    assert len(summary["plan_seconds"]) == 6
+    header = (tmp_path / "trajectory.csv").read_text().splitlines()[0]
+    assert header == "step,state_0,state_1,role:A,role:B,cost:A,cost:B"
+    assert (tmp_path / "timeline.png").stat().st_size > 1000
+
+
+def test_a_malformed_summary_is_one_line_naming_the_domain(tmp_path, with_test_plugins, capsys):
+    assert cli.main(["plan", "malformed", "--horizon", "2", "--no-cache", "--out", str(tmp_path)]) == 2
+    error = capsys.readouterr().err.strip().splitlines()
+    assert error[-1].startswith("egta: error: domain 'malformed'") and "player_costs" in error[-1]
+    assert not any("Traceback" in line for line in error)
+
+
+def test_a_type_error_inside_a_plugin_factory_is_the_plugins_bug(tmp_path, with_test_plugins, capsys):
+    game = tmp_path / "pd.json"
+    save_game(prisoners_dilemma(), game)
+    assert cli.main(["solve", str(game), "--solver", "buggy"]) == 3
+    err = capsys.readouterr().err
+    assert "Traceback" in err and "this factory has a bug" in err
+    assert "plugin 'test-plugin'" in err and "test-distribution" in err and "bug in that plugin" in err
+
+
+def test_reproduce_refuses_a_domain_without_an_experiment(tmp_path, with_test_plugins, capsys):
+    assert cli.main(["reproduce", "plain", "--out", str(tmp_path)]) == 2
+    assert "provides no experiment" in capsys.readouterr().err
+
+
+def test_domains_params_lists_defaults_units_and_meanings(capsys):
+    assert cli.main(["domains", "--params", "collaborative-transport"]) == 0
+    out = capsys.readouterr().out
+    assert "control_cost" in out and "p3" in out and "N s/m" in out
+    assert "closed-loop 5" in out and "horizon 100" in out
+
+
+def test_the_plan_defaults_come_from_the_domain(tmp_path, capsys):
+    assert (
+        cli.main(
+            ["plan", "collaborative-transport", "--mode", "open-loop", "--no-cache", "--no-gif", "--out", str(tmp_path)]
+        )
+        == 0
+    )
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    steps = [s["step"] for s in summary["roles"]]
+    assert steps[:3] == [0, 33, 66] and all(s % 33 == 0 for s in steps)  # T_rs = 33 from the domain
+    assert summary["steps"] <= 100  # the domain's horizon
