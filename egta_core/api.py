@@ -101,7 +101,7 @@ def result_columns(game: MetaGame) -> list[str]:
 def result_rows(game: MetaGame, results: Sequence[SolverResult]) -> list[list[Any]]:
     """One row per (solver, equilibrium) in :func:`result_columns` order; a solver with none gets one empty row."""
     width = sum(game.shape) + 2 * game.num_players
-    rows = []
+    rows: list[list[Any]] = []
     for result in results:
         message = "; ".join(([result.message] if result.message else []) + list(result.notes))
         if not result.equilibria:

@@ -91,21 +91,24 @@ class JsonLinesSimulator:
         """Stop the program."""
         if self._process is not None and self._process.poll() is None:
             try:
-                self._process.stdin.close()
+                if self._process.stdin is not None:
+                    self._process.stdin.close()
                 self._process.wait(timeout=5)
             except (OSError, subprocess.TimeoutExpired):
                 self._kill()
         self._process = None
 
     def _readline(self, process: subprocess.Popen, deadline: float | None) -> str:
+        stdout = process.stdout
+        assert stdout is not None  # started with stdout=PIPE
         if deadline is None:
-            return process.stdout.readline()
+            return stdout.readline()
         with selectors.DefaultSelector() as selector:
-            selector.register(process.stdout, selectors.EVENT_READ)
+            selector.register(stdout, selectors.EVENT_READ)
             remaining = deadline - time.monotonic()
             if remaining <= 0 or not selector.select(remaining):
                 raise TimeoutError
-        return process.stdout.readline()
+        return stdout.readline()
 
     def evaluate_one(self, state: np.ndarray, schedule: np.ndarray, steps_per_role: int) -> np.ndarray:
         """Costs ``(N,)`` of one profile; raises :class:`ProfileError`."""
@@ -119,9 +122,11 @@ class JsonLinesSimulator:
             "steps_per_role": int(steps_per_role),
         }
         deadline = None if self.time_limit is None else time.monotonic() + self.time_limit
+        stdin = process.stdin
+        assert stdin is not None  # started with stdin=PIPE
         try:
-            process.stdin.write(json.dumps(request) + "\n")
-            process.stdin.flush()
+            stdin.write(json.dumps(request) + "\n")
+            stdin.flush()
             line = self._readline(process, deadline)
         except TimeoutError:
             self._kill()

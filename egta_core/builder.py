@@ -36,6 +36,7 @@ import math
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
+from typing import cast
 
 import numpy as np
 
@@ -161,7 +162,8 @@ def evaluate_unit(
     try:
         if implements(source, Simulator):
             return simulate_leaves(source, state, sizes, k, steps_per_role, leaves), [None] * len(leaves)
-        costs, errors = source.evaluate(state, schedules_of(leaves, sizes, k), steps_per_role)
+        evaluator = cast(ProfileEvaluator, source)
+        costs, errors = evaluator.evaluate(state, schedules_of(leaves, sizes, k), steps_per_role)
         errors = list(errors)
         if len(errors) != len(leaves):
             errors = (errors + ["the evaluator returned no result for this profile"] * len(leaves))[: len(leaves)]

@@ -39,7 +39,7 @@ import functools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Literal, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Literal, Protocol, TypeGuard, TypeVar, cast, runtime_checkable
 
 import numpy as np
 
@@ -49,7 +49,7 @@ if TYPE_CHECKING:
 
 
 @functools.cache
-def protocol_members(protocol: type) -> tuple[str, ...]:
+def protocol_members(protocol: Any) -> tuple[str, ...]:
     """The member names a protocol declares (its annotations and its public functions)."""
     names: set[str] = set()
     for klass in protocol.__mro__:
@@ -61,13 +61,17 @@ def protocol_members(protocol: type) -> tuple[str, ...]:
     return tuple(sorted(names))
 
 
-def implements(obj: object, protocol: type) -> bool:
+_P = TypeVar("_P")
+
+
+def implements(obj: object, protocol: type[_P]) -> TypeGuard[_P]:
     """``isinstance(obj, protocol)`` for a runtime-checkable protocol, without typing's per-call cost.
 
     Like ``isinstance`` on a ``runtime_checkable`` protocol, it checks that every declared
     member is present (not its signature); used on hot paths such as every replan's build.
     """
-    return all(hasattr(obj, name) for name in protocol_members(protocol))
+    members: tuple[str, ...] = protocol_members(cast(Any, protocol))
+    return all(hasattr(obj, name) for name in members)
 
 
 #: The planner's modes.
@@ -317,7 +321,10 @@ class SolutionConcept(Protocol):
     every profile whatever the concept.
     """
 
-    name: str
+    @property
+    def name(self) -> str:
+        """The concept's name (``"nash"``, ``"logit-qre"``, ...)."""
+        ...
 
     def gap(self, game: MetaGame, profile: Sequence[np.ndarray]) -> float:
         """How far ``profile`` is from satisfying the concept (0 exactly at a solution)."""

@@ -100,7 +100,7 @@ def run_episode(
                 seconds.append(time.perf_counter() - before)
             if any(implements(p, PlanningProvider) and p.replanned_at(step) for p in providers):
                 plan_seconds.append(max(seconds))
-            switches.append({"step": step, "roles": [domain.roles[i][r] for i, r in enumerate(current)]})
+            switches.append({"step": step, "roles": [domain.roles[i][int(r)] for i, r in enumerate(current)]})
         new_state, cost = simulator.advance(state[None, :], current[None, :].copy(), 1)
         state = new_state[0]
         states.append(state)

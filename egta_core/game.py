@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -203,6 +204,7 @@ class MetaGame:
         if len(profile) != self.num_players:
             raise InvalidProfileError(f"a profile needs one entry per player ({self.num_players}); got {len(profile)}")
         mixed = []
+        entry: Any
         for i, (entry, size) in enumerate(zip(profile, self.shape, strict=True)):
             if np.ndim(entry) == 0:
                 index = int(entry)

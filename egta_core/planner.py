@@ -126,6 +126,7 @@ class RecedingHorizonPlanner:
     def _plan(self, state: np.ndarray, step: int) -> list[int]:
         start = time.perf_counter()
         game = build_domain_metagame(self.domain, state, k=self.k, steps_per_role=self.steps_per_role, cache=self.cache)
+        assert self.solver is not None  # checked in __post_init__ for the planning modes
         result = run_solver(self.solver, game, seed=self.seed, time_limit=self.time_limit)
         selected = select_equilibrium(result)
         mixed = selected.strategies[self.player]

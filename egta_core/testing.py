@@ -244,7 +244,8 @@ def check_domain_optional_members(domain) -> None:
 
     if implements(domain, Versioned) and (not isinstance(domain.version, str) or not domain.version):
         _fail("optional members", f"version must be a non-empty string, got {domain.version!r}")
-    if implements(domain, EpisodeEnd) and not isinstance(domain.is_done(domain.initial_state()), bool | np.bool_):
+    state = domain.initial_state()
+    if implements(domain, EpisodeEnd) and not isinstance(domain.is_done(state), bool | np.bool_):
         _fail("optional members", "is_done(state) must return a bool")
     if implements(domain, HasPlanningDefaults):
         defaults = domain.planning_defaults

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import atexit
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -14,8 +16,12 @@ import pytest
 
 from egta_core.game import MetaGame
 
-# Keep the tests' profile caches out of the user's ~/.cache (subprocesses inherit this).
-os.environ.setdefault("EGTA_CACHE_DIR", tempfile.mkdtemp(prefix="egtakit-test-cache-"))
+# Keep the tests' profile caches out of the user's ~/.cache (subprocesses inherit this), in a
+# folder of our own that is removed when the test run ends.
+if "EGTA_CACHE_DIR" not in os.environ:
+    _CACHE_DIR = tempfile.mkdtemp(prefix="egtakit-test-cache-")
+    os.environ["EGTA_CACHE_DIR"] = _CACHE_DIR
+    atexit.register(shutil.rmtree, _CACHE_DIR, ignore_errors=True)
 
 GAMBIT_DIR = Path(__file__).parent / "data" / "gambit"
 #: The installed ``egta`` console script of the interpreter running the tests.

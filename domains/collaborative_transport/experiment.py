@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from egta_core.atomic import write_text_atomic
+from egta_core.contracts import Mode
 from egta_core.episode import run_episode
 from egta_core.planner import RecedingHorizonPlanner
 
@@ -25,7 +26,7 @@ SETTINGS = {"open-loop": (3, 33), "closed-loop": (3, 5), "random": (3, 5)}
 HORIZON = 100
 
 
-def run_method(domain_factory, mode: str, solver_factory, *, seed: int = 0, horizon: int = HORIZON):
+def run_method(domain_factory, mode: Mode, solver_factory, *, seed: int = 0, horizon: int = HORIZON):
     """One episode of ``mode``, each robot with its own planner built from the factories."""
     domain = domain_factory()
     k, steps = SETTINGS[mode]

@@ -23,7 +23,7 @@ try:  # numba is a dependency, but the numpy path must keep working without it
 except ImportError:  # pragma: no cover - exercised only without numba
     AVAILABLE = False
 
-    def njit(*args, **kwargs):
+    def njit(*args, **kwargs):  # type: ignore[no-redef]
         def wrap(function):
             return function
 

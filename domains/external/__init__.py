@@ -16,6 +16,7 @@ line. Parameters (all strings on the command line):
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 
@@ -72,7 +73,7 @@ class JsonLinesDomain:
         self.evaluator = JsonLinesSimulator(self.command, self.roles, time_limit=self.time_limit)
 
     @property
-    def parameters(self) -> Mapping[str, str]:
+    def parameters(self) -> Mapping[str, Any]:
         """Every parameter (part of each cache key)."""
         return {
             "command": self.command,

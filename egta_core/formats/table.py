@@ -51,7 +51,7 @@ def table_rows(game: MetaGame) -> tuple[list[str], list[list[object]]]:
 
 def game_from_rows(
     header: Sequence[str],
-    rows: Iterable[tuple[object, Sequence[object]]],
+    rows: Iterable[tuple[int | str, Sequence[object]]],
     *,
     source: str,
     title: str = "",
@@ -111,7 +111,7 @@ def game_from_rows(
     strategy_positions = [header.index(STRATEGY_PREFIX + p) for p in players]
     cost_positions = [cost_columns[p] for p in players]
     labels: list[dict[str, int]] = [{} for _ in players]
-    entries: dict[tuple[int, ...], tuple[object, list[float]]] = {}
+    entries: dict[tuple[int, ...], tuple[int | str, list[float]]] = {}
     count = 0
     for row_id, values in rows:
         count += 1
@@ -166,10 +166,10 @@ def game_from_rows(
     strategies = [list(d) for d in labels]
     if not allow_missing and len(entries) != int(np.prod(shape)):
         missing = np.argwhere(np.isnan(tensor[..., 0]))
-        first = tuple(int(k) for k in missing[0])
+        first_missing = tuple(int(k) for k in missing[0])
         raise GameFormatError(
             f"{len(missing)} of {int(np.prod(shape))} profiles are missing, the first "
-            f"{_describe(first, labels, players)}",
+            f"{_describe(first_missing, labels, players)}",
             source=source,
         )
     return MetaGame(tensor, strategies, players, title)
@@ -223,7 +223,7 @@ def dumps_csv(game: MetaGame) -> str:
     writer.writerow(header)
     n = game.num_players
     for row in rows:
-        writer.writerow(row[:n] + [format_number(c) for c in row[n:]])
+        writer.writerow(row[:n] + [format_number(float(c)) for c in row[n:]])  # type: ignore[arg-type]
     return buffer.getvalue()
 
 
