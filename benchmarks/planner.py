@@ -15,20 +15,15 @@ from __future__ import annotations
 
 import argparse
 import statistics
-import sys
 import time
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from egta_core.builder import build_domain_metagame, build_metagame_naive  # noqa: E402
-from egta_core.episode import run_episode  # noqa: E402
-from egta_core.planner import RecedingHorizonPlanner, select_equilibrium  # noqa: E402
-from egta_core.plugins import load_plugins  # noqa: E402
-from egta_core.solver import run_solver  # noqa: E402
-from egtakit_domains.collaborative_transport import CollaborativeTransport  # noqa: E402
-from egtakit_domains.collaborative_transport.simulator import TransportSimulator  # noqa: E402
+from egta_core.builder import build_domain_metagame, build_metagame_naive
+from egta_core.episode import run_episode
+from egta_core.planner import RecedingHorizonPlanner, select_equilibrium
+from egta_core.plugins import load_plugins
+from egta_core.solver import run_solver
+from egtakit_domains.collaborative_transport import CollaborativeTransport
+from egtakit_domains.collaborative_transport.simulator import TransportSimulator
 
 
 def median_time(call, repeats: int) -> float:

@@ -13,8 +13,6 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import concurrent.futures
-import multiprocessing
 import sys
 import tempfile
 import time
@@ -22,12 +20,12 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from egta_core.builder import role_schedules  # noqa: E402
-from egta_core.executor_build import build_with_executor  # noqa: E402
-from egta_core.sqlite_cache import SQLiteCache  # noqa: E402
+from egta_core.builder import (
+    build_game,
+    role_schedules,
+)
+from egta_core.executors import local_pool
+from egta_core.sqlite_cache import SQLiteCache
 
 ROLES = [["leader", "follower"], ["leader", "follower"]]
 
@@ -58,18 +56,18 @@ def main() -> int:
     evaluator = SleepEvaluator(args.sleep)
     state = np.zeros(1)
 
-    def build(executor=None, batch_size=1, **options):
-        return build_with_executor(
-            evaluator, ROLES, state, k=args.k, steps_per_role=1, executor=executor, batch_size=batch_size, **options
+    def build(executor=None, unit_size=1, **options):
+        return build_game(
+            evaluator, ROLES, state, k=args.k, steps_per_role=1, executor=executor, unit_size=unit_size, **options
         )
 
     serial, (reference, report) = timed(build)
     rows = [("in-process, serial", serial, reference)]
     for workers in (1, 2, 4):
-        with concurrent.futures.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        with local_pool(workers) as pool:
             pool.submit(int).result()  # start the workers outside the timing
             size = max(1, 64 // (4 * workers))
-            seconds, (game, _) = timed(lambda pool=pool, size=size: build(pool, batch_size=size))
+            seconds, (game, _) = timed(lambda pool=pool, size=size: build(pool, unit_size=size))
         rows.append((f"process pool, {workers} worker(s)", seconds, game))
     try:
         from distributed import Client, LocalCluster
@@ -78,7 +76,7 @@ def main() -> int:
             LocalCluster(n_workers=4, threads_per_worker=1, processes=True, dashboard_address=None) as cluster,
             Client(cluster) as client,
         ):
-            seconds, (game, _) = timed(lambda: build(client.get_executor(), batch_size=4))
+            seconds, (game, _) = timed(lambda: build(client.get_executor(), unit_size=4))
         rows.append(("Dask LocalCluster, 4 workers", seconds, game))
     except ImportError:
         print("Dask not installed: pip install 'egtakit[dask]'", file=sys.stderr)

@@ -26,15 +26,12 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from egta_core.formats import load_game
+from egta_core.game import MetaGame
+from egta_core.plugins import load_plugins
+from egta_core.solver import deduplicate, score_profile
 
-from egta_core.formats import load_game  # noqa: E402
-from egta_core.game import MetaGame  # noqa: E402
-from egta_core.plugins import load_plugins  # noqa: E402
-from egta_core.solver import deduplicate, score_profile  # noqa: E402
-
-GAMES_DIR = ROOT / "tests" / "data" / "gambit"
+GAMES_DIR = Path(__file__).resolve().parents[1] / "tests" / "data" / "gambit"
 
 
 def games() -> dict[str, MetaGame]:

@@ -21,18 +21,14 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from egta_core.errors import EgtaError  # noqa: E402
-from egta_core.plugins import load_plugins  # noqa: E402
-from egtakit_domains.collaborative_transport import CollaborativeTransport  # noqa: E402
-from egtakit_domains.collaborative_transport.experiment import run_method  # noqa: E402
-from egtakit_domains.collaborative_transport.report import summarize  # noqa: E402
+from egta_core.errors import EgtaError
+from egta_core.plugins import load_plugins
+from egtakit_domains.collaborative_transport import CollaborativeTransport
+from egtakit_domains.collaborative_transport.experiment import run_method
+from egtakit_domains.collaborative_transport.report import summarize
 
 #: name -> (low, high) sampled uniformly
 SPACE = {

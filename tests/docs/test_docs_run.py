@@ -48,3 +48,30 @@ def test_every_hook_has_a_test(hook):
 )
 def test_tutorials_and_how_tos_have_code_that_runs(page):
     assert any(b["lang"] in ("python", "console", "bash") for b in blocks(ROOT / "docs" / page))
+
+
+def contract_names():
+    from egta_core import contracts
+
+    return sorted(
+        name
+        for name in contracts.__all__
+        if isinstance(getattr(contracts, name), type) and getattr(getattr(contracts, name), "_is_protocol", False)
+    )
+
+
+def test_there_are_contracts():
+    assert {"Simulator", "Domain", "EpisodeWriter", "Experiment", "ProfileCache"} <= set(contract_names())
+
+
+@pytest.mark.parametrize("name", contract_names())
+def test_every_contract_has_a_reference_section(name):
+    reference = (ROOT / "docs" / "reference_hooks.md").read_text()
+    assert re.search(rf"^### `{name}`$", reference, flags=re.M), f"docs/reference_hooks.md has no section for {name}"
+
+
+@pytest.mark.parametrize("name", contract_names())
+def test_every_contract_is_named_in_a_test(name):
+    tests = "".join(p.read_text() for p in (ROOT / "tests").rglob("test_*.py") if p.name != "test_docs_run.py")
+    kit = (ROOT / "egta_core" / "testing.py").read_text()
+    assert name in tests or name in kit, f"no test or conformance check uses {name}"
