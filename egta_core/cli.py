@@ -151,7 +151,7 @@ def _build_parser() -> argparse.ArgumentParser:
         help="list available domains, or one domain's parameters",
         description="List every registered domain (simulator and roles) with a one-line summary; with --params, "
         "list one domain's parameters (default, unit, meaning) and its planning defaults.",
-        epilog="examples:\n  egta domains\n  egta domains --params collaborative-transport",
+        epilog="examples:\n  egta domains\n  egta domains --params DOMAIN",
         formatter_class=formatter,
     )
     domains.add_argument("--params", metavar="DOMAIN", help="show this domain's parameters")
@@ -235,8 +235,8 @@ def _build_parser() -> argparse.ArgumentParser:
         "state and write the meta-game (costs) to GAME (.csv, .nfg or .json). Finished work is kept in the "
         "profile cache as it goes, so a killed build resumes. Profiles that fail for good are reported by label "
         "and left out (exit status 1).",
-        epilog="examples:\n  egta game collaborative-transport -o game.nfg\n"
-        "  egta game collaborative-transport --k 3 --steps-per-role 33 --workers 2 -o game.json",
+        epilog="examples (DOMAIN: a name from 'egta domains'):\n  egta game DOMAIN -o game.nfg\n"
+        "  egta game DOMAIN --k 3 --steps-per-role 33 --workers 2 -o game.json",
         formatter_class=formatter,
     )
     domain_options(game)
@@ -267,8 +267,9 @@ def _build_parser() -> argparse.ArgumentParser:
         description="Run one episode of DOMAIN in which each robot has its own receding-horizon planner (own "
         "cache, no communication) and takes its own role from the selected equilibrium. Writes the domain's "
         "episode files to DIR (at least trajectory.csv and summary.json; figures with matplotlib).",
-        epilog="examples:\n  egta plan collaborative-transport --mode closed-loop --out runs/closed\n"
-        "  egta plan collaborative-transport --mode open-loop --param control_cost=2 --out runs/open",
+        epilog="examples (DOMAIN: a name from 'egta domains'):\n"
+        "  egta plan DOMAIN --mode closed-loop --out runs/closed\n"
+        "  egta plan DOMAIN --mode open-loop --param NAME=VALUE --out runs/open",
         formatter_class=formatter,
     )
     domain_options(plan)
@@ -306,11 +307,11 @@ def _build_parser() -> argparse.ArgumentParser:
         "reproduce",
         help="run a domain's experiment (default: the paper's case study), with its table and figures",
         description="Run the experiment a domain provides. The default domain is the one that registers the "
-        "paper's case study (collaborative transport): random roles over N seeds, open-loop and closed-loop "
-        "planning; it writes DIR/costs.csv and DIR/costs.md (the paper's numbers beside ours) and each run's "
-        "files and figures.",
+        "paper's case study (registered with experiment=True by egtakit): random roles over N seeds, open-loop "
+        "and closed-loop planning; it writes DIR/costs.csv and DIR/costs.md (the paper's numbers beside ours) "
+        "and each run's files and figures.",
         epilog="examples:\n  egta reproduce --out results --seeds 20\n"
-        "  egta reproduce collaborative-transport --param control_cost=2 --out results-p3",
+        "  egta reproduce DOMAIN --param NAME=VALUE --out results-2",
         formatter_class=formatter,
     )
     reproduce.add_argument(

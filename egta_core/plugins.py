@@ -22,13 +22,17 @@ import warnings
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from importlib import metadata
-from typing import Any
+from typing import Any, TypeVar, cast
 
 import pluggy
 
 from egta_core import hookspecs
-from egta_core.errors import EgtaError, PluginLoadError
-from egta_core.registry import DomainRegistry, SolverRegistry
+from egta_core.contracts import Domain, implements, protocol_members
+from egta_core.errors import EgtaError, PluginBugError, PluginLoadError
+from egta_core.registry import DomainRegistry, Registry, SolverRegistry
+from egta_core.solver import Solver
+
+_T = TypeVar("_T")
 
 ENTRY_POINT_GROUP = "egta"
 STRICT_VARIABLE = "EGTA_STRICT_PLUGINS"
@@ -146,13 +150,25 @@ class PluginHost:
         self.plugins.append(PluginInfo(name, distribution, version, status=f"blocked ({BLOCK_VARIABLE})"))
 
     # -- conveniences ----------------------------------------------------------------
-    def solver(self, name: str, **parameters: Any) -> Any:
-        """Build the solver registered as ``name``."""
-        return self.solvers.create(name, **parameters)
+    def solver(self, name: str, **parameters: Any) -> Solver:
+        """Build the solver registered as ``name``; it must follow :class:`~egta_core.solver.Solver`."""
+        return self._checked(self.solvers, name, parameters, Solver)
 
-    def domain(self, name: str, **parameters: Any) -> Any:
-        """Build the domain registered as ``name``."""
-        return self.domains.create(name, **parameters)
+    def domain(self, name: str, **parameters: Any) -> Domain:
+        """Build the domain registered as ``name``; it must follow :class:`~egta_core.contracts.Domain`."""
+        return self._checked(self.domains, name, parameters, Domain)
+
+    def _checked(self, registry: Registry, name: str, parameters: dict[str, Any], protocol: type[_T]) -> _T:
+        instance = registry.create(name, **parameters)
+        if not implements(instance, protocol):
+            entry = registry.entry(name)
+            missing = [m for m in protocol_members(cast(Any, protocol)) if not hasattr(instance, m)]
+            raise PluginBugError(
+                f"{registry.kind} {name!r} from plugin {entry.plugin!r} (distribution {entry.distribution!r}) "
+                f"does not follow the {protocol.__name__} contract: it lacks {', '.join(missing)} "
+                "(see egta_core.contracts); please report it to the plugin's authors"
+            )
+        return instance
 
 
 def _distribution(entry_point: metadata.EntryPoint) -> tuple[str, str]:

@@ -175,3 +175,24 @@ def test_a_plugin_registering_a_domain():
     info = host.register(make_module("domain_plugin", egta_register_domains=egta_register_domains), "domains")
     assert info.provides == ["domain:my-transport"]
     assert host.domain("my-transport", control_cost="2").params.control_cost == 2.0
+
+
+def test_a_built_object_that_breaks_its_contract_is_the_plugins_bug():
+    import types
+
+    from egta_core.errors import PluginBugError
+
+    class NotASolver:
+        name = "half"
+
+    plugin = types.ModuleType("half_plugin")
+
+    @hookimpl
+    def egta_register_solvers(registry):
+        registry.add("half", NotASolver, summary="lacks most of the Solver contract")
+
+    plugin.egta_register_solvers = egta_register_solvers
+    host = PluginHost(strict=True)
+    host.register(plugin, "half-plugin", distribution="half-dist")
+    with pytest.raises(PluginBugError, match="does not follow the Solver contract: it lacks checks_deadline"):
+        host.solver("half")
