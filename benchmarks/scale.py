@@ -19,6 +19,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from engine import SleepEvaluator  # benchmarks/engine.py, beside this script
 
 from egta_core.builder import (
     build_game,
@@ -28,18 +29,6 @@ from egta_core.executors import local_pool
 from egta_core.sqlite_cache import SQLiteCache
 
 ROLES = [["leader", "follower"], ["leader", "follower"]]
-
-
-class SleepEvaluator:
-    """Every profile costs ``seconds`` of wall time and returns a fixed function of its schedule."""
-
-    def __init__(self, seconds: float) -> None:
-        self.seconds = seconds
-
-    def evaluate(self, state, schedules, steps_per_role):
-        time.sleep(self.seconds * len(schedules))
-        weights = np.arange(1, schedules.shape[1] + 1)[None, :, None]
-        return (schedules * weights).sum(axis=1).astype(float) + state[0], [None] * len(schedules)
 
 
 def timed(call):

@@ -86,17 +86,19 @@ def plot_timeline(domain: Domain, episode: Episode, path: Path, title: str = "")
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import MaxNLocator
 
     players = list(domain.players)
     steps = np.arange(episode.steps)
     figure, (top, bottom) = plt.subplots(
-        2, 1, figsize=(7, 2.2 + 0.5 * len(players)), dpi=110, sharex=True, gridspec_kw={"height_ratios": [2, 1]}
+        2, 1, figsize=(8, 2.4 + 0.5 * len(players)), dpi=110, sharex=True, gridspec_kw={"height_ratios": [2, 1]}
     )
-    cumulative = np.cumsum(episode.costs, axis=0)
+    # cumulative cost after each step: 0 at step 0, the sum of stage costs 0..t-1 at step t
+    cumulative = np.vstack([np.zeros((1, len(players))), np.cumsum(episode.costs, axis=0)])
     for i, player in enumerate(players):
-        top.plot(steps, cumulative[:, i], label=player)
+        top.plot(np.arange(episode.steps + 1), cumulative[:, i], label=player)
     top.set_ylabel("cumulative cost")
-    top.legend(fontsize=8)
+    top.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), title="player", title_fontsize=8)
     top.set_title(title or f"{domain.name}: one episode", fontsize=10)
     all_roles = sorted({r for roles in episode.role_names for r in roles})
     colours = plt.get_cmap("tab10")
@@ -105,11 +107,15 @@ def plot_timeline(domain: Domain, episode: Episode, path: Path, title: str = "")
             role = episode.role_names[i][int(episode.roles[t, i])]
             bottom.barh(i, 1, left=t, color=colours(all_roles.index(role) % 10), edgecolor="none")
     bottom.set_yticks(range(len(players)), players)
-    bottom.set_xlabel("step")
+    bottom.set_xlabel("step (role held from each step to the next; thin lines: role switches)")
+    bottom.xaxis.set_major_locator(MaxNLocator(integer=True))
     for switch in episode.switches:
-        bottom.axvline(switch["step"], color="black", linewidth=0.4, alpha=0.4)
+        bottom.axvline(switch["step"], color="black", linewidth=0.6, alpha=0.5)
     handles = [plt.Rectangle((0, 0), 1, 1, color=colours(k % 10)) for k in range(len(all_roles))]
-    bottom.legend(handles, all_roles, fontsize=8, loc="upper right", ncol=min(4, len(all_roles)))
+    bottom.legend(
+        handles, all_roles, fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), title="role", title_fontsize=8
+    )
+    bottom.set_xlim(0, max(episode.steps, 1))
     buffer = io.BytesIO()
     figure.savefig(buffer, format="png", bbox_inches="tight")
     plt.close(figure)
