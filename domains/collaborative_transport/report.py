@@ -149,8 +149,8 @@ def plot_trajectory(domain, episode: Episode, path: Path, title: str = "") -> No
     write_bytes_atomic(path, buffer.getvalue())
 
 
-def animate_trajectory(domain, episode: Episode, path: Path, title: str = "", frame_every: int = 2) -> None:
-    """An animated GIF of the episode (every ``frame_every`` steps)."""
+def animate_trajectory(domain, episode: Episode, path: Path, title: str = "", frame_every: int = 4) -> None:
+    """An animated GIF of the episode: a frame every ``frame_every`` steps, 5 frames a second."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -171,7 +171,7 @@ def animate_trajectory(domain, episode: Episode, path: Path, title: str = "", fr
     animation = FuncAnimation(fig, update, frames=frames)
     with tempfile.TemporaryDirectory() as folder:
         temporary = Path(folder) / "animation.gif"
-        animation.save(temporary, writer=PillowWriter(fps=10))
+        animation.save(temporary, writer=PillowWriter(fps=5))
         data = temporary.read_bytes()
     plt.close(fig)
     write_bytes_atomic(path, data)
