@@ -34,6 +34,7 @@ import functools
 import itertools
 import math
 import time
+import warnings
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import cast
@@ -50,7 +51,7 @@ from egta_core.contracts import (
     Versioned,
     implements,
 )
-from egta_core.errors import EgtaError
+from egta_core.errors import EgtaError, InvalidCacheRowWarning, ProfileCacheWarning
 from egta_core.game import MetaGame
 from egta_core.simulator import terminal_costs
 
@@ -346,7 +347,20 @@ def build_game(
     missing = np.ones(n_leaves, dtype=bool)
     if cache is not None:
         assert cache_context is not None
-        found, cached = cache.get_many(cache_context, schedules)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            found, cached = cache.get_many(cache_context, schedules)
+        for warning in caught:
+            if isinstance(warning.message, InvalidCacheRowWarning):
+                label = profile_label(schedules[warning.message.index], roles)
+                warnings.warn(
+                    f"the cached row of profile {label} is invalid ({warning.message.reason}); simulating it again",
+                    ProfileCacheWarning,
+                    stacklevel=2,
+                )
+            else:
+                warnings.warn_explicit(warning.message, warning.category, warning.filename, warning.lineno)
+        found &= np.isfinite(cached).all(axis=1)  # whatever the cache, a non-finite value is never used
         costs[found] = cached[found]
         missing = ~found
         report.from_cache = int(found.sum())

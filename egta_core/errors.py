@@ -102,3 +102,27 @@ class PluginBugError(EgtaError):
     def __init__(self, message: str, traceback_text: str = "") -> None:
         super().__init__(message)
         self.traceback_text = traceback_text
+
+
+class InvalidCacheRowWarning(UserWarning):
+    """A profile cache's stored row failed validation on read; it is not used, the profile is simulated again.
+
+    Raised (as a warning) by a cache's ``get_many``; the builder re-issues it naming the
+    profile by its label.
+
+    Attributes
+    ----------
+    index : int
+        Position of the profile in the ``schedules`` passed to ``get_many``.
+    reason : str
+        What is wrong with the row.
+    """
+
+    def __init__(self, index: int, reason: str) -> None:
+        super().__init__(f"profile {index}: {reason}")
+        self.index = index
+        self.reason = reason
+
+
+class ProfileCacheWarning(UserWarning):
+    """Something about a stored profile a user should know (an invalid row that is simulated again)."""

@@ -11,12 +11,15 @@ named by an entry point in the ``egta`` group, implementing the hooks of
   :class:`~egta_core.errors.PluginLoadError` instead;
 - ``EGTA_BLOCK_PLUGINS=name1,name2`` skips those entry points (status ``blocked``);
 - two distributions with the same entry-point name, or two plugins registering the
-  same solver or domain name, is an error naming both;
+  same solver or domain name, is an error naming both; egtakit's own plugins load first,
+  so a third-party plugin that registers a built-in's name is the one refused;
+- a name in ``EGTA_BLOCK_PLUGINS`` that matches no installed plugin is reported;
 - a plugin implementing a hook that does not exist (a misspelling) fails to load.
 """
 
 from __future__ import annotations
 
+import difflib
 import os
 import warnings
 from collections.abc import Iterable
@@ -35,6 +38,8 @@ from egta_core.solver import Solver
 _T = TypeVar("_T")
 
 ENTRY_POINT_GROUP = "egta"
+#: egtakit's own distribution: its plugins load first and keep their names.
+OWN_DISTRIBUTION = "egtakit"
 STRICT_VARIABLE = "EGTA_STRICT_PLUGINS"
 BLOCK_VARIABLE = "EGTA_BLOCK_PLUGINS"
 
@@ -214,7 +219,21 @@ def load_plugins(
     by_name: dict[str, list[metadata.EntryPoint]] = {}
     for entry_point in entry_points:
         by_name.setdefault(entry_point.name, []).append(entry_point)
-    for name in sorted(by_name):
+    known = set(by_name)
+    for name in sorted(blocked - known):
+        warnings.warn(
+            f"{BLOCK_VARIABLE} names {name!r}, which is no installed plugin"
+            + (f"; did you mean {close[0]!r}?" if (close := difflib.get_close_matches(name, known, n=1)) else "")
+            + f" (installed: {', '.join(sorted(known))})",
+            PluginWarning,
+            stacklevel=2,
+        )
+
+    def load_order(name: str) -> tuple[bool, str]:
+        # egtakit's own plugins first: a third-party plugin registering a built-in's name is the one refused
+        return (_distribution(by_name[name][0])[0] != OWN_DISTRIBUTION, name)
+
+    for name in sorted(by_name, key=load_order):
         claims = by_name[name]
         distinct = {(_distribution(ep)[0], ep.value) for ep in claims}
         first = claims[0]

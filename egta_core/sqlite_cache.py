@@ -10,11 +10,15 @@ Safety:
 
 - every ``put_many`` is one transaction, committed at once: a build killed half-way
   keeps every profile stored before the kill;
-- several processes may share one file: WAL journal, a 60 s busy timeout, and
-  ``INSERT OR IGNORE`` on the primary key (two writers of one profile store one row);
-- a file that is not an SQLite database, an SQLite file of another application, or a
-  file that fails SQLite's ``quick_check`` raises :class:`CacheError` naming the file —
-  it is never silently used (nor overwritten).
+- several processes may share one file: WAL journal, a 60 s busy timeout, one row per
+  (context, schedule) primary key (two writers of one profile store one row);
+- an existing file is used, cleared or written only if it carries egtakit's application id
+  and schema (checked on a read-only connection first); anything else — not SQLite, another
+  application's database even with tables named ``meta`` and ``profiles``, a file failing
+  ``quick_check`` — raises :class:`CacheError` naming it and is left byte for byte unchanged;
+- every row is validated on read (blob type, length, finite numbers): an invalid one is not
+  used, an :class:`InvalidCacheRowWarning` says which, the profile is simulated again and
+  its row replaced.
 """
 
 from __future__ import annotations
@@ -22,11 +26,12 @@ from __future__ import annotations
 import os
 import sqlite3
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
 
-from egta_core.errors import EgtaError
+from egta_core.errors import EgtaError, InvalidCacheRowWarning
 
 APPLICATION_ID = 0x45475441  # "EGTA"
 SCHEMA_VERSION = 1
@@ -63,22 +68,15 @@ class SQLiteCache:
         self.misses = 0
         self.written = 0
         existed = self.path.exists() and self.path.stat().st_size > 0
-        if not existed:
+        if existed:
+            self._refuse_unless_ours()  # read-only: a foreign file is never written, not even its header
+        else:
             self.path.parent.mkdir(parents=True, exist_ok=True)
         try:
             self._connection = sqlite3.connect(str(self.path), timeout=60.0, isolation_level=None)
             self._connection.execute("PRAGMA busy_timeout = 60000")
-            application = self._connection.execute("PRAGMA application_id").fetchone()[0]
-            tables = {row[0] for row in self._connection.execute("SELECT name FROM sqlite_master WHERE type='table'")}
         except sqlite3.DatabaseError as error:
             raise CacheError(f"{self.path}: not an egtakit profile cache ({error})") from None
-        # foreign: another application's id, or tables that are not ours (a file being created
-        # by another egtakit process may briefly show our tables before our id)
-        if existed and (application not in (0, APPLICATION_ID) or tables - {"meta", "profiles"}):
-            raise CacheError(
-                f"{self.path}: an SQLite file of another application (tables {sorted(tables)}); "
-                "not touching it — choose another --cache path"
-            )
         deadline = time.monotonic() + 60.0
         while True:
             try:
@@ -94,6 +92,36 @@ class SQLiteCache:
                 raise CacheError(f"{self.path}: the cache file is corrupt or unreadable ({error})") from None
         if schema != str(SCHEMA_VERSION):
             raise CacheError(f"{self.path}: cache schema {schema}, this egtakit reads {SCHEMA_VERSION}")
+
+    def _refuse_unless_ours(self) -> None:
+        """Open the existing file read-only and refuse it unless it carries our application id and schema.
+
+        A blank SQLite file (no tables, id 0: one another egtakit process is creating) is accepted;
+        our id and tables are committed in one transaction, so a file is blank or complete.
+        """
+        uri = f"{self.path.resolve().as_uri()}?mode=ro"
+        try:
+            probe = sqlite3.connect(uri, uri=True, timeout=60.0)
+        except sqlite3.DatabaseError as error:
+            raise CacheError(f"{self.path}: not an egtakit profile cache ({error}); left untouched") from None
+        try:
+            application = probe.execute("PRAGMA application_id").fetchone()[0]
+            tables = {row[0] for row in probe.execute("SELECT name FROM sqlite_master WHERE type='table'")}
+            schema = None
+            if application == APPLICATION_ID and {"meta", "profiles"} <= tables:
+                row = probe.execute("SELECT value FROM meta WHERE key = 'schema'").fetchone()
+                schema = row[0] if row else None
+        except sqlite3.DatabaseError as error:
+            raise CacheError(f"{self.path}: not an egtakit profile cache ({error}); left untouched") from None
+        finally:
+            probe.close()
+        if application == 0 and not tables:
+            return
+        if application != APPLICATION_ID or schema is None or tables - {"meta", "profiles"}:
+            raise CacheError(
+                f"{self.path}: not an egtakit profile cache (application id {application:#x}, tables "
+                f"{sorted(tables)}); left untouched — choose another --cache path"
+            )
 
     def _initialise(self, check: bool) -> str:
         connection = self._connection
@@ -137,16 +165,32 @@ class SQLiteCache:
                 )
                 for schedule, blob in rows:
                     p = index[bytes(schedule)]
+                    value = self._valid_costs(blob, schedules.shape[-1])
+                    if isinstance(value, str):
+                        warnings.warn(InvalidCacheRowWarning(p, value), stacklevel=2)
+                        continue
                     found[p] = True
-                    costs[p] = np.frombuffer(blob, dtype=np.float64)
+                    costs[p] = value
         except sqlite3.DatabaseError as error:
             raise CacheError(f"{self.path}: reading failed ({error})") from None
         self.hits += int(found.sum())
         self.misses += int((~found).sum())
         return found, costs
 
+    @staticmethod
+    def _valid_costs(blob: object, players: int) -> np.ndarray | str:
+        """The row's costs, or why the row is invalid (tampered, truncated, another type, NaN)."""
+        if not isinstance(blob, bytes):
+            return f"its costs are {type(blob).__name__}, not a blob"
+        if len(blob) != 8 * players:
+            return f"its costs blob has {len(blob)} bytes, {8 * players} expected"
+        value = np.frombuffer(blob, dtype=np.float64)
+        if not np.isfinite(value).all():
+            return f"its costs are not finite ({value.tolist()})"
+        return value
+
     def put_many(self, context: str, schedules: np.ndarray, costs: np.ndarray) -> None:
-        """Store the costs of each schedule, in one committed transaction."""
+        """Store the costs of each schedule, in one committed transaction (replacing an invalid row)."""
         rows = [
             (context, np.ascontiguousarray(s).tobytes(), np.asarray(c, dtype=np.float64).tobytes(), time.time())
             for s, c in zip(schedules, costs, strict=True)
@@ -154,7 +198,7 @@ class SQLiteCache:
         try:
             with self._connection:
                 self._connection.execute("BEGIN IMMEDIATE")
-                self._connection.executemany("INSERT OR IGNORE INTO profiles VALUES (?, ?, ?, ?)", rows)
+                self._connection.executemany("INSERT OR REPLACE INTO profiles VALUES (?, ?, ?, ?)", rows)
         except sqlite3.DatabaseError as error:
             raise CacheError(f"{self.path}: writing failed ({error})") from None
         self.written += len(rows)

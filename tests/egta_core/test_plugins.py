@@ -196,3 +196,23 @@ def test_a_built_object_that_breaks_its_contract_is_the_plugins_bug():
     host.register(plugin, "half-plugin", distribution="half-dist")
     with pytest.raises(PluginBugError, match="does not follow the Solver contract: it lacks checks_deadline"):
         host.solver("half")
+
+
+def test_a_third_party_plugin_cannot_replace_a_builtin(fake_plugins):
+    """It loads after egtakit's own plugins whatever its name, so it is the one refused."""
+    hijacker = fake_plugins("aaa_first_alphabetically", {"egta_register_solvers": register_solver("pure-equilibria")})
+    installed = list(metadata.entry_points(group="egta"))
+    with pytest.warns(PluginWarning, match="'pure-equilibria' is claimed by two plugins: 'pure-equilibria'"):
+        host = load_plugins(entry_points=[hijacker, *installed], strict=False, blocked=[])
+    entry = host.solvers.entry("pure-equilibria")
+    assert entry.distribution == "egtakit" and entry.plugin == "pure-equilibria"
+    status = {p.name: p.status for p in host.plugins}
+    assert status["aaa_first_alphabetically"].startswith("failed") and status["pure-equilibria"] == "ok"
+
+
+def test_blocking_a_name_that_matches_nothing_is_reported(fake_plugins):
+    ep = fake_plugins("real-one", {"egta_register_solvers": register_solver("x")})
+    with pytest.warns(
+        PluginWarning, match="EGTA_BLOCK_PLUGINS names 'real-on', which is no installed plugin; did you mean 'real-one'"
+    ):
+        load_plugins(entry_points=[ep], strict=False, blocked=["real-on"])

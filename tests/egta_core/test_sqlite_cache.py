@@ -49,7 +49,7 @@ def test_an_sqlite_file_of_another_application_is_refused(tmp_path):
     connection.execute("CREATE TABLE accounts (id INTEGER)")
     connection.commit()
     connection.close()
-    with pytest.raises(CacheError, match="another application"):
+    with pytest.raises(CacheError, match=r"not an egtakit profile cache .*left untouched"):
         SQLiteCache(path)
 
 
@@ -106,3 +106,68 @@ def test_two_processes_writing_one_cache_at_once_leave_one_row_per_profile(tmp_p
         schedules = np.array([[[i % 2, (i // 2) % 2], [(i // 4) % 2, (i // 8) % 2]] for i in range(16)], dtype=np.int8)
         found, costs = cache.get_many("ctx", schedules)
         assert found.all() and costs[:, 0].tolist() == [float(i) for i in range(16)]
+
+
+def _foreign_with_our_table_names(path):
+    """Another application's database that happens to have tables named meta and profiles."""
+    connection = sqlite3.connect(path)
+    connection.execute("CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)")
+    connection.execute("CREATE TABLE profiles (context TEXT, schedule BLOB, costs BLOB, created REAL)")
+    connection.execute("INSERT INTO meta VALUES ('schema', '1')")
+    connection.execute("INSERT INTO profiles VALUES ('theirs', x'00', x'00', 0)")
+    connection.commit()
+    connection.close()
+
+
+def _digest(path):
+    import hashlib
+
+    return {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(path.parent.glob(path.name + "*"))}
+
+
+@pytest.mark.parametrize("action", ["info", "clear"])
+def test_cache_commands_leave_a_foreign_file_byte_for_byte_unchanged(tmp_path, action):
+    from tests.conftest import run_egta
+
+    path = tmp_path / "other.db"
+    _foreign_with_our_table_names(path)
+    before = _digest(path)
+    completed = run_egta("cache", action, str(path), check=False)
+    assert completed.returncode == 2 and "not an egtakit profile cache" in completed.stderr
+    assert len(completed.stderr.strip().splitlines()) == 1
+    assert _digest(path) == before  # no -wal/-shm files either
+
+
+def test_a_build_with_a_foreign_cache_is_refused_and_the_file_unchanged(tmp_path):
+    path = tmp_path / "other.db"
+    _foreign_with_our_table_names(path)
+    before = _digest(path)
+    with pytest.raises(CacheError, match="left untouched"):
+        SQLiteCache(path)
+    assert _digest(path) == before
+
+
+@pytest.mark.parametrize(
+    "blob",
+    [np.array([np.nan, 1.0]).tobytes(), b"\x00" * 5, "seven", np.array([np.inf, 0.0]).tobytes()],
+    ids=["nan", "short", "text", "inf"],
+)
+def test_a_tampered_row_is_reported_by_label_resimulated_and_replaced(tmp_path, blob):
+    from egta_core.errors import ProfileCacheWarning
+
+    path = tmp_path / "c.sqlite"
+    with SQLiteCache(path) as cache:
+        reference = build_domain_metagame(CollaborativeTransport(), k=1, steps_per_role=3, cache=cache)
+    connection = sqlite3.connect(path)
+    connection.execute("UPDATE profiles SET costs = ? WHERE schedule = (SELECT MIN(schedule) FROM profiles)", (blob,))
+    connection.commit()
+    connection.close()
+    with SQLiteCache(path) as cache, pytest.warns(ProfileCacheWarning, match=r"profile \(leader, leader\) is invalid"):
+        again = build_domain_metagame(CollaborativeTransport(), k=1, steps_per_role=3, cache=cache)
+    assert again == reference
+    with SQLiteCache(path) as cache:  # replaced: a third build reads every row without a warning
+        import warnings
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            assert build_domain_metagame(CollaborativeTransport(), k=1, steps_per_role=3, cache=cache) == reference
