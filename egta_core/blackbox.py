@@ -20,12 +20,15 @@ the builder retries and reports.
 
 from __future__ import annotations
 
+import ctypes
 import json
 import math
 import os
 import selectors
 import shlex
+import signal
 import subprocess
+import sys
 import time
 from collections.abc import Sequence
 
@@ -38,8 +41,26 @@ class ProfileError(Exception):
     """One profile could not be evaluated (the message says why)."""
 
 
+class ProtocolError(ProfileError):
+    """The program broke the protocol (out of step, bad line): it is restarted."""
+
+
+#: Longest answer line read from a program (bytes); a longer one is a protocol error.
+MAX_LINE_BYTES = 1 << 20
+_PR_SET_PDEATHSIG = 1
+
+
+def _own_session() -> None:
+    """In the child, before exec: die with the parent (Linux) — the group is killed by the parent otherwise."""
+    if sys.platform.startswith("linux"):
+        try:
+            ctypes.CDLL(None).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+        except (OSError, AttributeError):  # pragma: no cover
+            pass
+
+
 class JsonLinesSimulator:
-    """A profile evaluator backed by an external JSON-lines program.
+    """A profile evaluator backed by an external JSON-lines program, treated as an untrusted peer.
 
     Parameters
     ----------
@@ -48,71 +69,131 @@ class JsonLinesSimulator:
     roles : sequence of sequence of str
         Each player's role names (sent as ``schedule``).
     time_limit : float, optional
-        Seconds one profile may take; the program is killed and restarted past it.
+        Seconds one profile may take (finite, > 0); past it the program is killed and restarted.
+
+    Notes
+    -----
+    The program runs in its own session (process group); every kill — time limit, protocol
+    error, :meth:`close` — kills the whole group, so a shell wrapper's children go too, and
+    on Linux the program is killed if the process that started it dies. Reads are bounded
+    in time (``time_limit``, a partial line included) and size (:data:`MAX_LINE_BYTES`). An
+    answer must be one JSON object carrying the id asked for and ``costs`` that are JSON
+    numbers (not booleans, not strings). On any protocol error — a stray line, a duplicated
+    answer, a wrong id, bad JSON — the program is restarted and only the profile in flight
+    fails (the builder retries it).
     """
 
     def __init__(
         self, command: str | Sequence[str], roles: Sequence[Sequence[str]], *, time_limit: float | None = 60.0
     ) -> None:
-        self.command = shlex.split(command) if isinstance(command, str) else list(command)
+        if isinstance(command, str):
+            try:
+                command = shlex.split(command)
+            except ValueError as error:
+                raise EgtaError(f"the external simulator command does not parse: {error}") from None
+        self.command = list(command)
         if not self.command:
             raise EgtaError("the external simulator command is empty")
+        if time_limit is not None and (
+            isinstance(time_limit, bool)
+            or not isinstance(time_limit, int | float)
+            or not math.isfinite(time_limit)
+            or time_limit <= 0
+        ):
+            raise EgtaError(f"time_limit must be a finite number of seconds > 0, got {time_limit!r}")
         self.roles = [list(r) for r in roles]
         self.time_limit = time_limit
         self._process: subprocess.Popen | None = None
+        self._buffer = b""
         self._next_id = 0
 
     # the running program stays with the process that started it
     def __getstate__(self) -> dict:
         state = dict(self.__dict__)
         state["_process"] = None
+        state["_buffer"] = b""
         return state
 
     def _start(self) -> subprocess.Popen:
         if self._process is None or self._process.poll() is not None:
+            if self._process is not None:
+                self._kill()  # its group may still hold children
             try:
                 self._process = subprocess.Popen(
-                    self.command, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, bufsize=1
+                    self.command,
+                    stdin=subprocess.PIPE,
+                    stdout=subprocess.PIPE,
+                    start_new_session=True,
+                    preexec_fn=_own_session,
                 )
             except OSError as error:
                 raise EgtaError(f"cannot start the external simulator {self.command[0]!r}: {error.strerror}") from None
+            self._buffer = b""
         return self._process
 
     def _kill(self) -> None:
-        if self._process is not None:
+        process, self._process = self._process, None
+        self._buffer = b""
+        if process is None:
+            return
+        try:
+            os.killpg(process.pid, signal.SIGKILL)  # the whole session: wrappers and their children
+        except (ProcessLookupError, PermissionError, OSError):
+            pass
+        try:
+            process.kill()
+            process.wait(timeout=5)
+        except (OSError, subprocess.TimeoutExpired):
+            pass
+        for stream in (process.stdin, process.stdout):
             try:
-                self._process.kill()
-                self._process.wait(timeout=5)
-            except (OSError, subprocess.TimeoutExpired):
+                if stream is not None:
+                    stream.close()
+            except OSError:
                 pass
-            self._process = None
 
     def close(self) -> None:
-        """Stop the program."""
-        if self._process is not None and self._process.poll() is None:
+        """Stop the program (end of its input, then its whole process group)."""
+        process = self._process
+        if process is not None and process.poll() is None:
             try:
-                if self._process.stdin is not None:
-                    self._process.stdin.close()
-                self._process.wait(timeout=5)
+                if process.stdin is not None:
+                    process.stdin.close()
+                process.wait(timeout=5)
             except (OSError, subprocess.TimeoutExpired):
-                self._kill()
-        self._process = None
+                pass
+        self._kill()
 
-    def _readline(self, process: subprocess.Popen, deadline: float | None) -> str:
+    def _readline(self, process: subprocess.Popen, deadline: float | None) -> bytes:
+        """One line (without the newline), bounded by ``deadline`` and :data:`MAX_LINE_BYTES`; b"" at end of file."""
         stdout = process.stdout
         assert stdout is not None  # started with stdout=PIPE
-        if deadline is None:
-            return stdout.readline()
+        descriptor = stdout.fileno()
         with selectors.DefaultSelector() as selector:
-            selector.register(stdout, selectors.EVENT_READ)
-            remaining = deadline - time.monotonic()
-            if remaining <= 0 or not selector.select(remaining):
-                raise TimeoutError
-        return stdout.readline()
+            selector.register(descriptor, selectors.EVENT_READ)
+            while b"\n" not in self._buffer:
+                if len(self._buffer) > MAX_LINE_BYTES:
+                    raise ProtocolError(f"an answer longer than {MAX_LINE_BYTES} bytes")
+                remaining = None if deadline is None else deadline - time.monotonic()
+                if remaining is not None and (remaining <= 0 or not selector.select(remaining)):
+                    raise TimeoutError
+                chunk = os.read(descriptor, 65536)
+                if not chunk:
+                    if self._buffer:
+                        raise ProtocolError(f"the program exited mid-line: {self._buffer[:80]!r}")
+                    return b""
+                self._buffer += chunk
+        line, _, self._buffer = self._buffer.partition(b"\n")
+        if len(line) > MAX_LINE_BYTES:
+            raise ProtocolError(f"an answer longer than {MAX_LINE_BYTES} bytes")
+        return line
 
     def evaluate_one(self, state: np.ndarray, schedule: np.ndarray, steps_per_role: int) -> np.ndarray:
-        """Costs ``(N,)`` of one profile; raises :class:`ProfileError`."""
+        """Costs ``(N,)`` of one profile; raises :class:`ProfileError` (the program restarted if needed)."""
         process = self._start()
+        if self._buffer:  # a line nobody asked for, left from the last answer: out of step
+            self._kill()
+            process = self._start()
         self._next_id += 1
         request = {
             "id": self._next_id,
@@ -125,13 +206,16 @@ class JsonLinesSimulator:
         stdin = process.stdin
         assert stdin is not None  # started with stdin=PIPE
         try:
-            stdin.write(json.dumps(request) + "\n")
+            stdin.write((json.dumps(request) + "\n").encode())
             stdin.flush()
             line = self._readline(process, deadline)
         except TimeoutError:
             self._kill()
             raise ProfileError(f"no answer within {self.time_limit:g} s (the program was restarted)") from None
-        except (BrokenPipeError, OSError):
+        except ProtocolError as error:
+            self._kill()
+            raise ProfileError(f"{error} (the program was restarted)") from None
+        except OSError:
             self._kill()
             raise ProfileError("the program exited") from None
         if not line:
@@ -139,25 +223,31 @@ class JsonLinesSimulator:
             self._kill()
             raise ProfileError(f"the program exited (status {code}) without answering")
         try:
-            answer = json.loads(line)
-        except json.JSONDecodeError:
-            raise ProfileError(f"not a JSON line: {line.strip()[:80]!r}") from None
+            return self._costs(line, self._next_id)
+        except ProtocolError as error:
+            self._kill()  # out of step with the program: start afresh, only this profile fails
+            raise ProfileError(f"{error} (the program was restarted)") from None
+
+    def _costs(self, line: bytes, expected_id: int) -> np.ndarray:
+        try:
+            answer = json.loads(line)  # NaN / Infinity parse, then fail the finiteness check below
+        except (json.JSONDecodeError, UnicodeDecodeError, RecursionError, ValueError) as error:
+            raise ProtocolError(f"not a JSON line ({error}): {line.strip()[:80]!r}") from None
         if not isinstance(answer, dict):
-            raise ProfileError(f"expected a JSON object, got {line.strip()[:80]!r}")
+            raise ProtocolError(f"expected a JSON object, got {line.strip()[:80]!r}")
+        if answer.get("id") != expected_id:
+            raise ProtocolError(f"answer for id {answer.get('id')!r}, expected {expected_id}")
         if "error" in answer:
             raise ProfileError(f"the program reported: {answer['error']}")
-        if answer.get("id") != request["id"]:
-            raise ProfileError(f"answer for id {answer.get('id')!r}, expected {request['id']}")
         costs = answer.get("costs")
         n = len(self.roles)
         if not isinstance(costs, list) or len(costs) != n:
-            raise ProfileError(f"'costs' must be a list of {n} numbers, got {costs!r}")
-        try:
-            values = np.array([float(c) for c in costs])
-        except (TypeError, ValueError):
-            raise ProfileError(f"'costs' must be numbers, got {costs!r}") from None
-        if not all(math.isfinite(v) for v in values):
-            raise ProfileError(f"non-finite costs {costs!r}")
+            raise ProfileError(f"'costs' must be a list of {n} numbers, got {costs!r:.80}")
+        if not all(isinstance(c, int | float) and not isinstance(c, bool) for c in costs):
+            raise ProfileError(f"'costs' must be JSON numbers (not booleans or strings), got {costs!r:.80}")
+        values = np.array([float(c) for c in costs])
+        if not np.isfinite(values).all():
+            raise ProfileError(f"non-finite costs {costs!r:.80}")
         return values
 
     def evaluate(self, state: np.ndarray, schedules: np.ndarray, steps_per_role: int) -> tuple[np.ndarray, list]:
@@ -174,7 +264,7 @@ class JsonLinesSimulator:
 
     def __del__(self) -> None:  # best effort: do not leave programs behind
         try:
-            if self._process is not None and os.getpid():
+            if self._process is not None:
                 self._kill()
         except Exception:
             pass

@@ -7,6 +7,11 @@ Options (for fault tests): --sleep S (per profile), --log FILE (append one line 
 evaluated profile), --fail LABEL, --hang LABEL, --nan LABEL, --crash LABEL, where LABEL
 is the schedule written like "leader>follower|follower>follower" (players split by |),
 --flaky FILE (fail the first time a profile is seen, recorded in FILE).
+
+Hostile options: --partial LABEL (write half an answer line, then stall), --stray LABEL (write
+an unasked-for line before the answer), --duplicate LABEL (answer twice), --bool LABEL (costs
+``[true, "7.5"]``), --sleeper FILE (start a grandchild ``sleep 300`` and write its pid to FILE),
+--once FILE (--stray and --duplicate strike once per label, across restarts, recorded in FILE).
 """
 
 import argparse
@@ -22,7 +27,36 @@ parser.add_argument("--hang", action="append", default=[])
 parser.add_argument("--nan", action="append", default=[])
 parser.add_argument("--crash", action="append", default=[])
 parser.add_argument("--flaky")
+parser.add_argument("--partial", action="append", default=[])
+parser.add_argument("--stray", action="append", default=[])
+parser.add_argument("--duplicate", action="append", default=[])
+parser.add_argument("--bool", action="append", default=[])
+parser.add_argument("--sleeper")
+parser.add_argument("--once")
 args = parser.parse_args()
+
+
+def strikes(label):
+    """Whether a one-off fault strikes this label now (always, without --once)."""
+    if not args.once:
+        return True
+    try:
+        struck = open(args.once).read().split("\n")
+    except FileNotFoundError:
+        struck = []
+    if label in struck:
+        return False
+    with open(args.once, "a") as handle:
+        handle.write(label + "\n")
+    return True
+
+
+if args.sleeper:
+    import subprocess
+
+    sleeper = subprocess.Popen(["sleep", "300"])
+    with open(args.sleeper, "w") as handle:
+        handle.write(str(sleeper.pid))
 
 for line in sys.stdin:
     request = json.loads(line)
@@ -35,6 +69,15 @@ for line in sys.stdin:
         sys.exit(3)
     if label in args.hang:
         time.sleep(3600)
+    if label in args.partial:
+        sys.stdout.write('{"id": ' + str(request["id"]) + ', "costs": [1')
+        sys.stdout.flush()
+        time.sleep(3600)
+    if label in args.stray and strikes(label):
+        print("debug: a line nobody asked for", flush=True)
+    if label in args.bool:
+        print(json.dumps({"id": request["id"], "costs": [True, "7.5"]}), flush=True)
+        continue
     if args.flaky:
         try:
             seen = open(args.flaky).read().split("\n")
@@ -57,3 +100,5 @@ for line in sys.stdin:
         with open(args.log, "a") as handle:
             handle.write(label + "\n")
     print(json.dumps({"id": request["id"], "costs": costs}), flush=True)
+    if label in args.duplicate and strikes(label):
+        print(json.dumps({"id": request["id"], "costs": costs}), flush=True)
