@@ -53,12 +53,17 @@ from egta_core.contracts import (
 )
 from egta_core.errors import EgtaError, InvalidCacheRowWarning, ProfileCacheWarning
 from egta_core.game import MetaGame
+from egta_core.limits import check_build_size
 from egta_core.simulator import terminal_costs
 
 #: Largest number of states advanced in one simulator call (bounds memory on big trees).
 MAX_BATCH = 4096
-#: Profiles per unit of work in this process (each unit is committed to the cache when done).
+#: Most profiles in one unit of work (each unit is committed to the cache when done).
 IN_PROCESS_UNIT = 4096
+#: A tree this small is built as one unit in process (a replan's 64 profiles, say).
+SMALL_TREE = 256
+#: Units a larger in-process build is cut into, so a kill loses at most about 1/64 of it.
+IN_PROCESS_UNITS = 64
 #: Units per worker when an executor runs the build (load balance against per-unit overhead).
 UNITS_PER_WORKER = 4
 
@@ -198,6 +203,24 @@ def plan_units(leaves: np.ndarray, n_joint: int, k: int, unit_size: int) -> list
     return units
 
 
+def default_unit_size(pending: int, parallel: bool, parallelism: int, shares_prefixes: bool) -> int:
+    """Profiles per unit when none is given.
+
+    Through an executor: :data:`UNITS_PER_WORKER` units per worker. In process: a profile
+    evaluator (an external program: slow per profile) commits every profile; a batch
+    simulator builds a small tree (≤ :data:`SMALL_TREE` profiles, every replan) as one unit
+    and a larger one in about :data:`IN_PROCESS_UNITS` units, so a killed build loses at most
+    one unit's work. Never more than :data:`IN_PROCESS_UNIT` profiles.
+    """
+    if parallel:
+        return max(1, min(IN_PROCESS_UNIT, -(-pending // (UNITS_PER_WORKER * max(1, parallelism)))))
+    if not shares_prefixes:
+        return 1
+    if pending <= SMALL_TREE:
+        return max(1, pending)
+    return max(1, min(IN_PROCESS_UNIT, -(-pending // IN_PROCESS_UNITS)))
+
+
 # --------------------------------------------------------------------------- the engine
 @dataclass
 class BuildReport:
@@ -278,6 +301,7 @@ def build_game(
     retries: int = 2,
     progress: ProgressCallback | None = None,
     title: str = "",
+    force: bool = False,
 ) -> tuple[MetaGame, BuildReport]:
     """The meta-game of role sequences from ``state``; see the module docstring.
 
@@ -304,14 +328,15 @@ def build_game(
     parallelism : int
         Workers behind ``executor`` (sets the default unit size).
     unit_size : int, optional
-        Profiles per unit; default :data:`IN_PROCESS_UNIT` in process, else enough for
-        :data:`UNITS_PER_WORKER` units per worker.
+        Profiles per unit; default :func:`default_unit_size`.
     retries : int
         Extra attempts for a failed profile (each alone in its unit).
     progress : callable, optional
         ``progress(profiles_done, profiles_total)`` at the start and after every unit.
     title : str
         The game's title.
+    force : bool
+        Build even beyond :data:`egta_core.limits.MAX_BUILD_PROFILES` profiles.
 
     Returns
     -------
@@ -341,6 +366,7 @@ def build_game(
         )
     n_joint = math.prod(sizes)
     n_leaves = n_joint**k
+    check_build_size(n_leaves, n_players, k, force=force)  # before a schedule is made
     schedules = role_schedules(sizes, k)
     costs = np.full((n_leaves, n_players), np.nan)
     report = BuildReport(total=n_leaves)
@@ -369,8 +395,9 @@ def build_game(
         progress(done, n_leaves)
     pending_leaves = np.flatnonzero(missing)
     if unit_size is None:
-        per_unit = max(1, UNITS_PER_WORKER * max(1, parallelism))
-        unit_size = IN_PROCESS_UNIT if executor is None else min(IN_PROCESS_UNIT, -(-len(pending_leaves) // per_unit))
+        unit_size = default_unit_size(
+            len(pending_leaves), executor is not None, parallelism, implements(source, Simulator)
+        )
     units = plan_units(pending_leaves, n_joint, k, unit_size)
     report.units = len(units)
     attempts: dict[int, int] = {}
@@ -477,6 +504,7 @@ def build_domain_game(
     unit_size: int | None = None,
     retries: int = 2,
     progress: ProgressCallback | None = None,
+    force: bool = False,
 ) -> tuple[MetaGame, BuildReport]:
     """:func:`build_game` for a registered domain, with its source and cache key worked out."""
     state = domain.initial_state() if state is None else np.asarray(state, dtype=float)
@@ -495,6 +523,7 @@ def build_domain_game(
         retries=retries,
         progress=progress,
         title=f"{domain.name} role sequences, k={k}, steps per role={steps_per_role}",
+        force=force,
     )
 
 

@@ -260,6 +260,9 @@ def _build_parser() -> argparse.ArgumentParser:
     scale.add_argument(
         "--retries", type=_count(0), default=2, metavar="N", help="extra attempts for a failed profile (default: 2)"
     )
+    scale.add_argument(
+        "--force", action="store_true", help="build even beyond 10 million profiles (EGTA_MAX_BUILD_PROFILES)"
+    )
 
     plan = commands.add_parser(
         "plan",
@@ -613,6 +616,7 @@ def _command_game(host: PluginHost, args: argparse.Namespace) -> int:
                 unit_size=args.unit_size,
                 retries=args.retries,
                 progress=_progress_printer(args.domain, always=chosen.executor is not None),
+                force=args.force,
             )
         finally:
             if implements(domain, HasEvaluator) and implements(domain.evaluator, Closeable):

@@ -22,9 +22,10 @@ def payoffs_from_costs(costs: np.ndarray) -> np.ndarray:
     Returns
     -------
     numpy.ndarray
-        ``-costs`` as float64, with negative zeros turned into zeros.
+        ``-costs`` as float64 (exactly: the sign of a zero flips too, so costs round-trip
+        bit for bit).
     """
-    return -np.asarray(costs, dtype=float) + 0.0
+    return -np.asarray(costs, dtype=float)
 
 
 def costs_from_payoffs(payoffs: np.ndarray) -> np.ndarray:
@@ -32,7 +33,7 @@ def costs_from_payoffs(payoffs: np.ndarray) -> np.ndarray:
 
     The exact inverse of :func:`payoffs_from_costs`.
     """
-    return -np.asarray(payoffs, dtype=float) + 0.0
+    return -np.asarray(payoffs, dtype=float)
 
 
 def positive_payoffs(costs: np.ndarray, margin: float = 1.0) -> np.ndarray:

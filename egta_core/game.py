@@ -353,8 +353,12 @@ def deviation_costs(costs: np.ndarray, mixed: Sequence[np.ndarray]) -> list[np.n
         if batched:
             return [y @ a.T, x @ b]
         return [a @ y, x @ b]
-    letters = "abcdefghijklmnopqrstuvwxy"
-    axes = letters[:num_players]
+    if num_players == 1:  # nothing to average over: a player's deviation costs are its costs
+        own = np.asarray(costs[..., 0], dtype=float)
+        return [np.broadcast_to(own, np.shape(mixed[0])).copy() if batched else own.copy()]
+    if num_players > len(_LETTERS):
+        return _deviation_costs_by_tensordot(costs, mixed, batched)
+    axes = _LETTERS[:num_players]
     out = []
     for i in range(num_players):
         if batched:
@@ -365,6 +369,27 @@ def deviation_costs(costs: np.ndarray, mixed: Sequence[np.ndarray]) -> list[np.n
             spec = f"{axes}," + ",".join(operands) + f"->{axes[i]}"
         others = [mixed[j] for j in range(num_players) if j != i]
         out.append(np.einsum(spec, costs[..., i], *others, optimize=num_players > 3))
+    return out
+
+
+_LETTERS = "abcdefghijklmnopqrstuvwxy"  # einsum subscripts; "z" indexes a batch
+
+
+def _deviation_costs_by_tensordot(costs: np.ndarray, mixed: Sequence[np.ndarray], batched: bool) -> list[np.ndarray]:
+    """Deviation costs for more players than einsum has letters: contract one axis at a time."""
+    num_players = costs.ndim - 1
+    batch = [np.asarray(m, dtype=float) for m in mixed]
+    starts = len(batch[0]) if batched else 1
+    out = []
+    for i in range(num_players):
+        rows = []
+        for r in range(starts):
+            table = costs[..., i]
+            for j in range(num_players - 1, -1, -1):  # last axis first, so earlier axes keep their positions
+                if j != i:
+                    table = np.tensordot(table, batch[j][r] if batched else batch[j], axes=([j], [0]))
+            rows.append(table)
+        out.append(np.array(rows) if batched else rows[0])
     return out
 
 

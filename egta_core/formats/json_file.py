@@ -27,6 +27,7 @@ import numpy as np
 
 from egta_core.errors import EgtaError, GameFormatError
 from egta_core.game import MetaGame
+from egta_core.limits import check_game_size
 
 FORMAT_NAME = "egtakit-metagame"
 FORMAT_VERSION = 1
@@ -78,9 +79,11 @@ def game_from_dict(data: Any, *, source: str = "<json>") -> MetaGame:
             raise GameFormatError(f"cost {value!r} is not a number", source=source)
         return value
 
+    if isinstance(data.get("strategies"), list) and all(isinstance(s, list) for s in data["strategies"]):
+        check_game_size([len(s) for s in data["strategies"]], source=source)
     try:
         costs = np.array(denull(data["costs"]), dtype=float)
-    except ValueError:
+    except (ValueError, RecursionError):
         raise GameFormatError("'costs' is not a rectangular nested list of numbers", source=source) from None
     players = data["players"]
     strategies = data["strategies"]
@@ -112,6 +115,8 @@ def loads_json(text: str, *, source: str = "<json>") -> MetaGame:
         data = json.loads(text)
     except json.JSONDecodeError as error:
         raise GameFormatError(f"not valid JSON: {error.msg}", source=source, row=error.lineno) from None
+    except RecursionError:
+        raise GameFormatError("nested too deeply to be a game", source=source) from None
     return game_from_dict(data, source=source)
 
 

@@ -35,6 +35,7 @@ import numpy as np
 from egta_core.convention import costs_from_payoffs, payoffs_from_costs
 from egta_core.errors import GameFormatError
 from egta_core.game import MetaGame
+from egta_core.limits import check_game_size
 
 _NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?(?:/\d+)?")
 
@@ -94,8 +95,18 @@ def _tokenize(text: str, source: str) -> list[_Token]:
     return tokens
 
 
+_EXPONENT = re.compile(r"[eE]([+-]?\d+)")
+#: Exponents beyond this are refused at once (a float is inf or 0 long before; Fraction would crawl).
+MAX_EXPONENT = 400
+
+
 def parse_number(text: str) -> float:
     """A Gambit number (integer, decimal, exponent or rational) as the nearest float."""
+    exponent = _EXPONENT.search(text)
+    if exponent and abs(int(exponent.group(1)[:6])) > MAX_EXPONENT:
+        raise ValueError(f"exponent out of range (at most {MAX_EXPONENT})")
+    if len(text) > 1000:
+        raise ValueError("more than 1000 characters")
     if "/" in text:
         numerator, denominator = text.split("/")
         if int(denominator) == 0:
@@ -182,17 +193,21 @@ def loads_nfg(text: str, *, source: str = "<nfg>") -> MetaGame:
                 raise p.error(f"player {player!r} has no strategies")
             strategies.append(labels)
     else:
+        counts = []
         for player in players:
             count_token = p.take("number", f"the number of strategies of {player!r}")
-            if not count_token.text.isdigit() or int(count_token.text) < 1:
+            if not count_token.text.isdigit() or len(count_token.text) > 12 or int(count_token.text) < 1:
                 raise p.error(f"{count_token.text!r} is not a positive strategy count", count_token)
-            strategies.append([str(k + 1) for k in range(int(count_token.text))])
+            counts.append(int(count_token.text))
+        check_game_size(counts, source=source)  # before a label is made for each strategy
+        strategies = [[str(k + 1) for k in range(count)] for count in counts]
     p.take("}", "'}' closing the strategy list")
     comment = ""
     if (token := p.peek()) is not None and token.kind == "string":
         comment = token.text
         p.pos += 1
     shape = tuple(len(s) for s in strategies)
+    check_game_size(shape, source=source)
     n = len(players)
     num_profiles = int(np.prod(shape))
     token = p.peek()
@@ -237,7 +252,8 @@ def read_nfg(path: str | Path) -> MetaGame:
     """Read a Gambit ``.nfg`` file (payoff or outcome version)."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        with open(path, encoding="utf-8", newline="") as stream:  # "\r" inside labels is data
+            text = stream.read()
     except OSError as error:
         raise GameFormatError(f"cannot read: {error.strerror}", source=str(path)) from None
     except UnicodeDecodeError:
@@ -250,6 +266,8 @@ def _quote(text: str) -> str:
 
 
 def _number(value: float) -> str:
+    if value == 0 and np.signbit(value):
+        return "-0"  # reads back as -0.0: the cost's sign of zero survives the round trip
     if value == int(value) and abs(value) < 1e15:
         return str(int(value))
     return repr(float(value))

@@ -10,8 +10,10 @@ Columns, for a game whose players are ``P1`` and ``P2``::
 The order of the ``strategy:`` columns gives the player order; each player's
 strategy labels are ordered by first appearance, so a table written by
 :func:`to_dataframe` (rows in row-major order, last player fastest) reads back
-exactly. The reader is strict: a missing or duplicate profile, a cost that is not a
-finite number, an unknown column or an empty table is an error naming the row and
+exactly. A row whose cost cells are all empty is a *missing* profile (as a build with
+failed profiles writes it). The reader is otherwise strict: a profile with no row (unless
+``allow_missing``), a duplicate profile, a cost that is not a finite number, some but not
+all cost cells empty, an unknown column or an empty table is an error naming the row and
 column at fault.
 """
 
@@ -27,6 +29,7 @@ import numpy as np
 
 from egta_core.errors import GameFormatError
 from egta_core.game import MetaGame
+from egta_core.limits import check_game_size
 
 STRATEGY_PREFIX = "strategy:"
 COST_PREFIX = "cost:"
@@ -125,8 +128,11 @@ def game_from_rows(
                 raise GameFormatError("empty strategy label", source=source, row=row_id, column=header[pos])
             profile.append(labels[i].setdefault(label, len(labels[i])))
         costs = []
-        for pos in cost_positions:
-            raw = values[pos]
+        raws = [values[pos] for pos in cost_positions]
+        if all(_is_blank(raw) for raw in raws):  # a profile written without costs: missing (NaN)
+            costs = [math.nan] * len(raws)
+            raws = []
+        for pos, raw in zip(cost_positions, raws, strict=False):
             try:
                 if isinstance(raw, str):
                     if raw.strip() == "":
@@ -160,6 +166,7 @@ def game_from_rows(
     if count == 0:
         raise GameFormatError("the table has a header but no rows", source=source)
     shape = tuple(len(d) for d in labels)
+    check_game_size(shape, source=source)  # distinct labels can ask for far more profiles than there are rows
     tensor = np.full(shape + (len(players),), np.nan)
     for key, (_, costs) in entries.items():
         tensor[key] = costs
@@ -175,6 +182,10 @@ def game_from_rows(
     return MetaGame(tensor, strategies, players, title)
 
 
+def _is_blank(raw: object) -> bool:
+    return raw is None or (isinstance(raw, str) and raw.strip() == "") or (isinstance(raw, float) and math.isnan(raw))
+
+
 def _describe(profile: tuple[int, ...], labels: list[dict[str, int]], players: list[str]) -> str:
     names = [list(d) for d in labels]
     return "(" + ", ".join(f"{p}={names[i][s]}" for i, (p, s) in enumerate(zip(players, profile, strict=True))) + ")"
@@ -185,7 +196,8 @@ def read_csv(path: str | Path, *, allow_missing: bool = False) -> MetaGame:
     """Read a long-format CSV payoff table; see the module docstring for the columns."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8-sig")
+        with open(path, encoding="utf-8-sig", newline="") as stream:  # "\r" inside quoted fields is data
+            text = stream.read()
     except OSError as error:
         raise GameFormatError(f"cannot read: {error.strerror}", source=str(path)) from None
     except UnicodeDecodeError:
@@ -219,7 +231,10 @@ def dumps_csv(game: MetaGame) -> str:
     """The long-format CSV text of ``game`` (costs written so they read back exactly)."""
     header, rows = table_rows(game)
     buffer = io.StringIO()
-    writer = csv.writer(buffer, lineterminator="\n")
+    texts = header + [label for labels in game.strategies for label in labels]
+    # csv quotes fields holding "\n", but not "\r" when lines end in "\n": quote everything then
+    quoting = csv.QUOTE_ALL if any("\r" in text for text in texts) else csv.QUOTE_MINIMAL
+    writer = csv.writer(buffer, lineterminator="\n", quoting=quoting)
     writer.writerow(header)
     n = game.num_players
     for row in rows:

@@ -139,3 +139,31 @@ def test_role_sets_are_validated_and_may_differ_between_players():
         RoleSet([["a", "a"]])
     with pytest.raises(EgtaError, match="has no roles"):
         RoleSet([["a"], []])
+
+
+class DiesAfter(Counter):
+    """Raises a BaseException-like interrupt after ``calls`` advance calls (as a kill would stop it)."""
+
+    def __init__(self, calls):
+        super().__init__()
+        self.limit = calls
+
+    def advance(self, states, roles, steps):
+        if self.calls >= self.limit:
+            raise KeyboardInterrupt
+        return super().advance(states, roles, steps)
+
+
+def test_an_interrupted_in_process_build_keeps_its_finished_units_and_the_rerun_does_the_rest():
+    from egta_core.builder import build_game
+
+    roles = [["a", "b"], ["a", "b", "c"]]  # J = 6, k = 4: 1296 profiles, cut into about 64 units
+    cache = MemoryCache()
+    reference, _ = build_game(Counter(), roles, np.zeros(3), k=4, steps_per_role=1)
+    with pytest.raises(KeyboardInterrupt):
+        build_game(DiesAfter(100), roles, np.zeros(3), k=4, steps_per_role=1, cache=cache, cache_context="c")
+    kept = len(cache)
+    assert 0 < kept < 1296  # finished units were committed before the interruption
+    again, report = build_game(Counter(), roles, np.zeros(3), k=4, steps_per_role=1, cache=cache, cache_context="c")
+    assert report.from_cache == kept and report.simulated == 1296 - kept
+    assert again == reference

@@ -17,8 +17,25 @@ from tests.conftest import EGTA, run_egta
 SIMULATOR = Path(__file__).resolve().parents[1] / "data" / "external_simulator.py"
 
 
-def game_command(out, cache, *options, sleep=0.0, log=None, k=3):
+def game_command(out, cache, *options, sleep=0.0, log=None, k=3, units=True):
     command = f"{sys.executable} {SIMULATOR} --sleep {sleep}" + (f" --log {log}" if log else "")
+    if not units:  # the defaults: no unit option
+        return [
+            EGTA,
+            "game",
+            "json-lines",
+            "--param",
+            f"command={command}",
+            "--k",
+            str(k),
+            "--steps-per-role",
+            "1",
+            "--cache",
+            str(cache),
+            "-o",
+            str(out),
+            *options,
+        ]
     return [
         EGTA,
         "game",
@@ -198,3 +215,30 @@ def test_unreachable_scheduler_is_a_clear_error(tmp_path):
         check=False,
     )
     assert completed.returncode == 2 and "cannot connect" in completed.stderr
+
+
+def test_with_default_options_a_build_killed_half_way_loses_at_most_the_profile_in_flight(tmp_path):
+    log = tmp_path / "log"
+    cache = tmp_path / "c.sqlite"
+    process = subprocess.Popen(
+        game_command(tmp_path / "killed.json", cache, sleep=0.05, log=log, units=False),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not (log.exists() and len(log.read_text().splitlines()) >= 32):
+        time.sleep(0.02)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    time.sleep(0.3)
+    first_run = log.read_text().splitlines()
+    log.unlink()
+    completed = subprocess.run(
+        game_command(tmp_path / "resumed.json", cache, sleep=0.05, log=log, units=False), capture_output=True, text=True
+    )
+    assert completed.returncode == 0, completed.stderr
+    second_run = log.read_text().splitlines()
+    assert 64 - len(second_run) >= len(first_run) - 1  # at most the profile in flight was lost
+    reference = tmp_path / "reference.json"
+    run_egta(*game_command(reference, tmp_path / "fresh.sqlite", units=False)[1:])
+    assert (tmp_path / "resumed.json").read_bytes() == reference.read_bytes()
