@@ -233,8 +233,8 @@ def dumps_csv(game: MetaGame) -> str:
     buffer = io.StringIO()
     texts = header + [label for labels in game.strategies for label in labels]
     # csv quotes fields holding "\n", but not "\r" when lines end in "\n": quote everything then
-    quoting = csv.QUOTE_ALL if any("\r" in text for text in texts) else csv.QUOTE_MINIMAL
-    writer = csv.writer(buffer, lineterminator="\n", quoting=quoting)
+    carriage_return = any("\r" in text for text in texts)
+    writer = csv.writer(buffer, lineterminator="\n", quoting=csv.QUOTE_ALL if carriage_return else csv.QUOTE_MINIMAL)
     writer.writerow(header)
     n = game.num_players
     for row in rows:
