@@ -19,13 +19,13 @@ from egta_core.game import MetaGame
 
 @dataclass(frozen=True)
 class Nash:
-    """Nash equilibrium; gap = regret (the most any player gains by deviating)."""
+    """Nash equilibrium; gap = regret (the most any player gains by deviating) over the game's cost range."""
 
     name: str = "nash"
 
     def gap(self, game: MetaGame, profile: Sequence[np.ndarray]) -> float:
-        """The profile's regret."""
-        return game.regret(list(profile))
+        """The profile's regret relative to :attr:`MetaGame.cost_scale` (scale-free)."""
+        return game.regret(list(profile)) / game.cost_scale
 
 
 @dataclass(frozen=True)

@@ -28,7 +28,7 @@ MixedProfile = Sequence[np.ndarray]
 PureProfile = tuple[int, ...]
 
 #: Absolute tolerance used when deciding ties between costs.
-DEFAULT_TOLERANCE = 1e-9
+DEFAULT_TOLERANCE = 1e-9  # relative to the game's cost range (cost_scale)
 #: How far a mixed strategy's sum may stray from one before it is refused.
 PROFILE_SUM_TOLERANCE = 1e-6
 
@@ -109,6 +109,7 @@ class MetaGame:
             costs[missing] = np.nan
         self._costs = _readonly(costs)
         self._missing = missing
+        self._scale: float | None = None
         self._missing.flags.writeable = False
         self._complete = not bool(missing.any())
         self.players: tuple[str, ...] = players
@@ -272,11 +273,19 @@ class MetaGame:
     ) -> list[np.ndarray]:
         """Indices of each player's pure best responses to the others' mix.
 
-        A strategy counts as a best response when its cost is within ``tolerance``
-        of the lowest.
+        A strategy counts as a best response when its cost is within ``tolerance`` (relative
+        to :attr:`cost_scale`) of the lowest.
         """
         deviations = self.deviation_costs(profile)
-        return [np.flatnonzero(d <= d.min() + tolerance) for d in deviations]
+        margin = tolerance * self.cost_scale
+        return [np.flatnonzero(d <= d.min() + margin) for d in deviations]
+
+    @property
+    def cost_scale(self) -> float:
+        """The cost range every tolerance is relative to (:func:`cost_scale`)."""
+        if self._scale is None:
+            self._scale = cost_scale(self._costs)
+        return self._scale
 
     def social_cost(self, profile: MixedProfile | PureProfile | None = None) -> float | np.ndarray:
         """Sum of all players' costs.
@@ -393,11 +402,28 @@ def _deviation_costs_by_tensordot(costs: np.ndarray, mixed: Sequence[np.ndarray]
     return out
 
 
+def cost_scale(costs: np.ndarray) -> float:
+    """The game's cost range (largest minus smallest known cost), or 1.0 for a constant game.
+
+    Every tolerance on costs or regrets is relative to it, so multiplying all costs by any
+    positive factor (1e-10, 1e300) changes no answer.
+    """
+    finite = costs[np.isfinite(costs)]
+    if finite.size == 0:
+        return 1.0
+    span = float(finite.max()) - float(finite.min())
+    if not np.isfinite(span):  # near the float limit the range overflows; half of it does not
+        span = float(finite.max() / 2 - finite.min() / 2)
+    return span if span > 0 and np.isfinite(span) else 1.0
+
+
 def pure_equilibrium_indices(costs: np.ndarray, tolerance: float = DEFAULT_TOLERANCE) -> tuple[np.ndarray, ...]:
     """Pure Nash equilibria of a complete cost tensor, as :func:`numpy.nonzero` returns them.
 
     Entry ``i`` holds player ``i``'s strategy in each equilibrium, row-major order.
+    ``tolerance`` is relative to :func:`cost_scale`.
     """
+    tolerance = tolerance * cost_scale(costs)
     num_players = costs.ndim - 1
     if num_players == 2:  # the common case, without the generic loop's overhead
         a, b = costs[..., 0], costs[..., 1]

@@ -43,7 +43,7 @@ class IterativeSolver:
     max_iterations : int
         Upper bound on update steps.
     tolerance : float
-        Stop once each start's regret is at most this.
+        Stop once each start's regret is at most this times the game's cost range.
     starts : int
         Number of random starts run side by side (the first is uniform).
     check_every : int
@@ -110,6 +110,7 @@ class IterativeSolver:
         game.require_complete(f"solver {self.name!r}")
         rng = np.random.default_rng(seed)
         costs = np.ascontiguousarray(game.costs)
+        target = self.tolerance * game.cost_scale  # regret target, relative to the cost range
         state = self.start(game, rng)
         # Each start's best point so far: dynamics may pass close to an equilibrium and leave it.
         profiles = [p.copy() for p in self.current(state)]
@@ -118,7 +119,7 @@ class IterativeSolver:
         stopped_by_clock = stalled = False
         limit = self.max_iterations
         best, best_at = regrets.min(), 0
-        while iteration < limit and regrets.max() > self.tolerance:
+        while iteration < limit and regrets.max() > target:
             for _ in range(min(self.check_every, limit - iteration)):
                 state = self.step(game, state, iteration)
                 iteration += 1
@@ -128,17 +129,17 @@ class IterativeSolver:
             if better.any():
                 regrets = np.where(better, now_regrets, regrets)
                 profiles = [np.where(better[:, None], n, p) for n, p in zip(now, profiles, strict=True)]
-            if limit == self.max_iterations and regrets.min() <= self.tolerance:
+            if limit == self.max_iterations and regrets.min() <= target:
                 limit = min(self.max_iterations, max(int(self.patience * iteration), iteration + 256))
             if regrets.min() < 0.99 * best:
                 best, best_at = regrets.min(), iteration
-            elif regrets.min() > self.tolerance and iteration - best_at >= self.stall_iterations:
+            elif regrets.min() > target and iteration - best_at >= self.stall_iterations:
                 stalled = True  # no start has improved its best regret by 1 % for a while
                 break
             if deadline is not None and time.monotonic() > deadline:
                 stopped_by_clock = True
                 break
-        done = np.flatnonzero(regrets <= self.tolerance)
+        done = np.flatnonzero(regrets <= target)
         notes = []
         if done.size:
             chosen = done
@@ -149,6 +150,6 @@ class IterativeSolver:
             reason = "time limit" if stopped_by_clock else f"{iteration} iterations"
             if stalled:
                 reason += f" (stopped: no 1 % improvement in the last {self.stall_iterations})"
-            notes.append(f"did not converge within the {reason}; best regret {regrets.min():.3g} > {self.tolerance:g}")
+            notes.append(f"did not converge within the {reason}; best regret {regrets.min():.3g} > {target:.3g}")
         output = [[profiles[i][r].copy() for i in range(game.num_players)] for r in chosen]
         return SolverOutput(output, converged=bool(done.size), notes=notes)

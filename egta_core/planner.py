@@ -9,10 +9,11 @@ solver and seed select the same equilibrium and so agree on who does what.
 **Selection rule** (documented; the same on every robot):
 
 1. candidates are the equilibria the solver returned with regret ≤ ``tolerance``
-   (1e-6); if there are none, the lowest-regret profile it returned;
+   (1e-6) times the game's cost range; if there are none, the lowest-regret profile it returned;
 2. prefer pure profiles to mixed ones;
 3. then the lowest social cost (sum of every player's expected cost), compared after
-   rounding to 1e-9 so that floating-point noise cannot split robots;
+   rounding to 1e-9 of the largest expected cost so that floating-point noise cannot split
+   robots (relative, so scaling every cost changes no choice);
 4. then the lexicographically smallest profile of strategy indices (most likely
    strategy of each player).
 
@@ -46,12 +47,13 @@ def select_equilibrium(result: SolverResult, tolerance: float = EQUILIBRIUM_TOLE
     """The equilibrium every robot selects from ``result``; see the module docstring."""
     if not result.equilibria:
         raise EgtaError(f"solver {result.solver!r} returned no profile ({result.status}: {result.message})")
-    candidates = [e for e in result.equilibria if e.regret <= tolerance]
+    candidates = [e for e in result.equilibria if e.concept_gap <= tolerance]
     if not candidates:
         candidates = [min(result.equilibria, key=lambda e: e.regret)]
+    scale = max(1e-300, max(float(np.abs(e.costs).max()) for e in candidates))
 
     def key(e: Equilibrium) -> tuple:
-        return (not e.is_pure, round(float(e.costs.sum()), 9), e.pure_profile())
+        return (not e.is_pure, round(float(e.costs.sum()) / scale, 9), e.pure_profile())
 
     return min(candidates, key=key)
 

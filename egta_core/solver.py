@@ -101,7 +101,8 @@ class Equilibrium:
     regret : float
         ``max(player_regrets)`` (Nash regret, whatever the solver's concept).
     concept_gap : float
-        The gap under the solver's solution concept (equal to ``regret`` for Nash).
+        The gap under the solver's solution concept; for Nash, ``regret`` divided by the game's
+        cost range (:attr:`MetaGame.cost_scale`), so it does not change when costs are scaled.
     """
 
     strategies: tuple[np.ndarray, ...]
@@ -157,27 +158,60 @@ def score_profile(game: MetaGame, profile: Sequence[np.ndarray], concept: Soluti
     for array in (*mixed, costs, regrets):
         array.flags.writeable = False
     regret = float(regrets.max())
-    gap = regret if concept is NASH or concept.name == "nash" else float(concept.gap(game, mixed))
+    gap = regret / game.cost_scale if concept is NASH or concept.name == "nash" else float(concept.gap(game, mixed))
     return Equilibrium(tuple(mixed), costs, regrets, regret, gap)
 
 
-def deduplicate(equilibria: Sequence[Equilibrium], distance: float = DEDUPLICATION_DISTANCE) -> list[Equilibrium]:
+def deduplicate(
+    equilibria: Sequence[Equilibrium], distance: float = DEDUPLICATION_DISTANCE, deadline: float | None = None
+) -> list[Equilibrium]:
     """Merge profiles closer than ``distance`` (max-norm), keeping the lowest-regret one.
 
-    The survivors keep the order in which their groups first appeared.
+    The survivors keep the order in which their groups first appeared. Near-pure profiles
+    (every probability within ``distance`` of 0 or 1) are merged by hashing their pure
+    profile — thousands of them in linear time; only the others are compared pairwise,
+    against the survivors at once. Raises :class:`TimeoutError` if ``deadline`` passes.
     """
-    ordered = sorted(range(len(equilibria)), key=lambda k: equilibria[k].regret)
-    kept: list[int] = []
-    flat = [np.concatenate(e.strategies) for e in equilibria]
-    for k in ordered:
-        if all(np.max(np.abs(flat[k] - flat[j])) > distance for j in kept):
-            kept.append(k)
-    first_seen = {}
+    if not equilibria:
+        return []
+    flat = np.array([np.concatenate(e.strategies) for e in equilibria])
+    regrets = np.array([e.regret for e in equilibria])
+    order = np.lexsort((np.arange(len(equilibria)), regrets))  # lowest regret first, then first seen
+    near_pure = (np.minimum(flat, 1.0 - flat) <= distance).all(axis=1)
+    group = np.empty(len(equilibria), dtype=np.int64)  # index of the survivor each profile merged into
+    by_pure: dict[bytes, int] = {}
+    kept_mixed: list[int] = []
+    for count, k in enumerate(order):
+        if deadline is not None and count % 256 == 0 and time.monotonic() > deadline:
+            raise TimeoutError
+        if near_pure[k]:
+            key = (flat[k] > 0.5).tobytes()
+            group[k] = by_pure.setdefault(key, int(k))
+            continue
+        if kept_mixed:
+            gaps = np.abs(flat[kept_mixed] - flat[k]).max(axis=1)
+            closest = int(np.argmin(gaps))
+            if gaps[closest] <= distance:
+                group[k] = kept_mixed[closest]
+                continue
+        kept_mixed.append(int(k))
+        group[k] = k
+    first_seen: dict[int, int] = {}
     for k in range(len(equilibria)):
-        for j in kept:
-            if j not in first_seen and np.max(np.abs(flat[k] - flat[j])) <= distance:
-                first_seen[j] = k
-    return [equilibria[j] for j in sorted(kept, key=lambda j: first_seen.get(j, j))]
+        first_seen.setdefault(int(group[k]), k)
+    return [equilibria[j] for j in sorted(first_seen, key=first_seen.__getitem__)]
+
+
+def _score_and_merge(
+    game: MetaGame, profiles: Sequence[Sequence[np.ndarray]], concept: SolutionConcept, deadline: float | None
+) -> list[Equilibrium]:
+    """Score every profile and de-duplicate, checking ``deadline`` (raises TimeoutError)."""
+    scored = []
+    for count, profile in enumerate(profiles):
+        if deadline is not None and count % 64 == 0 and time.monotonic() > deadline:
+            raise TimeoutError
+        scored.append(score_profile(game, profile, concept))
+    return deduplicate(scored, deadline=deadline)
 
 
 def _child(solver: Solver, game: MetaGame, seed: int, connection) -> None:
@@ -241,9 +275,10 @@ def run_solver(
         point; the others run in a child process and are stopped (status
         ``"timeout"``).
     tolerance : float
-        Regret at or below which a profile counts as an equilibrium; a solver that
-        claims convergence but returns a profile with higher regret is reported as
-        not converged.
+        Gap at or below which a profile counts as a solution — for Nash, regret relative
+        to the game's cost range (scaling every cost changes no verdict); a solver that
+        claims convergence but returns a profile with a larger gap is reported as not
+        converged.
 
     Returns
     -------
@@ -302,8 +337,21 @@ def run_solver(
             message=f"{type(error).__name__}: {error}".strip().splitlines()[0],
         )
     seconds = time.perf_counter() - start
+    # scoring and de-duplication run under the limit too: what is left of it, and at least a
+    # quarter of it (a solver that stops at its deadline still gets its answer scored)
+    deadline = None if time_limit is None else time.monotonic() + max(time_limit - seconds, 0.25 * time_limit)
     try:
-        scored = [score_profile(game, profile, concept) for profile in output.profiles]
+        equilibria = _score_and_merge(game, output.profiles, concept, deadline)
+    except TimeoutError:
+        return SolverResult(
+            solver.name,
+            [],
+            False,
+            time.perf_counter() - start,
+            status="timeout",
+            concept=concept.name,
+            message=f"scoring {len(output.profiles)} profiles did not finish within the {time_limit:g} s limit",
+        )
     except InvalidProfileError as error:
         return SolverResult(
             solver.name,
@@ -314,13 +362,15 @@ def run_solver(
             concept=concept.name,
             message=f"{solver.name} returned an invalid profile: {error}",
         )
-    equilibria = deduplicate(scored)
     converged = bool(output.converged) and all(e.concept_gap <= tolerance for e in equilibria)
     notes = list(output.notes)
     if output.converged and not converged:
         worst = max(e.concept_gap for e in equilibria)
         if concept.name == "nash":
-            notes.append(f"returned a profile with regret {worst:.3g} > {tolerance:g}: not an equilibrium")
+            notes.append(
+                f"returned a profile with regret {worst * game.cost_scale:.3g} "
+                f"({worst:.3g} of the cost range > {tolerance:g}): not an equilibrium"
+            )
         else:
             notes.append(f"returned a profile with {concept.name} gap {worst:.3g} > {tolerance:g}: not a solution")
     status: Status = "ok" if converged else "not-converged"

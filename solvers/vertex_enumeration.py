@@ -49,8 +49,12 @@ _CHUNK = 1 << 16
 
 
 def _rescale(matrix: np.ndarray) -> np.ndarray:
+    size = float(np.abs(matrix).max())
+    if size == 0 or not np.isfinite(size):
+        return np.ones_like(matrix)
+    matrix = matrix / size  # first into [-1, 1]: (high - low) overflows for payoffs near the float limit
     low, high = matrix.min(), matrix.max()
-    if high == low:
+    if high - low <= 1e-15:
         return np.ones_like(matrix)
     return 1.0 + (matrix - low) / (high - low)
 

@@ -49,7 +49,8 @@ def _fails_fast(*args: str) -> subprocess.CompletedProcess:
     start = time.perf_counter()
     completed = run_egta(*args, check=False)
     assert completed.returncode == 2, completed.stderr
-    assert len(completed.stderr.strip().splitlines()) == 1, completed.stderr
+    lines = [line for line in completed.stderr.strip().splitlines() if not line.startswith(("usage:", " "))]
+    assert len(lines) == 1 and lines[0].startswith("egta: error:"), completed.stderr
     assert "Traceback" not in completed.stderr
     assert time.perf_counter() - start < 10
     return completed
@@ -304,3 +305,36 @@ def test_the_plan_defaults_come_from_the_domain(tmp_path, capsys):
     steps = [s["step"] for s in summary["roles"]]
     assert steps[:3] == [0, 33, 66] and all(s % 33 == 0 for s in steps)  # T_rs = 33 from the domain
     assert summary["steps"] <= 100  # the domain's horizon
+
+
+@pytest.mark.parametrize(
+    "arguments",
+    [
+        ["solve", "GAME", "--time-limit", "nan"],
+        ["solve", "GAME", "--time-limit", "inf"],
+        ["solve", "GAME", "--time-limit", "0"],
+        ["solve", "GAME", "--seed", "-1"],
+        ["solve", "GAME", "--tolerance", "nan"],
+        ["solve", "GAME", "--tolerance", "-1e-6"],
+        ["game", "collaborative-transport", "--k", "0", "-o", "OUT"],
+        ["game", "collaborative-transport", "--k", "13", "--no-cache", "-o", "OUT"],
+        ["game", "collaborative-transport", "--workers", "0", "-o", "OUT"],
+        ["game", "collaborative-transport", "--retries", "-1", "-o", "OUT"],
+        ["game", "collaborative-transport", "--param", "control_cost=nan", "-o", "OUT"],
+        ["game", "collaborative-transport", "--param", "dt=inf", "-o", "OUT"],
+        ["game", "collaborative-transport", "--param", "dt=-0.1", "-o", "OUT"],
+        ["game", "json-lines", "--param", "command=python x.py", "--param", "time_limit=0", "-o", "OUT"],
+        ["game", "json-lines", "--param", "command=python x.py", "--param", "time_limit=nan", "-o", "OUT"],
+        ["game", "json-lines", "--param", "command=python 'unterminated", "-o", "OUT"],
+        ["plan", "collaborative-transport", "--horizon", "0", "--out", "DIR"],
+        ["reproduce", "--seeds", "0", "--out", "DIR"],
+    ],
+    ids=lambda a: " ".join(a[:1] + a[2:4]),
+)
+def test_bad_option_values_are_refused_before_work(arguments, tmp_path):
+    game = tmp_path / "pd.json"
+    save_game(prisoners_dilemma(), game)
+    substitutes = {"GAME": str(game), "OUT": str(tmp_path / "out.json"), "DIR": str(tmp_path / "dir")}
+    completed = _fails_fast(*[substitutes.get(a, a) for a in arguments])
+    assert completed.stderr.startswith("egta: error:") or "usage:" in completed.stderr
+    assert not (tmp_path / "out.json").exists()

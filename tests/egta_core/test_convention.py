@@ -14,7 +14,9 @@ def test_payoffs_are_negated_costs_and_back():
     costs = np.array([[1.5, -2.0], [0.0, 3.0]])
     assert payoffs_from_costs(costs).tolist() == [[-1.5, 2.0], [0.0, -3.0]]
     np.testing.assert_array_equal(costs_from_payoffs(payoffs_from_costs(costs)), costs)
-    assert not np.signbit(payoffs_from_costs(np.zeros(2))).any()  # no negative zeros
+    zeros = np.array([0.0, -0.0])
+    assert np.signbit(payoffs_from_costs(zeros)).tolist() == [True, False]  # exact negation, zeros too
+    assert np.signbit(costs_from_payoffs(payoffs_from_costs(zeros))).tolist() == [False, True]  # bit for bit
 
 
 def test_positive_payoffs_keep_the_order_of_each_players_costs():

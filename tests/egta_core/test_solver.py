@@ -111,3 +111,34 @@ def test_solvers_refuse_an_incomplete_game_clearly():
     costs[0, 1] = np.nan
     with pytest.raises(IncompleteGameError, match=r"1 of 4 profiles have no costs \(\(1, 2\)\); solver 'fixed'"):
         run_solver(FixedAnswer([]), MetaGame(costs))
+
+
+def test_scoring_thousands_of_equilibria_stays_under_the_time_limit():
+    """An all-zero 40x40 game: every one of its 1600 profiles is an equilibrium (6.5 s before)."""
+    import time
+
+    import numpy as np
+
+    from egta_core.game import MetaGame
+    from egtakit_solvers.pure_equilibria import PureEquilibria
+
+    start = time.perf_counter()
+    result = run_solver(PureEquilibria(), MetaGame(np.zeros((40, 40, 2))), time_limit=1.0)
+    assert time.perf_counter() - start < 1.5
+    assert result.status == "ok" and len(result.equilibria) == 1600
+
+
+def test_deduplication_merges_near_pure_and_near_mixed_profiles(pd_game):
+    import numpy as np
+
+    from egta_core.solver import deduplicate, score_profile
+
+    profiles = [
+        [np.array([0.0, 1.0]), np.array([0.0, 1.0])],
+        [np.array([1e-8, 1 - 1e-8]), np.array([0.0, 1.0])],  # within 1e-6 of the first
+        [np.array([0.5, 0.5]), np.array([0.5, 0.5])],
+        [np.array([0.5 + 1e-8, 0.5 - 1e-8]), np.array([0.5, 0.5])],
+        [np.array([0.5 + 1e-3, 0.5 - 1e-3]), np.array([0.5, 0.5])],  # a different one
+    ]
+    kept = deduplicate([score_profile(pd_game, p) for p in profiles])
+    assert len(kept) == 3

@@ -45,7 +45,7 @@ def test_prisoners_dilemma_every_solver_finds_defect_defect(name):
     result = run_solver(HOST.solver(name), prisoners_dilemma(), seed=1)
     assert result.converged, result.notes
     assert [e.pure_profile() for e in result.equilibria] == [(1, 1)]
-    assert result.equilibria[0].costs.tolist() == [2.0, 2.0]
+    assert result.equilibria[0].costs.tolist() == pytest.approx([2.0, 2.0], rel=1e-6)  # iterative: to tolerance
 
 
 @pytest.mark.parametrize("name", EXACT_2P)

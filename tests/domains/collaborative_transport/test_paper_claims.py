@@ -56,5 +56,5 @@ def test_open_loop_equilibrium_is_pure():
     )
     planner(CollaborativeTransport().initial_state(), 0)
     record = planner.history[0]
-    assert record.selected.is_pure and record.selected.regret <= 1e-6
+    assert record.selected.is_pure and record.selected.concept_gap <= 1e-6  # regret relative to the cost range
     assert record.game.regret(record.selected.pure_profile()) == 0.0  # RD converged to a pure equilibrium

@@ -77,9 +77,21 @@ def test_cost_column_without_strategy_column():
 
 
 def test_dataframe_errors_name_the_index_label():
-    frame = pd.DataFrame({"strategy:A": ["x", "y"], "cost:A": [1.0, float("nan")]}, index=["first", "second"])
+    frame = pd.DataFrame(
+        {"strategy:A": ["x", "y"], "strategy:B": ["u", "u"], "cost:A": [1.0, float("nan")], "cost:B": [1.0, 2.0]},
+        index=["first", "second"],
+    )
     with pytest.raises(GameFormatError, match="DataFrame, row second, column 'cost:A'"):
-        from_dataframe(frame)
+        from_dataframe(frame)  # one cost of a profile missing: an error, not a missing profile
+
+
+def test_a_row_without_any_cost_is_a_missing_profile_and_round_trips():
+    from egta_core.formats import dumps_csv
+
+    text = HEADER + "x,x,1,2\nx,y,,\ny,x,1,2\ny,y,3,4\n"
+    game = loads_csv(text)
+    assert game.missing_profiles() == [(0, 1)]
+    assert loads_csv(dumps_csv(game)) == game
 
 
 def test_incomplete_tables_can_be_allowed():
