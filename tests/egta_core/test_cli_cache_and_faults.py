@@ -13,6 +13,7 @@ import numpy as np
 from egta_core.cli import main
 from egta_core.formats import load_game
 from tests.conftest import EGTA, run_egta
+from tests.egta_core.test_cli_files_and_exits import _alive, _descendants
 
 SIMULATOR = Path(__file__).resolve().parents[1] / "data" / "external_simulator.py"
 
@@ -228,9 +229,15 @@ def test_with_default_options_a_build_killed_half_way_loses_at_most_the_profile_
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and not (log.exists() and len(log.read_text().splitlines()) >= 32):
         time.sleep(0.02)
+    started = _descendants(process.pid)  # the external program
+    assert started
     process.send_signal(signal.SIGKILL)
     process.wait()
-    time.sleep(0.3)
+    for _ in range(50):  # the program dies with egta (its own session, PDEATHSIG): nothing outlives it
+        if not any(_alive(pid) for pid in started):
+            break
+        time.sleep(0.05)
+    assert not any(_alive(pid) for pid in started), "the external program outlived egta"
     first_run = log.read_text().splitlines()
     log.unlink()
     completed = subprocess.run(

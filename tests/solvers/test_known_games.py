@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from egta_core.game import MetaGame
 from egta_core.plugins import load_plugins
 from egta_core.solver import run_solver
 from tests.conftest import (
@@ -141,3 +142,25 @@ def test_nashpy_degenerate_game_failure_is_reported():
 
     result = run_solver(HOST.solver("nashpy-support-enumeration"), MetaGame(costs))
     assert any("degenerate" in note for note in result.notes)
+
+
+@pytest.mark.parametrize("name", ALL_SOLVERS)
+def test_a_one_player_game_is_solved_or_refused_by_supports(name):
+    """One decision maker: its cheapest strategy is the equilibrium (every solver crashed on it before)."""
+    game = MetaGame(np.array([[3.0], [1.0], [2.0]]), [["a", "b", "c"]], ["solo"])
+    solver = HOST.solver(name)
+    result = run_solver(solver, game, seed=0, time_limit=30)
+    if not solver.supports(game):
+        assert result.status == "unsupported"
+        return
+    assert result.status == "ok", (result.message, result.notes)
+    assert [e.pure_profile() for e in result.equilibria] == [(1,)]
+
+
+@pytest.mark.parametrize("name", ["pure-equilibria", "replicator-dynamics", "fictitious-play"])
+def test_twenty_six_players_are_solved(name):
+    """More players than einsum has letters (IndexError before)."""
+    costs = np.ones((1,) * 23 + (2, 2, 2) + (26,))  # 26 players, the last three with two strategies
+    costs[(0,) * 26] = 0.0  # everyone on strategy 0 is the cheapest for all
+    result = run_solver(HOST.solver(name), MetaGame(costs), seed=0, time_limit=60)
+    assert (0,) * 26 in [e.pure_profile() for e in result.equilibria]
