@@ -211,8 +211,8 @@ def test_a_third_party_plugin_cannot_replace_a_builtin(fake_plugins):
 
 
 def test_blocking_a_name_that_matches_nothing_is_reported(fake_plugins):
-    ep = fake_plugins("real-one", {"egta_register_solvers": register_solver("x")})
+    ep = fake_plugins("real_one", {"egta_register_solvers": register_solver("x")})
     with pytest.warns(
-        PluginWarning, match="EGTA_BLOCK_PLUGINS names 'real-on', which is no installed plugin; did you mean 'real-one'"
+        PluginWarning, match="EGTA_BLOCK_PLUGINS names .real_on., which is no installed plugin; did you mean .real_one."
     ):
-        load_plugins(entry_points=[ep], strict=False, blocked=["real-on"])
+        load_plugins(entry_points=[ep], strict=False, blocked=["real_on"])
