@@ -22,6 +22,14 @@ mixed strategy with a generator seeded by ``(seed, step, player)``. Robots then 
 independently, so a mixed equilibrium can leave both in the same role: coordination
 is guaranteed only by pure equilibria (the tests show both cases).
 
+**Why independent robots agree.** Nothing random is shared: each robot has its own seed.
+With a solver that returns *every* pure equilibrium (``pure-equilibria``,
+``pure-then-replicator``), the candidate set — and so the selected profile — depends only on
+the game, which every robot builds identically from the state it observes; the seed never
+enters. A solver whose answer depends on its random start (replicator dynamics from a
+seeded start, the paper's) lets two robots select different equilibria.
+:func:`miscoordinated_switches` counts the switches at which that happened.
+
 Modes: ``closed-loop`` replans at every switch (every ``steps_per_role`` steps) and
 takes the first role of its sequence; ``open-loop`` plans once at step 0 and follows
 its whole sequence (holding the last role to the horizon); ``random`` takes a uniform
@@ -56,6 +64,25 @@ def select_equilibrium(result: SolverResult, tolerance: float = EQUILIBRIUM_TOLE
         return (not e.is_pure, round(float(e.costs.sum()) / scale, 9), e.pure_profile())
 
     return min(candidates, key=key)
+
+
+def miscoordinated_switches(planners: list[RecedingHorizonPlanner]) -> tuple[int, int]:
+    """``(switches planned, switches miscoordinated)`` over the planners' histories.
+
+    A switch is *coordinated* when every robot planned at it and all selected the same
+    **pure** profile, so the roles they take form that profile; otherwise (different
+    selections, or a mixed one whose independent draws need not form a profile) it is
+    miscoordinated.
+    """
+    by_step = [{record.step: record for record in planner.history} for planner in planners]
+    steps = sorted(set().union(*by_step))
+    bad = 0
+    for step in steps:
+        records = [history.get(step) for history in by_step]
+        chosen = {r.selected.pure_profile() for r in records if r is not None}
+        if any(r is None or not r.selected.is_pure for r in records) or len(chosen) != 1:
+            bad += 1
+    return len(steps), bad
 
 
 @dataclass

@@ -13,7 +13,7 @@ import numpy as np
 from egta_core.atomic import write_text_atomic
 from egta_core.contracts import Mode
 from egta_core.episode import run_episode
-from egta_core.planner import RecedingHorizonPlanner
+from egta_core.planner import RecedingHorizonPlanner, miscoordinated_switches
 
 #: Table 1 of the paper, for reference (their units, their unpublished parameters).
 PAPER_TABLE = {
@@ -26,8 +26,12 @@ SETTINGS = {"open-loop": (3, 33), "closed-loop": (3, 5), "random": (3, 5)}
 HORIZON = 100
 
 
-def run_method(domain_factory, mode: Mode, solver_factory, *, seed: int = 0, horizon: int = HORIZON):
-    """One episode of ``mode``, each robot with its own planner built from the factories."""
+#: Robot ``i`` plans with seed ``seed + ROBOT_SEED_OFFSET * i``: nothing random is shared between robots.
+ROBOT_SEED_OFFSET = 1000
+
+
+def run_planners(domain_factory, mode: Mode, solver_factory, *, seed: int = 0, horizon: int = HORIZON):
+    """One episode of ``mode``; each robot its own planner, domain model and seed. Returns the planners too."""
     domain = domain_factory()
     k, steps = SETTINGS[mode]
     planners = [
@@ -38,11 +42,45 @@ def run_method(domain_factory, mode: Mode, solver_factory, *, seed: int = 0, hor
             k=k,
             steps_per_role=steps,
             mode=mode,
-            seed=seed,
+            # planners: each robot its own seed; the random baseline already draws per robot ([seed, robot])
+            seed=seed + ROBOT_SEED_OFFSET * i if mode != "random" else seed,
         )
         for i in range(2)
     ]
-    return domain, run_episode(domain, planners, horizon=horizon, steps_per_role=steps)
+    return domain, run_episode(domain, planners, horizon=horizon, steps_per_role=steps), planners
+
+
+def run_method(domain_factory, mode: Mode, solver_factory, *, seed: int = 0, horizon: int = HORIZON):
+    """One episode of ``mode``, each robot with its own planner and its own seed (see :func:`run_planners`)."""
+    domain, episode, _ = run_planners(domain_factory, mode, solver_factory, seed=seed, horizon=horizon)
+    return domain, episode
+
+
+def coordination_rows(domain_factory, solvers: dict, *, seeds: int) -> list[dict]:
+    """Miscoordination of independent robots: for each solver and planning mode, over ``seeds`` seed pairs.
+
+    Robot 1 plans with seed ``s``, robot 2 with ``s + ROBOT_SEED_OFFSET``, for ``s`` in ``range(seeds)``.
+    """
+    rows = []
+    for label, factory in solvers.items():
+        for mode in ("open-loop", "closed-loop"):
+            switches = bad = 0
+            for s in range(seeds):
+                _, _, planners = run_planners(domain_factory, mode, factory, seed=s)
+                planned, missed = miscoordinated_switches(planners)
+                switches += planned
+                bad += missed
+            rows.append(
+                {
+                    "solver": label,
+                    "mode": mode,
+                    "seed_pairs": seeds,
+                    "switches": switches,
+                    "miscoordinated": bad,
+                    "rate": bad / switches if switches else 0.0,
+                }
+            )
+    return rows
 
 
 def reproduce(
@@ -105,11 +143,29 @@ def reproduce(
             file=log,
             flush=True,
         )
+    from egta_core.api import default_host
+
+    probe = solver_factory()
+    solvers = {"replicator-dynamics (the paper's)": lambda: default_host().solver("replicator-dynamics")}
+    if probe.name != "replicator-dynamics":
+        solvers[f"{probe.name} (this run's)"] = solver_factory
+    coordination = coordination_rows(domain_factory, solvers, seeds=seeds)
+    for row in coordination:
+        print(
+            f"independent seeds, {row['solver']}, {row['mode']}: {row['miscoordinated']} of {row['switches']} "
+            "switches miscoordinated",
+            file=log,
+            flush=True,
+        )
     write_text_atomic(out / "costs.csv", _csv(rows))
-    write_text_atomic(out / "costs.md", _markdown(rows))
+    write_text_atomic(out / "coordination.csv", _csv(coordination))
+    write_text_atomic(out / "costs.md", _markdown(rows) + _coordination_markdown(coordination))
     for note in sorted(notes):
         print(f"note: {note}", file=log)
-    print(f"wrote {out}/costs.csv, costs.md and figures in {time.perf_counter() - start:.1f} s", file=log)
+    print(
+        f"wrote {out}/costs.csv, coordination.csv, costs.md and figures in {time.perf_counter() - start:.1f} s",
+        file=log,
+    )
     return rows
 
 
@@ -162,4 +218,21 @@ def _markdown(rows: list[dict]) -> str:
         lines.append(f"| {label} | " + " | ".join(f"{r[key]:.2f}" for r in rows) + " |")
     for label, key in (("success rate", "success_rate"), ("collisions", "collisions"), ("runs", "runs")):
         lines.append(f"| {label} | " + " | ".join(f"{r[key]:g}" for r in rows) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def _coordination_markdown(rows: list[dict]) -> str:
+    lines = [
+        "",
+        "## Independent robots",
+        "",
+        f"Each robot plans with its own seed (robot 1: s, robot 2: s + {ROBOT_SEED_OFFSET}, s = 0 … "
+        f"{rows[0]['seed_pairs'] - 1}); a switch is miscoordinated when the robots did not select the same "
+        "pure profile.",
+        "",
+        "| solver | mode | switches | miscoordinated | rate |",
+        "|---|---|---:|---:|---:|",
+    ]
+    for r in rows:
+        lines.append(f"| {r['solver']} | {r['mode']} | {r['switches']} | {r['miscoordinated']} | {r['rate']:.1%} |")
     return "\n".join(lines) + "\n"

@@ -1,0 +1,110 @@
+"""Decentralized by construction: robots in separate processes, each with its own seed, form one profile.
+
+The world runs here; each robot's planner runs in its own process, sees only the state and
+the step, and answers with its role and the profile it selected. At every switch the test
+asserts the property itself: every robot selected the same pure profile, and the roles the
+robots took are that profile's roles for the current segment.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+
+import numpy as np
+import pytest
+
+from egta_core.episode import run_episode
+from egtakit_domains.collaborative_transport import CollaborativeTransport
+
+SETTINGS = {"open-loop": (3, 33), "closed-loop": (3, 5)}
+
+
+def _robot(player: int, seed: int, mode: str, solver: str, connection) -> None:
+    """One robot: its own domain model, planner and seed; talks to the world over a pipe only."""
+    from egta_core.planner import RecedingHorizonPlanner
+    from egta_core.plugins import load_plugins
+
+    k, steps = SETTINGS[mode]
+    planner = RecedingHorizonPlanner(
+        CollaborativeTransport(),
+        player,
+        solver=load_plugins().solver(solver),
+        k=k,
+        steps_per_role=steps,
+        mode=mode,
+        seed=seed,
+    )
+    while True:
+        message = connection.recv()
+        if message is None:
+            break
+        state, step = message
+        role = planner(np.asarray(state), step)
+        record = planner.history[-1] if planner.history and planner.history[-1].step == step else None
+        selected = None if record is None else (record.selected.is_pure, record.selected.pure_profile())
+        connection.send((role, selected))
+    connection.close()
+
+
+class RemoteRobot:
+    """The world's handle on one robot process: ``robot(state, step) -> role`` (what run_episode calls)."""
+
+    def __init__(self, connection) -> None:
+        self.connection = connection
+        self.log: dict[int, tuple[int, tuple[bool, tuple[int, ...]] | None]] = {}
+
+    def __call__(self, state: np.ndarray, step: int) -> int:
+        self.connection.send((state.tolist(), step))
+        role, selected = self.connection.recv()
+        self.log[step] = (role, selected)
+        return role
+
+
+def _run(mode: str, solver: str, seeds: tuple[int, int]):
+    context = multiprocessing.get_context("spawn")  # nothing shared with the world, not even memory
+    pipes = [context.Pipe() for _ in seeds]
+    processes = [
+        context.Process(target=_robot, args=(i, seed, mode, solver, child), daemon=True)
+        for i, (seed, (_, child)) in enumerate(zip(seeds, pipes, strict=True))
+    ]
+    for process in processes:
+        process.start()
+    robots = [RemoteRobot(parent) for parent, _ in pipes]
+    try:
+        episode = run_episode(CollaborativeTransport(), robots, horizon=100, steps_per_role=SETTINGS[mode][1])
+    finally:
+        for parent, _ in pipes:
+            parent.send(None)
+        for process in processes:
+            process.join(timeout=30)
+    return episode, robots
+
+
+@pytest.mark.parametrize("mode", ["open-loop", "closed-loop"])
+@pytest.mark.parametrize("seeds", [(0, 1000), (7, 31337)])
+def test_robots_in_separate_processes_with_their_own_seeds_form_the_selected_profile(mode, seeds):
+    episode, robots = _run(mode, "pure-then-replicator", seeds)
+    k, steps = SETTINGS[mode]
+    size = 2  # roles per robot
+    planned = [step for step in robots[0].log if robots[0].log[step][1] is not None]
+    assert planned, "no robot planned"
+    for switch in episode.switches:
+        step = switch["step"]
+        roles = [robot.log[step][0] for robot in robots]
+        plan_step = step if mode == "closed-loop" else 0
+        selections = [robot.log[plan_step][1] for robot in robots]
+        assert all(s is not None and s[0] for s in selections), f"step {step}: a robot selected a mixed profile"
+        profiles = {s[1] for s in selections}
+        assert len(profiles) == 1, f"step {step}: the robots selected different profiles {profiles}"
+        (profile,) = profiles
+        segment = 0 if mode == "closed-loop" else min(step // steps, k - 1)
+        expected = [(strategy // size ** (k - 1 - segment)) % size for strategy in profile]
+        assert roles == expected, f"step {step}: roles {roles} are not the selected profile's {expected}"
+
+
+def test_the_same_check_catches_the_papers_replicator_dynamics_with_independent_seeds():
+    """The property has teeth: with replicator dynamics from each robot's own seed, the robots
+    select different equilibria (seeds 0 and 1000, open-loop)."""
+    _, robots = _run("open-loop", "replicator-dynamics", (0, 1000))
+    selections = {robot.log[0][1] for robot in robots}
+    assert len(selections) > 1 or not all(s[0] for s in selections)
