@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 import sys
 import time
 from pathlib import Path
@@ -83,59 +84,82 @@ def coordination_rows(domain_factory, solvers: dict, *, seeds: int) -> list[dict
     return rows
 
 
+#: The static-role baselines: each fixed role pair held for the whole run.
+STATIC_PAIRS = {"static L/L": (0, 0), "static L/F": (0, 1), "static F/L": (1, 0), "static F/F": (1, 1)}
+#: Redraw cadences of the random baseline: those of the planners it is compared with.
+RANDOM_CADENCES = (5, 33)
+
+
+def run_static(domain_factory, roles: tuple[int, int], *, horizon: int = HORIZON):
+    """One episode in which each robot holds one role throughout."""
+    domain = domain_factory()
+    providers = [lambda state, step, role=role: role for role in roles]
+    return domain, run_episode(domain, providers, horizon=horizon, steps_per_role=SETTINGS["closed-loop"][1])
+
+
+def run_random(domain_factory, *, seed: int, cadence: int, horizon: int = HORIZON):
+    """One episode of uniform random roles, each robot redrawing every ``cadence`` steps from its own generator."""
+    domain = domain_factory()
+    planners = [
+        RecedingHorizonPlanner(domain_factory(), i, k=1, steps_per_role=cadence, mode="random", seed=seed)
+        for i in range(2)
+    ]
+    return domain, run_episode(domain, planners, horizon=horizon, steps_per_role=cadence)
+
+
 def reproduce(
     domain_factory, solver_factory, out: Path, *, seeds: int = 20, gif: bool = True, log=sys.stderr
 ) -> list[dict]:
-    """Run the experiment, write ``costs.csv``, ``costs.md`` and every run's figures under ``out``.
+    """Run the experiment, write ``costs.csv``, ``coordination.csv``, ``costs.md`` and every run's files under ``out``.
 
-    Returns the rows of the cost table.
+    Methods: random roles redrawn every 5 and every 33 steps (``seeds`` runs each), the four
+    static role pairs, open-loop and closed-loop planning. Every run is scored with
+    :func:`~.report.failure_penalty` if it does not reach the goal. Returns the rows of the table.
     """
     from .report import write_episode
 
     out.mkdir(parents=True, exist_ok=True)
     rows = []
-    random_summaries = []
     notes: set[str] = set()
     start = time.perf_counter()
-    for seed in range(seeds):
-        domain, episode = run_method(domain_factory, "random", solver_factory, seed=seed)
-        folder = out / f"random-seed{seed}"
-        summary = write_episode(domain, episode, folder, title=f"random roles (seed {seed})", gif=gif)
+
+    def record(name: str, runs: list[dict]) -> None:
+        rows.append(_row(name, runs))
+
+    def write(domain, episode, folder: Path, title: str) -> dict:
+        summary = write_episode(domain, episode, folder, title=title, gif=gif)
         notes.update(summary.get("notes", []))
-        random_summaries.append(summary)
+        return summary
+
+    for cadence in RANDOM_CADENCES:
+        runs = []
+        for seed in range(seeds):
+            domain, episode = run_random(domain_factory, seed=seed, cadence=cadence)
+            folder = out / (f"random-seed{seed}" if cadence == 5 else f"random{cadence}-seed{seed}")
+            summary = write(domain, episode, folder, f"random roles every {cadence} steps (seed {seed})")
+            runs.append(summary)
+            print(
+                f"random every {cadence} steps, seed {seed} ({seed + 1} of {seeds}): costs "
+                f"{np.round(summary['scored_player_costs'], 1).tolist()}, success {summary['success']}; "
+                f"wrote {folder}/",
+                file=log,
+                flush=True,
+            )
+        record("random" if cadence == 5 else f"random every {cadence}", runs)
+    for name, roles in STATIC_PAIRS.items():
+        domain, episode = run_static(domain_factory, roles)
+        folder = out / name.replace(" ", "-").replace("/", "")
+        summary = write(domain, episode, folder, name)
+        record(name, [summary])
         print(
-            f"random seed {seed} ({seed + 1} of {seeds}): costs {np.round(summary['player_costs'], 1).tolist()}, "
-            f"success {summary['success']}; wrote {folder}/",
+            f"{name}: costs {np.round(summary['scored_player_costs'], 1).tolist()}, success {summary['success']}",
             file=log,
             flush=True,
         )
-    costs = np.array([s["player_costs"] for s in random_summaries])
-    rows.append(
-        _row(
-            "random",
-            costs.mean(axis=0),
-            np.mean([s["team_cost"] for s in random_summaries]),
-            np.mean([s["success"] for s in random_summaries]),
-            np.mean([s["collisions"] for s in random_summaries]),
-            min(s["min_human_distance"] for s in random_summaries),
-            seeds,
-        )
-    )
     for mode in ("open-loop", "closed-loop"):
         domain, episode = run_method(domain_factory, mode, solver_factory)
-        summary = write_episode(domain, episode, out / mode, title=mode, gif=gif)
-        notes.update(summary.get("notes", []))
-        rows.append(
-            _row(
-                mode,
-                summary["player_costs"],
-                summary["team_cost"],
-                float(summary["success"]),
-                summary["collisions"],
-                summary["min_human_distance"],
-                1,
-            )
-        )
+        summary = write(domain, episode, out / mode, mode)
+        record(mode, [summary])
         print(
             f"{mode}: costs {np.round(summary['player_costs'], 1).tolist()}, team {summary['team_cost']:.1f}, "
             f"success {summary['success']}, roles "
@@ -169,17 +193,22 @@ def reproduce(
     return rows
 
 
-def _row(method, player_costs, team, success, collisions, min_distance, runs) -> dict:
-    paper = PAPER_TABLE[method]
+def _row(method: str, runs: list[dict]) -> dict:
+    paper = PAPER_TABLE.get(method, (math.nan, math.nan, math.nan))
+    scored = np.array([r["scored_player_costs"] for r in runs])
+    raw = np.array([r["player_costs"] for r in runs])
     return {
         "method": method,
-        "player_1_cost": float(player_costs[0]),
-        "player_2_cost": float(player_costs[1]),
-        "team_cost": float(team),
-        "success_rate": float(success),
-        "collisions": float(collisions),
-        "min_human_distance": float(min_distance),
-        "runs": runs,
+        "player_1_cost": float(scored[:, 0].mean()),
+        "player_2_cost": float(scored[:, 1].mean()),
+        "team_cost": float(np.mean([r["scored_team_cost"] for r in runs])),
+        "raw_player_1_cost": float(raw[:, 0].mean()),
+        "raw_player_2_cost": float(raw[:, 1].mean()),
+        "raw_team_cost": float(np.mean([r["team_cost"] for r in runs])),
+        "success_rate": float(np.mean([r["success"] for r in runs])),
+        "collisions": float(np.mean([r["collisions"] for r in runs])),
+        "min_human_distance": float(min(r["min_human_distance"] for r in runs)),
+        "runs": len(runs),
         "paper_player_1_cost": paper[0],
         "paper_player_2_cost": paper[1],
         "paper_team_cost": paper[2],
@@ -198,8 +227,11 @@ def _markdown(rows: list[dict]) -> str:
     lines = [
         "# Cost comparison (the paper's Table 1, egtakit's parameters)",
         "",
-        "Team cost = time + collision-avoidance terms, no control term, as the paper defines it. "
-        "The paper's numbers come from its own, unpublished parameters: compare directions, not values.",
+        "Team cost = time + collision-avoidance terms, no control term, as the paper defines it. A run that has "
+        "not reached the goal at T = 100 is charged the failure penalty (the time cost of the way left plus the "
+        "most an arriving run could pay in the other terms), so not arriving never looks cheaper; costs.csv also "
+        "has the raw costs. The paper's numbers come from its own, unpublished parameters: compare directions, "
+        "not values.",
         "",
         "| | " + " | ".join(r["method"] for r in rows) + " |",
         "|---|" + "---:|" * len(rows),
@@ -215,7 +247,7 @@ def _markdown(rows: list[dict]) -> str:
         ("paper: player 2 cost", "paper_player_2_cost"),
         ("paper: team cost", "paper_team_cost"),
     ):
-        lines.append(f"| {label} | " + " | ".join(f"{r[key]:.2f}" for r in rows) + " |")
+        lines.append(f"| {label} | " + " | ".join("–" if math.isnan(r[key]) else f"{r[key]:.2f}" for r in rows) + " |")
     for label, key in (("success rate", "success_rate"), ("collisions", "collisions"), ("runs", "runs")):
         lines.append(f"| {label} | " + " | ".join(f"{r[key]:g}" for r in rows) + " |")
     return "\n".join(lines) + "\n"

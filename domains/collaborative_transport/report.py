@@ -16,11 +16,35 @@ ROLE_COLOURS = {"leader": "#d62728", "follower": "#1f77b4"}
 HUMAN_COLOURS = ("#e6b800", "#2ca02c")
 
 
-def summarize(domain, episode: Episode) -> dict:
+#: The evaluation horizon T the failure penalty bounds (the paper's T = 100).
+EVALUATION_HORIZON = 100
+
+
+def failure_penalty(domain, final_state, horizon: int = EVALUATION_HORIZON) -> tuple[float, float]:
+    """What a run that has not reached the goal is charged on top of its costs: ``(per robot, team)``.
+
+    Two parts, documented in docs/collaborative_transport.md:
+
+    - the time cost of the way left at the nominal speed, ``p1 * d / (terminal_speed * dt)``
+      (the cost-to-go of the planners' look-ahead), so getting closer is better;
+    - a fixed charge equal to the most an arriving run can pay in the other terms over the
+      whole horizon — ``T (p2 / d_min + p3 * max_force)`` per robot, ``T p2 / d_min`` for the
+      team — so a run that never arrives can never score cheaper than one that does.
+    """
+    p = domain.params
+    left = float(np.hypot(final_state[0] - p.goal_x, final_state[1] - p.goal_y))
+    way = p.time_cost * left / (p.terminal_speed * p.dt)
+    worst_proximity = horizon * p.proximity_cost / p.min_distance
+    return way + worst_proximity + horizon * p.control_cost * p.max_force, way + worst_proximity
+
+
+def summarize(domain, episode: Episode, horizon: int = EVALUATION_HORIZON) -> dict:
     """The ``summary.json`` dictionary of an episode.
 
     ``team_cost`` is the paper's team objective: the time and collision-avoidance terms
     summed over the steps taken (no control term), ``sum_t p1 + p2 / d_h``.
+    ``scored_player_costs`` / ``scored_team_cost`` add :func:`failure_penalty` to a run that
+    has not reached the goal (and equal the raw costs for one that has).
     """
     p = domain.params
     before = episode.states[:-1]
@@ -29,10 +53,15 @@ def summarize(domain, episode: Episode) -> dict:
     team = float(np.sum(p.time_cost + p.proximity_cost / np.maximum(distance, p.min_distance)))
     inside = all_distance < p.collision_distance
     entries = int(inside[0]) + int(np.sum(inside[1:] & ~inside[:-1]))
+    success = bool(episode.states[-1, 14] > 0.5)
+    player_penalty, team_penalty = failure_penalty(domain, episode.states[-1], horizon) if not success else (0.0, 0.0)
     return {
         "player_costs": [float(c) for c in episode.player_costs],
         "team_cost": team,
-        "success": bool(episode.states[-1, 14] > 0.5),
+        "scored_player_costs": [float(c) + player_penalty for c in episode.player_costs],
+        "scored_team_cost": team + team_penalty,
+        "failure_penalty": [player_penalty, team_penalty],
+        "success": success,
         "steps": int(episode.steps),
         "collisions": entries,
         "collision_steps": int(inside.sum()),
