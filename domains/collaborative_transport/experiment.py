@@ -156,10 +156,23 @@ def reproduce(
             file=log,
             flush=True,
         )
-    for mode in ("open-loop", "closed-loop"):
-        domain, episode = run_method(domain_factory, mode, solver_factory)
-        summary = write(domain, episode, out / mode, mode)
-        record(mode, [summary])
+    base = domain_factory()
+
+    def without_cost_to_go():  # the paper's model: the planners see only the stage costs
+        return type(base)(**{**base.parameters, "cost_to_go": 0.0})
+
+    for mode, factory, label in (
+        ("open-loop", domain_factory, "open-loop"),
+        ("closed-loop", domain_factory, "closed-loop"),
+        ("open-loop", without_cost_to_go, "open-loop, no cost-to-go"),
+        ("closed-loop", without_cost_to_go, "closed-loop, no cost-to-go"),
+    ):
+        if label.endswith("no cost-to-go") and base.parameters.get("cost_to_go") == 0:
+            continue  # already the paper's model
+        domain, episode = run_method(factory, mode, solver_factory)
+        summary = write(domain, episode, out / label.replace(", ", "-").replace(" ", "-"), label)
+        record(label, [summary])
+        mode = label
         print(
             f"{mode}: costs {np.round(summary['player_costs'], 1).tolist()}, team {summary['team_cost']:.1f}, "
             f"success {summary['success']}, roles "

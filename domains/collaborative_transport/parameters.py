@@ -67,6 +67,7 @@ class TransportParameters:
     min_distance: float = 0.1  #: m; d_h is floored here inside 1 / d_h
     collision_distance: float = 0.4  #: m; closer than this counts as a collision
     terminal_speed: float = 0.4  #: m/s; cost-to-go = p1 * distance left / (speed * dt), see docs
+    cost_to_go: float = 1.0  #: weight of that cost-to-go in the planners' look-ahead (0: the paper's model, none)
 
     def __post_init__(self) -> None:
         for field in dataclasses.fields(self):
@@ -103,6 +104,7 @@ class TransportParameters:
             "proximity_cost",
             "control_cost",
             "collision_distance",
+            "cost_to_go",
         ]
         for name in non_negative:
             if getattr(self, name) < 0:
@@ -180,4 +182,5 @@ DESCRIPTIONS: dict[str, tuple[str, str]] = {
     "min_distance": ("m", "d_h is floored at this inside 1 / d_h"),
     "collision_distance": ("m", "a rod-human distance below this counts as a collision"),
     "terminal_speed": ("m/s", "cost-to-go at the look-ahead end = p1 * distance left / (terminal_speed * dt)"),
+    "cost_to_go": ("", "weight of that cost-to-go (an egtakit extension); 0 plans on the paper's stage costs alone"),
 }

@@ -209,7 +209,7 @@ class TransportSimulator:
         p = self.parameters
         left = np.hypot(states[:, 0] - self.goal[0], states[:, 1] - self.goal[1]) * (states[:, 14] < 0.5)
         steps_left = left / (p.terminal_speed * p.dt)
-        return np.repeat((p.time_cost * steps_left)[:, None], 2, axis=1)
+        return np.repeat((p.cost_to_go * p.time_cost * steps_left)[:, None], 2, axis=1)
 
 
 def _segment_distance(a: np.ndarray, b: np.ndarray, points: np.ndarray, length: float) -> np.ndarray:
