@@ -8,6 +8,7 @@ import math
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -157,24 +158,26 @@ def reproduce(
             flush=True,
         )
     base = domain_factory()
+    kept: dict[str, tuple] = {}
 
     def without_cost_to_go():  # the paper's model: the planners see only the stage costs
         return type(base)(**{**base.parameters, "cost_to_go": 0.0})
 
-    for mode, factory, label in (
+    plans: list[tuple[Mode, Any, str]] = [
         ("open-loop", domain_factory, "open-loop"),
         ("closed-loop", domain_factory, "closed-loop"),
         ("open-loop", without_cost_to_go, "open-loop, no cost-to-go"),
         ("closed-loop", without_cost_to_go, "closed-loop, no cost-to-go"),
-    ):
+    ]
+    for mode, factory, label in plans:
         if label.endswith("no cost-to-go") and base.parameters.get("cost_to_go") == 0:
             continue  # already the paper's model
-        domain, episode = run_method(factory, mode, solver_factory)
+        domain, episode, planners = run_planners(factory, mode, solver_factory)
         summary = write(domain, episode, out / label.replace(", ", "-").replace(" ", "-"), label)
         record(label, [summary])
-        mode = label
+        kept[label] = (episode, planners, summary)
         print(
-            f"{mode}: costs {np.round(summary['player_costs'], 1).tolist()}, team {summary['team_cost']:.1f}, "
+            f"{label}: costs {np.round(summary['player_costs'], 1).tolist()}, team {summary['team_cost']:.1f}, "
             f"success {summary['success']}, roles "
             f"{' '.join(''.join(r[0].upper() for r in s['roles']) for s in summary['roles'])}",
             file=log,
@@ -194,6 +197,27 @@ def reproduce(
             file=log,
             flush=True,
         )
+    from .claims import claims_markdown, evaluate_claims, selection_margin
+
+    by_method = {r["method"]: r for r in rows}
+    open_episode, open_planners, _ = kept["open-loop"]
+    closed_episode, _, closed_summary = kept["closed-loop"]
+    k, steps = SETTINGS["open-loop"]
+    periods = [
+        [open_episode.role_names[i][int(r)] for i, r in enumerate(open_episode.roles[t])]
+        for t in range(0, min(k * steps, open_episode.steps), steps)
+    ]
+    claims = evaluate_claims(
+        by_method,
+        open_planners[0].history[0],
+        periods,
+        [s["roles"] for s in closed_summary["roles"]],
+        open_episode.states[:, 4],
+        closed_episode.states[:, 4],
+    )
+    write_text_atomic(out / "claims.md", claims_markdown(claims, selection_margin(open_planners[0].history[0])))
+    for c in claims:
+        print(f"claim {'holds' if c['holds'] else 'fails'}: {c['claim']}", file=log, flush=True)
     write_text_atomic(out / "costs.csv", _csv(rows))
     write_text_atomic(out / "coordination.csv", _csv(coordination))
     write_text_atomic(out / "costs.md", _markdown(rows) + _coordination_markdown(coordination))

@@ -58,3 +58,28 @@ def test_open_loop_equilibrium_is_pure():
     record = planner.history[0]
     assert record.selected.is_pure and record.selected.concept_gap <= 1e-6  # regret relative to the cost range
     assert record.game.regret(record.selected.pure_profile()) == 0.0  # RD converged to a pure equilibrium
+
+
+def test_reproduce_writes_claims_with_evidence_for_every_claim(tmp_path):
+    import io
+
+    from egta_core.api import default_host
+    from egtakit_domains.collaborative_transport.claims import CLAIMS
+    from egtakit_domains.collaborative_transport.experiment import reproduce
+
+    reproduce(
+        CollaborativeTransport,
+        lambda: default_host().solver("pure-then-replicator"),
+        tmp_path,
+        seeds=2,
+        gif=False,
+        log=io.StringIO(),
+    )
+    text = (tmp_path / "claims.md").read_text()
+    rows = [
+        line for line in text.splitlines() if line.startswith("| ") and ("| holds |" in line or "| fails |" in line)
+    ]
+    assert len(rows) == len(CLAIMS)
+    assert "| the open-loop equilibrium is pure, with one leader and one follower in each period | holds |" in text
+    assert "runner-up's social cost exceeds" in text
+    assert (tmp_path / "coordination.csv").exists() and (tmp_path / "static-FF" / "summary.json").exists()
