@@ -1,5 +1,6 @@
 """egta game, egta plan and egta reproduce, run for real."""
 
+import csv
 import json
 
 from egta_core.formats import load_game
@@ -65,7 +66,18 @@ def test_reproduce_writes_the_cost_table(tmp_path):
     completed = run("reproduce", "--out", str(out), "--seeds", "2", "--no-gif")
     table = (out / "costs.csv").read_text().splitlines()
     assert table[0].startswith("method,player_1_cost,player_2_cost,team_cost")
-    assert [row.split(",")[0] for row in table[1:]] == ["random", "open-loop", "closed-loop"]
+    assert [row[0] for row in csv.reader(table[1:])] == [
+        "random",
+        "random every 33",
+        "static L/L",
+        "static L/F",
+        "static F/L",
+        "static F/F",
+        "open-loop",
+        "closed-loop",
+        "open-loop, no cost-to-go",
+        "closed-loop, no cost-to-go",
+    ]
     assert "1093.80" in (out / "costs.md").read_text()  # the paper's number beside ours
     assert (out / "open-loop" / "trajectory.png").exists() and (out / "random-seed1" / "trajectory.png").exists()
     assert "player 1 cost" in completed.stdout

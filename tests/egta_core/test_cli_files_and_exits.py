@@ -119,10 +119,11 @@ def test_progress_lines_end_with_a_newline_in_a_log(tmp_path):
 
 def test_reproduce_writes_the_same_files_for_every_run_and_numbers_seeds_alike(tmp_path):
     completed = run_egta("reproduce", "--seeds", "2", "--no-gif", "--out", str(tmp_path))
-    for folder in ("random-seed0", "random-seed1", "open-loop", "closed-loop"):
+    folders = ["random-seed0", "random-seed1", "random33-seed0", "random33-seed1", "static-LL", "static-FF"]
+    for folder in [*folders, "open-loop", "closed-loop", "open-loop-no-cost-to-go"]:
         names = {p.name for p in (tmp_path / folder).iterdir()}
         assert {"summary.json", "trajectory.csv", "trajectory.png"} <= names, folder
-    assert "random seed 0 (1 of 2)" in completed.stderr and "random seed 1 (2 of 2)" in completed.stderr
+    assert "seed 0 (1 of 2)" in completed.stderr and "seed 1 (2 of 2)" in completed.stderr
     assert "random-seed0" in completed.stderr
 
 
