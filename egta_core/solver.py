@@ -286,16 +286,12 @@ def run_solver(
     """
     game.require_complete(f"solver {solver.name!r}")
     concept = solution_concept(solver)
+
+    def failed(status: Status, seconds: float, message: str) -> SolverResult:
+        return SolverResult(solver.name, [], False, seconds, status=status, concept=concept.name, message=message)
+
     if not solver.supports(game):
-        return SolverResult(
-            solver.name,
-            [],
-            False,
-            0.0,
-            status="unsupported",
-            concept=concept.name,
-            message=f"{solver.name} does not support this game ({solver.requirement})",
-        )
+        return failed("unsupported", 0.0, f"{solver.name} does not support this game ({solver.requirement})")
     if implements(solver, Preparable):
         solver.prepare()  # imports and set-up, outside the timed call and before any fork
     start = time.perf_counter()
@@ -303,39 +299,18 @@ def run_solver(
         if time_limit is not None and not solver.checks_deadline:
             output = _solve_in_child(solver, game, seed, time_limit)
             if output is None:
-                seconds = time.perf_counter() - start
-                return SolverResult(
-                    solver.name,
-                    [],
-                    False,
-                    seconds,
-                    status="timeout",
-                    concept=concept.name,
-                    message=f"{solver.name} did not return within {time_limit:g} s and was stopped",
+                return failed(
+                    "timeout",
+                    time.perf_counter() - start,
+                    f"{solver.name} did not return within {time_limit:g} s and was stopped",
                 )
         else:
             deadline = None if time_limit is None else time.monotonic() + time_limit
             output = solver.solve(game, seed=seed, deadline=deadline)
     except EgtaError as error:
-        return SolverResult(
-            solver.name,
-            [],
-            False,
-            time.perf_counter() - start,
-            status="error",
-            concept=concept.name,
-            message=str(error),
-        )
+        return failed("error", time.perf_counter() - start, str(error))
     except Exception as error:  # a plugin's bug must not take the other solvers down
-        return SolverResult(
-            solver.name,
-            [],
-            False,
-            time.perf_counter() - start,
-            status="error",
-            concept=concept.name,
-            message=f"{type(error).__name__}: {error}".strip().splitlines()[0],
-        )
+        return failed("error", time.perf_counter() - start, f"{type(error).__name__}: {error}".strip().splitlines()[0])
     seconds = time.perf_counter() - start
     # scoring and de-duplication run under the limit too: what is left of it, and at least a
     # quarter of it (a solver that stops at its deadline still gets its answer scored)
@@ -343,25 +318,13 @@ def run_solver(
     try:
         equilibria = _score_and_merge(game, output.profiles, concept, deadline)
     except TimeoutError:
-        return SolverResult(
-            solver.name,
-            [],
-            False,
+        return failed(
+            "timeout",
             time.perf_counter() - start,
-            status="timeout",
-            concept=concept.name,
-            message=f"scoring {len(output.profiles)} profiles did not finish within the {time_limit:g} s limit",
+            f"scoring {len(output.profiles)} profiles did not finish within the {time_limit:g} s limit",
         )
     except InvalidProfileError as error:
-        return SolverResult(
-            solver.name,
-            [],
-            False,
-            seconds,
-            status="error",
-            concept=concept.name,
-            message=f"{solver.name} returned an invalid profile: {error}",
-        )
+        return failed("error", seconds, f"{solver.name} returned an invalid profile: {error}")
     converged = bool(output.converged) and all(e.concept_gap <= tolerance for e in equilibria)
     notes = list(output.notes)
     if output.converged and not converged:

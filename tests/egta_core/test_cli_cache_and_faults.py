@@ -19,24 +19,9 @@ SIMULATOR = Path(__file__).resolve().parents[1] / "data" / "external_simulator.p
 
 
 def game_command(out, cache, *options, sleep=0.0, log=None, k=3, units=True):
+    """``egta game json-lines`` on the test program; ``units=False`` keeps the default unit size."""
     command = f"{sys.executable} {SIMULATOR} --sleep {sleep}" + (f" --log {log}" if log else "")
-    if not units:  # the defaults: no unit option
-        return [
-            EGTA,
-            "game",
-            "json-lines",
-            "--param",
-            f"command={command}",
-            "--k",
-            str(k),
-            "--steps-per-role",
-            "1",
-            "--cache",
-            str(cache),
-            "-o",
-            str(out),
-            *options,
-        ]
+    unit_options = ["--batch-size", "2"] if units else []
     return [
         EGTA,
         "game",
@@ -49,8 +34,7 @@ def game_command(out, cache, *options, sleep=0.0, log=None, k=3, units=True):
         "1",
         "--cache",
         str(cache),
-        "--batch-size",
-        "2",
+        *unit_options,
         "-o",
         str(out),
         *options,
