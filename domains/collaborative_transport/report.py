@@ -115,41 +115,86 @@ def trajectory_csv(domain, episode: Episode) -> str:
     return buffer.getvalue()
 
 
+GOAL_COLOUR = "#7f7f7f"  # no role uses grey
+ROD_COLOUR = "black"
+
+
+def _snapshots(upto: int) -> list[int]:
+    every = max(1, upto // 12)
+    return sorted(set(range(0, upto + 1, every)) | {upto})
+
+
 def _draw(ax, domain, episode: Episode, upto: int, title: str) -> None:
+    """Rod snapshots (robots coloured by role) with each human drawn at the same instants, fading with age."""
+    from matplotlib.lines import Line2D
+
     p = domain.params
     sim = domain.simulator
     robots = sim.robot_positions(episode.states[: upto + 1])
     ax.set_aspect("equal")
     ax.set_xlim(-0.5, 10.5)
     ax.set_ylim(-0.5, 10.5)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
     ax.grid(alpha=0.2)
+    snapshots = _snapshots(upto)
+    fade = {t: 0.15 + 0.85 * (k + 1) / len(snapshots) for k, t in enumerate(snapshots)}  # older = fainter
     for i, colour in enumerate(HUMAN_COLOURS):
         column = 6 + 4 * i
         path = episode.states[: upto + 1, column : column + 2]
-        ax.plot(path[:, 0], path[:, 1], color=colour, lw=1, alpha=0.6)
-        ax.plot(*path[-1], "o", color=colour, ms=9, label=f"human {i + 1}")
-        goal = sim.human_goals[i]
-        ax.plot(*goal, "x", color=colour, ms=10, mew=2)
+        ax.plot(path[:, 0], path[:, 1], color=colour, lw=0.8, alpha=0.4)
+        for t in snapshots:  # the human where it was when the rod was drawn
+            ax.plot(*path[t], "o", color=colour, ms=4 if t != upto else 9, alpha=fade[t])
         ax.add_patch(_circle(path[-1], p.collision_distance, colour))
+        ax.plot(*sim.human_goals[i], "x", color=colour, ms=9, mew=2)
     for i in range(2):
-        ax.plot(robots[:, i, 0], robots[:, i, 1], color="#8c564b", lw=0.8, alpha=0.5)
-        ax.plot(*sim.robot_goals[i], "x", color="#d62728", ms=10, mew=2)
-    every = max(1, upto // 20)
-    for t in list(range(0, upto + 1, every)) + [upto]:
-        alpha = 0.25 if t != upto else 1.0
-        ax.plot(robots[t, :, 0], robots[t, :, 1], color="black", lw=2, alpha=alpha)
-        if t < episode.steps:
+        ax.plot(robots[:, i, 0], robots[:, i, 1], color="#8c564b", lw=0.8, alpha=0.4)
+    ax.plot(*sim.goal, "*", color=GOAL_COLOUR, ms=14, mec="black", mew=0.5)
+    for i in range(2):
+        ax.plot(*sim.robot_goals[i], "x", color=GOAL_COLOUR, ms=9, mew=2)
+    for t in snapshots:
+        ax.plot(robots[t, :, 0], robots[t, :, 1], color=ROD_COLOUR, lw=2, alpha=fade[t])
+        row = min(t, episode.steps - 1)
+        if episode.steps:
             for i in range(2):
-                role = domain.roles[i][episode.roles[t, i]]
-                ax.plot(*robots[t, i], "o", color=ROLE_COLOURS[role], ms=5 if t != upto else 8, alpha=alpha)
+                role = domain.roles[i][episode.roles[row, i]]
+                ax.plot(*robots[t, i], "o", color=ROLE_COLOURS[role], ms=5 if t != upto else 8, alpha=fade[t])
     handles = [
-        ax.plot([], [], "o", color=ROLE_COLOURS["leader"])[0],
-        ax.plot([], [], "o", color=ROLE_COLOURS["follower"])[0],
+        Line2D([], [], color=ROD_COLOUR, lw=2, label="rod; fainter = earlier"),
+        Line2D([], [], marker="o", ls="", color=ROLE_COLOURS["leader"], label="robot end, leader"),
+        Line2D([], [], marker="o", ls="", color=ROLE_COLOURS["follower"], label="robot end, follower"),
+        *(
+            Line2D([], [], marker="o", ls="", color=c, label=f"human {i + 1}, same instants")
+            for i, c in enumerate(HUMAN_COLOURS)
+        ),
+        Line2D([], [], marker="x", ls="", color=HUMAN_COLOURS[0], mew=2, label="human goal (its colour)"),
+        Line2D([], [], marker="*", ls="", color=GOAL_COLOUR, ms=12, label="rod goal"),
+        Line2D([], [], marker="x", ls="", color=GOAL_COLOUR, mew=2, label="robot end goal"),
     ]
-    legend = ax.legend(handles, ["leader", "follower"], loc="lower right", fontsize=8)
-    ax.add_artist(legend)
-    ax.legend(loc="upper left", fontsize=8)
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7, frameon=False)
     ax.set_title(title, fontsize=10)
+
+
+def _draw_roles(ax, domain, episode: Episode, steps_per_role: int | None = None) -> None:
+    """Each robot's role at each step, period boundaries marked."""
+    from matplotlib.patches import Patch
+
+    for i in range(2):
+        for t in range(episode.steps):
+            role = domain.roles[i][episode.roles[t, i]]
+            ax.barh(i, 1, left=t, color=ROLE_COLOURS[role], edgecolor="none")
+    for switch in episode.switches:
+        ax.axvline(switch["step"], color="black", lw=0.5, alpha=0.5)
+    ax.set_yticks([0, 1], list(domain.players))
+    ax.set_xlim(0, max(episode.steps, 1))
+    ax.set_xlabel(f"step (dt = {domain.params.dt:g} s; thin lines: role switches)")
+    ax.legend(
+        handles=[Patch(color=c, label=r) for r, c in ROLE_COLOURS.items()],
+        fontsize=7,
+        loc="upper left",
+        bbox_to_anchor=(1.02, 1.0),
+        frameon=False,
+    )
 
 
 def _circle(centre, radius, colour):
@@ -159,21 +204,24 @@ def _circle(centre, radius, colour):
 
 
 def plot_trajectory(domain, episode: Episode, path: Path, title: str = "") -> None:
-    """The paper's Figure 1/2: rod and robots (coloured by role) with trails, humans, goals."""
+    """The paper's Figure 1/2, with a role timeline under it: rod and robots by role, humans in time, goals."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(6, 6), dpi=120)
+    fig, (ax, roles) = plt.subplots(
+        2, 1, figsize=(8.4, 7.4), dpi=120, gridspec_kw={"height_ratios": [6, 1]}, constrained_layout=True
+    )
     summary = summarize(domain, episode)
     caption = (
         f"{title}\nsteps {summary['steps']}, success {summary['success']}, collisions "
         f"{summary['collisions']}, min distance {summary['min_human_distance']:.2f} m"
     )
     _draw(ax, domain, episode, episode.steps, caption.strip())
+    _draw_roles(roles, domain, episode)
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", bbox_inches="tight")
+    fig.savefig(buffer, format="png")
     plt.close(fig)
     write_bytes_atomic(path, buffer.getvalue())
 
@@ -188,7 +236,7 @@ def animate_trajectory(domain, episode: Episode, path: Path, title: str = "", fr
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation, PillowWriter
 
-    fig, ax = plt.subplots(figsize=(4.5, 4.5), dpi=80)
+    fig, ax = plt.subplots(figsize=(6.8, 4.6), dpi=80, constrained_layout=True)  # room for the legend
     frames = list(range(0, episode.steps + 1, frame_every))
     if frames[-1] != episode.steps:
         frames.append(episode.steps)
