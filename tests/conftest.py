@@ -95,3 +95,56 @@ def pd_game() -> MetaGame:
 @pytest.fixture
 def chicken_game() -> MetaGame:
     return chicken()
+
+
+#: The JSON-lines test program (tests/data/external_simulator.py).
+EXTERNAL_SIMULATOR = Path(__file__).parent / "data" / "external_simulator.py"
+
+
+def game_command(out, cache, *options, sleep=0.0, log=None, k=3, units=True):
+    """``egta game json-lines`` on the test program; ``units=False`` keeps the default unit size."""
+    command = f"{sys.executable} {EXTERNAL_SIMULATOR} --sleep {sleep}" + (f" --log {log}" if log else "")
+    unit_options = ["--batch-size", "2"] if units else []
+    return [
+        EGTA,
+        "game",
+        "json-lines",
+        "--param",
+        f"command={command}",
+        "--k",
+        str(k),
+        "--steps-per-role",
+        "1",
+        "--cache",
+        str(cache),
+        *unit_options,
+        "-o",
+        str(out),
+        *options,
+    ]
+
+
+def descendants(root: int) -> set[int]:
+    children: dict[int, list[int]] = {}
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                fields = Path(f"/proc/{entry}/stat").read_text().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            children.setdefault(int(fields[1]), []).append(int(entry))
+    found, todo = set(), [root]
+    while todo:
+        for child in children.get(todo.pop(), []):
+            if child not in found:
+                found.add(child)
+                todo.append(child)
+    return found
+
+
+def alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"

@@ -12,33 +12,9 @@ import numpy as np
 
 from egta_core.cli import main
 from egta_core.formats import load_game
-from tests.conftest import EGTA, run_egta
-from tests.egta_core.test_cli_files_and_exits import _alive, _descendants
+from tests.conftest import alive, descendants, game_command, run_egta
 
 SIMULATOR = Path(__file__).resolve().parents[1] / "data" / "external_simulator.py"
-
-
-def game_command(out, cache, *options, sleep=0.0, log=None, k=3, units=True):
-    """``egta game json-lines`` on the test program; ``units=False`` keeps the default unit size."""
-    command = f"{sys.executable} {SIMULATOR} --sleep {sleep}" + (f" --log {log}" if log else "")
-    unit_options = ["--batch-size", "2"] if units else []
-    return [
-        EGTA,
-        "game",
-        "json-lines",
-        "--param",
-        f"command={command}",
-        "--k",
-        str(k),
-        "--steps-per-role",
-        "1",
-        "--cache",
-        str(cache),
-        *unit_options,
-        "-o",
-        str(out),
-        *options,
-    ]
 
 
 def test_a_build_killed_half_way_resumes_from_the_cache(tmp_path):
@@ -213,15 +189,15 @@ def test_with_default_options_a_build_killed_half_way_loses_at_most_the_profile_
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and not (log.exists() and len(log.read_text().splitlines()) >= 32):
         time.sleep(0.02)
-    started = _descendants(process.pid)  # the external program
+    started = descendants(process.pid)  # the external program
     assert started
     process.send_signal(signal.SIGKILL)
     process.wait()
     for _ in range(50):  # the program dies with egta (its own session, PDEATHSIG): nothing outlives it
-        if not any(_alive(pid) for pid in started):
+        if not any(alive(pid) for pid in started):
             break
         time.sleep(0.05)
-    assert not any(_alive(pid) for pid in started), "the external program outlived egta"
+    assert not any(alive(pid) for pid in started), "the external program outlived egta"
     first_run = log.read_text().splitlines()
     log.unlink()
     completed = subprocess.run(

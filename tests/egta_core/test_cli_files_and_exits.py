@@ -3,11 +3,9 @@
 from __future__ import annotations
 
 import json
-import os
 import signal
 import stat
 import subprocess
-import sys
 import time
 import types
 from pathlib import Path
@@ -20,7 +18,7 @@ from egta_core.formats import save_game
 from egta_core.hookspecs import hookimpl
 from egta_core.plugins import PluginHost, load_plugins
 from egta_core.simulator import RoleSet
-from tests.conftest import EGTA, prisoners_dilemma, run_egta
+from tests.conftest import EGTA, alive, descendants, game_command, prisoners_dilemma, run_egta
 
 SIMULATOR = Path(__file__).resolve().parents[1] / "data" / "external_simulator.py"
 
@@ -129,66 +127,26 @@ def test_reproduce_writes_the_same_files_for_every_run_and_numbers_seeds_alike(t
 
 def test_a_killed_parallel_build_leaves_no_process_behind(tmp_path):
     """SIGKILL of egta game --workers 2: every process it started is gone soon after."""
-    command = f"{sys.executable} {SIMULATOR} --sleep 0.05"
     process = subprocess.Popen(
-        [
-            EGTA,
-            "game",
-            "json-lines",
-            "--param",
-            f"command={command}",
-            "--k",
-            "3",
-            "--workers",
-            "2",
-            "--no-cache",
-            "-o",
-            str(tmp_path / "g.json"),
-        ],
+        game_command(tmp_path / "g.json", tmp_path / "c.sqlite", "--workers", "2", sleep=0.05, units=False),
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
-    descendants: set[int] = set()
+    started: set[int] = set()
     deadline = time.monotonic() + 20
-    while time.monotonic() < deadline and len(descendants) < 4:  # 2 workers and their 2 simulators
-        descendants |= _descendants(process.pid)
+    while time.monotonic() < deadline and len(started) < 4:  # 2 workers and their 2 simulators
+        started |= descendants(process.pid)
         time.sleep(0.05)
-    assert len(descendants) >= 2, descendants
+    assert len(started) >= 2, started
     process.send_signal(signal.SIGKILL)
     process.wait()
-    left = descendants
+    left = started
     for _ in range(60):
-        left = {pid for pid in left if _alive(pid)}
+        left = {pid for pid in left if alive(pid)}
         if not left:
             break
         time.sleep(0.1)
     assert not left, f"still running after the parent was killed: {sorted(left)}"
-
-
-def _descendants(root: int) -> set[int]:
-    children: dict[int, list[int]] = {}
-    for entry in os.listdir("/proc"):
-        if entry.isdigit():
-            try:
-                fields = Path(f"/proc/{entry}/stat").read_text().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            children.setdefault(int(fields[1]), []).append(int(entry))
-    found, todo = set(), [root]
-    while todo:
-        for child in children.get(todo.pop(), []):
-            if child not in found:
-                found.add(child)
-                todo.append(child)
-    return found
-
-
-def _alive(pid: int) -> bool:
-    try:
-        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
-    except OSError:
-        return False
-    return state != "Z"
 
 
 # ------------------------------------------------------------------ contracts through the real CLI code
