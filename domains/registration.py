@@ -16,7 +16,7 @@ collaborative_transport = LazyDomains(
         LazyEntry(
             "collaborative-transport",
             f"{_PACKAGE}.collaborative_transport.domain:CollaborativeTransport",
-            "two robots carry a rod past two humans; roles leader and follower (the paper's case study)",
+            "two robots carry a rod past humans; roles leader and follower (the paper's case study)",
             {
                 "experiment": True,
                 "optional": {

@@ -14,7 +14,7 @@ from egta_core.simulator import RoleSet
 from egta_core.solver import Solver
 
 from .parameters import TransportParameters
-from .simulator import ROLES, TransportSimulator
+from .simulator import DONE, ROLES, TransportSimulator
 
 
 class CollaborativeTransport:
@@ -26,7 +26,7 @@ class CollaborativeTransport:
         Any :class:`TransportParameters` field, as a number or a string.
     """
 
-    summary = "two robots carry a rod past two humans; roles leader and follower (the paper's case study)"
+    summary = "two robots carry a rod past humans; roles leader and follower (the paper's case study)"
     name = "collaborative-transport"
     players = ("robot 1", "robot 2")
     roles = RoleSet([ROLES, ROLES])
@@ -71,4 +71,4 @@ class CollaborativeTransport:
 
     def is_done(self, state: np.ndarray) -> bool:
         """Whether the rod has reached its goal (the episode ends)."""
-        return bool(state[14] > 0.5)
+        return bool(state[DONE] > 0.5)

@@ -30,7 +30,7 @@ except ImportError:  # pragma: no cover - exercised only without numba
         return wrap
 
 
-#: Order of the parameters in the array the kernel receives.
+#: Order of the scalar parameters in the array the kernel receives; then :data:`PER_ROBOT`.
 PARAMETER_ORDER = (
     "dt",
     "rod_length",
@@ -44,6 +44,9 @@ PARAMETER_ORDER = (
     "human1_goal_y",
     "human2_goal_x",
     "human2_goal_y",
+    "human3_goal_x",
+    "human3_goal_y",
+    "humans",
     "human_attraction",
     "human_repulsion",
     "human_damping",
@@ -56,82 +59,50 @@ PARAMETER_ORDER = (
     "avoidance_radius",
     "weight_distance",
     "beta",
-    "max_force",
-    "time_cost",
-    "proximity_cost",
-    "control_cost",
     "min_distance",
 )
+#: Per-robot parameters, robot 1's then robot 2's, after :data:`PARAMETER_ORDER`.
+PER_ROBOT = ("max_force", "time_cost", "proximity_cost", "control_cost")
 
 
 def parameter_array(parameters) -> np.ndarray:
     """The parameters as the kernel's float array."""
-    return np.array([float(getattr(parameters, name)) for name in PARAMETER_ORDER])
+    values = [float(getattr(parameters, name)) for name in PARAMETER_ORDER]
+    for name in PER_ROBOT:
+        values += [float(v) for v in parameters.robot(name)]
+    return np.array(values)
 
 
 @njit(cache=True, fastmath=False)
 def advance_kernel(states, roles, steps, p):  # pragma: no cover - compiled
-    (
-        dt,
-        length,
-        mass,
-        drag,
-        angular_drag,
-        goal_x,
-        goal_y,
-        goal_radius,
-        h1gx,
-        h1gy,
-        h2gx,
-        h2gy,
-        attract,
-        repel,
-        hdamp,
-        hmax,
-        goal_gain,
-        vdamp,
-        ogain,
-        odamp,
-        again,
-        aradius,
-        wdist,
-        beta,
-        fmax,
-        p1,
-        p2,
-        p3,
-        dmin,
-    ) = (
-        p[0],
-        p[1],
-        p[2],
-        p[3],
-        p[4],
-        p[5],
-        p[6],
-        p[7],
-        p[8],
-        p[9],
-        p[10],
-        p[11],
-        p[12],
-        p[13],
-        p[14],
-        p[15],
-        p[16],
-        p[17],
-        p[18],
-        p[19],
-        p[20],
-        p[21],
-        p[22],
-        p[23],
-        p[24],
-        p[25],
-        p[26],
-        p[27],
-        p[28],
-    )
+    dt = p[0]
+    length = p[1]
+    mass = p[2]
+    drag = p[3]
+    angular_drag = p[4]
+    goal_x = p[5]
+    goal_y = p[6]
+    goal_radius = p[7]
+    hgx = np.array([p[8], p[10], p[12]])
+    hgy = np.array([p[9], p[11], p[13]])
+    nh = int(p[14])
+    attract = p[15]
+    repel = p[16]
+    hdamp = p[17]
+    hmax = p[18]
+    goal_gain = p[19]
+    vdamp = p[20]
+    ogain = p[21]
+    odamp = p[22]
+    again = p[23]
+    aradius = p[24]
+    wdist = p[25]
+    beta = p[26]
+    dmin = p[27]
+    fmax = p[28:30]
+    p1 = p[30:32]
+    p2 = p[32:34]
+    p3 = p[34:36]
     half = length / 2.0
     inertia = mass * length * length / 12.0
     out = states.copy()
@@ -140,26 +111,23 @@ def advance_kernel(states, roles, steps, p):  # pragma: no cover - compiled
     py = np.empty(2)
     ux = np.empty(2)
     uy = np.empty(2)
-    hx = np.empty(2)
-    hy = np.empty(2)
-    hgx = np.array([h1gx, h2gx])
-    hgy = np.array([h1gy, h2gy])
+    hx = np.empty(3)
+    hy = np.empty(3)
     gx = np.array([goal_x - half, goal_x + half])
     sign = np.array([-1.0, 1.0])
     for b in range(states.shape[0]):
         s = out[b]
         for _ in range(steps):
-            if s[14] > 0.5:
+            if s[18] > 0.5:
                 break
             c = math.cos(s[4])
             sn = math.sin(s[4])
             omega = s[5]
             angle = math.atan2(sn, c)
             torque_o = -ogain * angle - odamp * omega
-            hx[0] = s[6]
-            hy[0] = s[7]
-            hx[1] = s[10]
-            hy[1] = s[11]
+            for h in range(nh):
+                hx[h] = s[6 + 4 * h]
+                hy[h] = s[7 + 4 * h]
             for i in range(2):
                 ox = sign[i] * half * c
                 oy = sign[i] * half * sn
@@ -177,7 +145,7 @@ def advance_kernel(states, roles, steps, p):  # pragma: no cover - compiled
                 uoy = (torque_o / half) * sign[i] * c
                 uax = 0.0
                 uay = 0.0
-                for h in range(2):
+                for h in range(nh):
                     ax = px[i] - hx[h]
                     ay = py[i] - hy[h]
                     gap = max(math.sqrt(ax * ax + ay * ay), 1e-6)
@@ -195,14 +163,14 @@ def advance_kernel(states, roles, steps, p):  # pragma: no cover - compiled
                     fx = w * beta * lx + (1 - w) * uox + uax
                     fy = w * beta * ly + (1 - w) * uoy + uay
                 norm = math.sqrt(fx * fx + fy * fy)
-                k = min(1.0, fmax / max(norm, 1e-12))
+                k = min(1.0, fmax[i] / max(norm, 1e-12))
                 ux[i] = fx * k
                 uy[i] = fy * k
             # least distance from the rod segment to a human
             abx = px[1] - px[0]
             aby = py[1] - py[0]
             dh = 1e300
-            for h in range(2):
+            for h in range(nh):
                 rx = hx[h] - px[0]
                 ry = hy[h] - py[0]
                 t = min(max((rx * abx + ry * aby) / (length * length), 0.0), 1.0)
@@ -211,7 +179,7 @@ def advance_kernel(states, roles, steps, p):  # pragma: no cover - compiled
                 dh = min(dh, math.sqrt(qx * qx + qy * qy))
             dh = max(dh, dmin)
             for i in range(2):
-                total[b, i] += p1 + p2 / dh + p3 * math.sqrt(ux[i] * ux[i] + uy[i] * uy[i])
+                total[b, i] += p1[i] + p2[i] / dh + p3[i] * math.sqrt(ux[i] * ux[i] + uy[i] * uy[i])
             # rod
             torque = 0.0
             for i in range(2):
@@ -226,7 +194,7 @@ def advance_kernel(states, roles, steps, p):  # pragma: no cover - compiled
             s[5] += (torque - angular_drag * old_omega) / inertia * dt
             s[4] += s[5] * dt
             # humans
-            for h in range(2):
+            for h in range(nh):
                 base = 6 + 4 * h
                 tx = hgx[h] - hx[h]
                 ty = hgy[h] - hy[h]
@@ -252,5 +220,5 @@ def advance_kernel(states, roles, steps, p):  # pragma: no cover - compiled
                 s[base] = hx[h] + nvx * dt
                 s[base + 1] = hy[h] + nvy * dt
             if math.hypot(s[0] - goal_x, s[1] - goal_y) < goal_radius:
-                s[14] = 1.0
+                s[18] = 1.0
     return out, total

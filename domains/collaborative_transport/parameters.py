@@ -46,6 +46,11 @@ class TransportParameters:
     human2_start_y: float = 1.0
     human2_goal_x: float = 1.0
     human2_goal_y: float = 9.0
+    humans: float = 2  #: how many of the three humans take part (1, 2 or 3); the paper has 2
+    human3_start_x: float = 5.0  #: walks from top to bottom (absent unless humans = 3)
+    human3_start_y: float = 10.0
+    human3_goal_x: float = 5.0
+    human3_goal_y: float = 0.0
     human_attraction: float = 10.0  #: p^h_1 of the paper (goal attraction)
     human_repulsion: float = 0.3  #: p^h_2 of the paper (repulsion from each robot)
     human_damping: float = 1.0  #: 1/s; velocity damping, not in the paper
@@ -59,11 +64,15 @@ class TransportParameters:
     avoidance_radius: float = 2.0  #: m; humans farther than this are ignored by u^ca
     weight_distance: float = 4.06  #: w = clip(1 - distance to goal / weight_distance, 0, 1)
     beta: float = 0.61  #: the follower copies beta of its leader control (0 < beta < 1)
-    max_force: float = 5.6  #: N; each robot's force is saturated to this norm
-    # costs: g^i = p1 + p2 / d_h + p3 * ||u^i||
-    time_cost: float = 1.0  #: p1, per step
-    proximity_cost: float = 0.99  #: p2, times 1 / (least rod-human distance)
-    control_cost: float = 1.41  #: p3, times the norm of the robot's own force
+    robot1_max_force: float = 5.6  #: N; robot 1's force is saturated to this norm
+    robot2_max_force: float = 5.6  #: N; robot 2's
+    # costs: robot i's g^i = p^i_1 + p^i_2 / d_h + p^i_3 * ||u^i||, each robot its own p^i
+    robot1_time_cost: float = 1.0  #: p^1_1, per step
+    robot2_time_cost: float = 1.0  #: p^2_1
+    robot1_proximity_cost: float = 0.99  #: p^1_2, times 1 / (least rod-human distance)
+    robot2_proximity_cost: float = 0.99  #: p^2_2
+    robot1_control_cost: float = 1.41  #: p^1_3, times the norm of the robot's own force
+    robot2_control_cost: float = 1.41  #: p^2_3
     min_distance: float = 0.1  #: m; d_h is floored here inside 1 / d_h
     collision_distance: float = 0.4  #: m; closer than this counts as a collision
     terminal_speed: float = 0.4  #: m/s; cost-to-go = p1 * distance left / (speed * dt), see docs
@@ -80,7 +89,8 @@ class TransportParameters:
             "rod_mass",
             "goal_radius",
             "human_max_speed",
-            "max_force",
+            "robot1_max_force",
+            "robot2_max_force",
             "avoidance_radius",
             "weight_distance",
             "min_distance",
@@ -100,15 +110,20 @@ class TransportParameters:
             "orientation_gain",
             "orientation_damping",
             "avoidance_gain",
-            "time_cost",
-            "proximity_cost",
-            "control_cost",
+            "robot1_time_cost",
+            "robot2_time_cost",
+            "robot1_proximity_cost",
+            "robot2_proximity_cost",
+            "robot1_control_cost",
+            "robot2_control_cost",
             "collision_distance",
             "cost_to_go",
         ]
         for name in non_negative:
             if getattr(self, name) < 0:
                 raise EgtaError(f"parameter {name!r} must be >= 0, got {getattr(self, name)!r}")
+        if self.humans not in (1, 2, 3):
+            raise EgtaError(f"parameter 'humans' must be 1, 2 or 3, got {self.humans!r}")
         if not 0 < self.beta < 1:
             raise EgtaError(
                 f"parameter 'beta' must be strictly between 0 and 1 (the paper's 0 < β < 1), got {self.beta!r}"
@@ -116,20 +131,51 @@ class TransportParameters:
 
     @classmethod
     def names(cls) -> list[str]:
-        """Every parameter name."""
+        """Every parameter name (the fields; :data:`BOTH_ROBOTS` lists the shorthands for a pair)."""
         return [f.name for f in dataclasses.fields(cls)]
 
     def with_overrides(self, overrides: Mapping[str, Any]) -> TransportParameters:
-        """A copy with ``overrides`` applied; values may be strings (from ``--param``)."""
+        """A copy with ``overrides`` applied; values may be strings (from ``--param``).
+
+        A name of :data:`BOTH_ROBOTS` (``time_cost``, ``proximity_cost``, ``control_cost``,
+        ``max_force``) sets that parameter for both robots; ``robot2_control_cost`` sets one.
+        """
         values = {}
         for name, raw in overrides.items():
-            if name not in self.names():
-                raise UnknownNameError("parameter", name, self.names())
+            if name not in self.names() and name not in BOTH_ROBOTS:
+                raise UnknownNameError("parameter", name, [*self.names(), *BOTH_ROBOTS])
             try:
-                values[name] = float(raw)
+                value = float(raw)
             except (TypeError, ValueError):
                 raise EgtaError(f"parameter {name!r}: {raw!r} is not a number") from None
+            for field in BOTH_ROBOTS.get(name, (name,)):
+                values[field] = value
         return dataclasses.replace(self, **values)
+
+    def robot(self, name: str) -> tuple[float, float]:
+        """``(robot 1's, robot 2's)`` value of a per-robot parameter: ``p.robot("control_cost")``."""
+        first, second = BOTH_ROBOTS[name]
+        return getattr(self, first), getattr(self, second)
+
+    @property
+    def time_cost(self) -> float:
+        """p1 averaged over the robots (the team cost's weight; equal to each robot's by default)."""
+        return sum(self.robot("time_cost")) / 2
+
+    @property
+    def proximity_cost(self) -> float:
+        """p2 averaged over the robots (the team cost's weight)."""
+        return sum(self.robot("proximity_cost")) / 2
+
+    @property
+    def control_cost(self) -> float:
+        """p3 averaged over the robots."""
+        return sum(self.robot("control_cost")) / 2
+
+    @property
+    def max_force(self) -> float:
+        """The larger of the two robots' force limits."""
+        return max(self.robot("max_force"))
 
     def as_dict(self) -> dict[str, float]:
         """Every parameter, by name."""
@@ -140,6 +186,12 @@ class TransportParameters:
         """Every parameter with its default, unit and meaning (``egta domains --params``)."""
         defaults = cls()
         return [ParameterInfo(name, getattr(defaults, name), *DESCRIPTIONS[name]) for name in cls.names()]
+
+
+#: Shorthands that set a per-robot parameter for both robots at once.
+BOTH_ROBOTS: dict[str, tuple[str, str]] = {
+    name: (f"robot1_{name}", f"robot2_{name}") for name in ("time_cost", "proximity_cost", "control_cost", "max_force")
+}
 
 
 #: Unit and meaning of every parameter (a test checks that each field has an entry).
@@ -163,6 +215,11 @@ DESCRIPTIONS: dict[str, tuple[str, str]] = {
     "human2_start_y": ("m", "human 2 start, y"),
     "human2_goal_x": ("m", "human 2 goal, x"),
     "human2_goal_y": ("m", "human 2 goal, y"),
+    "humans": ("", "how many humans take part: 1, 2 (the paper's) or 3; human 3 is absent unless 3"),
+    "human3_start_x": ("m", "human 3 start, x (walks from top to bottom)"),
+    "human3_start_y": ("m", "human 3 start, y"),
+    "human3_goal_x": ("m", "human 3 goal, x"),
+    "human3_goal_y": ("m", "human 3 goal, y"),
     "human_attraction": ("N/m", "p^h_1 of the paper: attraction of each human to its goal"),
     "human_repulsion": ("N m", "p^h_2 of the paper: repulsion of each human from each robot"),
     "human_damping": ("1/s", "velocity damping of the humans (not in the paper)"),
@@ -175,10 +232,20 @@ DESCRIPTIONS: dict[str, tuple[str, str]] = {
     "avoidance_radius": ("m", "humans farther than this are ignored by u^ca"),
     "weight_distance": ("m", "w = clip(1 - distance to goal / weight_distance, 0, 1) blends the leader's terms"),
     "beta": ("", "the follower copies beta of its leader's control (0 < beta < 1)"),
-    "max_force": ("N", "each robot's force is saturated to this norm"),
-    "time_cost": ("1/step", "p1: cost per step"),
-    "proximity_cost": ("m/step", "p2: cost per step times 1 / (least rod-human distance)"),
-    "control_cost": ("1/(N step)", "p3: cost per step times the norm of the robot's own force"),
+    "robot1_max_force": ("N", "robot 1's force is saturated to this norm (max_force=V sets both robots)"),
+    "robot2_max_force": ("N", "robot 2's force limit"),
+    "robot1_time_cost": ("1/step", "p^1_1: robot 1's cost per step (time_cost=V sets both robots)"),
+    "robot2_time_cost": ("1/step", "p^2_1: robot 2's cost per step"),
+    "robot1_proximity_cost": (
+        "m/step",
+        "p^1_2: robot 1's cost per step times 1 / (least rod-human distance) (proximity_cost=V sets both)",
+    ),
+    "robot2_proximity_cost": ("m/step", "p^2_2: robot 2's proximity cost"),
+    "robot1_control_cost": (
+        "1/(N step)",
+        "p^1_3: robot 1's cost per step times the norm of its own force (control_cost=V sets both)",
+    ),
+    "robot2_control_cost": ("1/(N step)", "p^2_3: robot 2's control cost"),
     "min_distance": ("m", "d_h is floored at this inside 1 / d_h"),
     "collision_distance": ("m", "a rod-human distance below this counts as a collision"),
     "terminal_speed": ("m/s", "cost-to-go at the look-ahead end = p1 * distance left / (terminal_speed * dt)"),

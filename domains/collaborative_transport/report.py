@@ -12,18 +12,21 @@ from egta_core.atomic import write_bytes_atomic, write_text_atomic
 from egta_core.episode import Episode
 from egta_core.episode_files import NO_MATPLOTLIB, matplotlib_available
 
+from .simulator import DONE
+
 ROLE_COLOURS = {"leader": "#d62728", "follower": "#1f77b4"}
-HUMAN_COLOURS = ("#e6b800", "#2ca02c")
+HUMAN_COLOURS = ("#e6b800", "#2ca02c", "#9467bd")
 
 
 #: The evaluation horizon T the failure penalty bounds (the paper's T = 100).
 EVALUATION_HORIZON = 100
 
 
-def failure_penalty(domain, final_state, horizon: int = EVALUATION_HORIZON) -> tuple[float, float]:
-    """What a run that has not reached the goal is charged on top of its costs: ``(per robot, team)``.
+def failure_penalty(domain, final_state, horizon: int = EVALUATION_HORIZON) -> tuple[list[float], float]:
+    """What a run that has not reached the goal is charged on top of its costs: ``([robot 1, robot 2], team)``.
 
-    Two parts, documented in docs/collaborative_transport.md:
+    Two parts, documented in docs/collaborative_transport.md, each with robot ``i``'s own
+    weights ``p^i`` (the team's: their mean):
 
     - the time cost of the way left at the nominal speed, ``p1 * d / (terminal_speed * dt)``
       (the cost-to-go of the planners' look-ahead), so getting closer is better;
@@ -32,17 +35,22 @@ def failure_penalty(domain, final_state, horizon: int = EVALUATION_HORIZON) -> t
       team — so a run that never arrives can never score cheaper than one that does.
     """
     p = domain.params
-    left = float(np.hypot(final_state[0] - p.goal_x, final_state[1] - p.goal_y))
-    way = p.time_cost * left / (p.terminal_speed * p.dt)
-    worst_proximity = horizon * p.proximity_cost / p.min_distance
-    return way + worst_proximity + horizon * p.control_cost * p.max_force, way + worst_proximity
+    steps_left = float(np.hypot(final_state[0] - p.goal_x, final_state[1] - p.goal_y)) / (p.terminal_speed * p.dt)
+    per_robot = [
+        p1 * steps_left + horizon * p2 / p.min_distance + horizon * p3 * force
+        for p1, p2, p3, force in zip(
+            p.robot("time_cost"), p.robot("proximity_cost"), p.robot("control_cost"), p.robot("max_force"), strict=True
+        )
+    ]
+    return per_robot, p.time_cost * steps_left + horizon * p.proximity_cost / p.min_distance
 
 
 def summarize(domain, episode: Episode, horizon: int = EVALUATION_HORIZON) -> dict:
     """The ``summary.json`` dictionary of an episode.
 
     ``team_cost`` is the paper's team objective: the time and collision-avoidance terms
-    summed over the steps taken (no control term), ``sum_t p1 + p2 / d_h``.
+    summed over the steps taken (no control term), ``sum_t p1 + p2 / d_h``, with the two
+    robots' weights averaged when they differ.
     ``scored_player_costs`` / ``scored_team_cost`` add :func:`failure_penalty` to a run that
     has not reached the goal (and equal the raw costs for one that has).
     """
@@ -53,14 +61,18 @@ def summarize(domain, episode: Episode, horizon: int = EVALUATION_HORIZON) -> di
     team = float(np.sum(p.time_cost + p.proximity_cost / np.maximum(distance, p.min_distance)))
     inside = all_distance < p.collision_distance
     entries = int(inside[0]) + int(np.sum(inside[1:] & ~inside[:-1]))
-    success = bool(episode.states[-1, 14] > 0.5)
-    player_penalty, team_penalty = failure_penalty(domain, episode.states[-1], horizon) if not success else (0.0, 0.0)
+    success = bool(episode.states[-1, DONE] > 0.5)
+    player_penalty, team_penalty = (
+        failure_penalty(domain, episode.states[-1], horizon) if not success else ([0.0, 0.0], 0.0)
+    )
+    time_to_goal = float(episode.steps * p.dt) if success else float("nan")
     return {
         "player_costs": [float(c) for c in episode.player_costs],
         "team_cost": team,
-        "scored_player_costs": [float(c) + player_penalty for c in episode.player_costs],
+        "scored_player_costs": [float(c) + x for c, x in zip(episode.player_costs, player_penalty, strict=True)],
         "scored_team_cost": team + team_penalty,
-        "failure_penalty": [player_penalty, team_penalty],
+        "failure_penalty": [*player_penalty, team_penalty],
+        "time_to_goal": time_to_goal,
         "success": success,
         "steps": int(episode.steps),
         "collisions": entries,
@@ -86,10 +98,7 @@ def trajectory_csv(domain, episode: Episode) -> str:
         "robot1_y",
         "robot2_x",
         "robot2_y",
-        "human1_x",
-        "human1_y",
-        "human2_x",
-        "human2_y",
+        *(f"human{h + 1}_{axis}" for h in range(domain.simulator.humans) for axis in "xy"),
         "human_distance",
     ]
     header += [f"role:{p}" for p in players] + [f"cost:{p}" for p in players]
@@ -103,7 +112,7 @@ def trajectory_csv(domain, episode: Episode) -> str:
             repr(round(t * dt, 10)),
             *(repr(float(v)) for v in (state[0], state[1], state[4])),
             *(repr(float(v)) for v in robots[t].ravel()),
-            *(repr(float(v)) for v in (state[6], state[7], state[10], state[11])),
+            *(repr(float(state[6 + 4 * h + axis])) for h in range(domain.simulator.humans) for axis in (0, 1)),
             repr(float(distance[t])),
         ]
         if t < episode.steps:
@@ -132,14 +141,25 @@ def _draw(ax, domain, episode: Episode, upto: int, title: str) -> None:
     sim = domain.simulator
     robots = sim.robot_positions(episode.states[: upto + 1])
     ax.set_aspect("equal")
-    ax.set_xlim(-0.5, 10.5)
-    ax.set_ylim(-0.5, 10.5)
+    # the whole episode's extent (fixed over an animation's frames), at least the paper's 10 m square
+    points = np.concatenate(
+        [
+            sim.robot_positions(episode.states).reshape(-1, 2),
+            sim.human_positions(episode.states).reshape(-1, 2),
+            sim.human_goals,
+            sim.robot_goals,
+            [[0.0, 0.0], [10.0, 10.0]],
+        ]
+    )
+    low, high = points.min(axis=0) - 0.5, points.max(axis=0) + 0.5
+    ax.set_xlim(low[0], high[0])
+    ax.set_ylim(low[1], high[1])
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.grid(alpha=0.2)
     snapshots = _snapshots(upto)
     fade = {t: 0.15 + 0.85 * (k + 1) / len(snapshots) for k, t in enumerate(snapshots)}  # older = fainter
-    for i, colour in enumerate(HUMAN_COLOURS):
+    for i, colour in enumerate(HUMAN_COLOURS[: sim.humans]):
         column = 6 + 4 * i
         path = episode.states[: upto + 1, column : column + 2]
         ax.plot(path[:, 0], path[:, 1], color=colour, lw=0.8, alpha=0.4)
@@ -165,7 +185,7 @@ def _draw(ax, domain, episode: Episode, upto: int, title: str) -> None:
         Line2D([], [], marker="o", ls="", color=ROLE_COLOURS["follower"], label="robot end, follower"),
         *(
             Line2D([], [], marker="o", ls="", color=c, label=f"human {i + 1}, same instants")
-            for i, c in enumerate(HUMAN_COLOURS)
+            for i, c in enumerate(HUMAN_COLOURS[: sim.humans])
         ),
         Line2D([], [], marker="x", ls="", color=HUMAN_COLOURS[0], mew=2, label="human goal (its colour)"),
         Line2D([], [], marker="*", ls="", color=GOAL_COLOUR, ms=12, label="rod goal"),

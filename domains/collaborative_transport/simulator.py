@@ -1,12 +1,16 @@
 """The collaborative-transport simulator (the paper's Section V), batch-first.
 
-State vector (length 15)::
+State vector (length 19)::
 
     0 x_r   1 y_r   2 vx    3 vy      rod midpoint and its velocity
     4 alpha 5 omega                   rod angle to the horizontal and its rate
     6 h1x   7 h1y   8 h1vx  9 h1vy    human 1 position, velocity
     10 h2x  11 h2y  12 h2vx 13 h2vy   human 2 position, velocity
-    14 done                           1.0 once the rod reached its goal (absorbing)
+    14 h3x  15 h3y  16 h3vx 17 h3vy   human 3 position, velocity (unused unless humans = 3)
+    18 done                           1.0 once the rod reached its goal (absorbing)
+
+Only the first ``humans`` (parameter: 1, 2 or 3) human slots take part; an absent human
+stays where it is and is seen by nobody.
 
 Robot 1 holds the rod's left end (``x_r - L/2 (cos a, sin a)``), robot 2 its right end.
 Roles: 0 = ``leader``, 1 = ``follower``.
@@ -35,9 +39,10 @@ Controllers (the roles), per robot, as the paper writes them:
   weight_distance, 0, 1)`` goes to one near the goal; the force is saturated to
   ``max_force``.
 
-Stage cost of robot ``i``: ``p1 + p2 / d_h + p3 |u^i|`` with ``d_h`` the least distance
-from the rod (a segment) to a human. A look-ahead's cost-to-go (``terminal_cost``, ours) is
-``p1 * d / (terminal_speed * dt)``: the time cost of the way ``d`` left at a nominal
+Stage cost of robot ``i``: ``p^i_1 + p^i_2 / d_h + p^i_3 |u^i|`` (each robot its own
+preference vector ``p^i``) with ``d_h`` the least distance from the rod (a segment) to a
+human; each robot's force is saturated at its own limit. A look-ahead's cost-to-go
+(``terminal_cost``, ours) is ``p^i_1 * d / (terminal_speed * dt)``: the time cost of the way ``d`` left at a nominal
 speed. Without it a short look-ahead sees no reason to make progress.
 """
 
@@ -50,14 +55,16 @@ from egta_core.errors import EgtaError
 from . import kernel
 from .parameters import TransportParameters
 
-STATE_SIZE = 15
+STATE_SIZE = 19
+DONE = 18  #: index of the done flag
+HUMAN_SLOTS = 3
 ROLES = ("leader", "follower")
 LEADER, FOLLOWER = 0, 1
 _SIGNS = np.array([-1.0, 1.0])  # robot 1: left end, robot 2: right end
 
 
 class TransportSimulator:
-    """Batch-first simulator of two robots carrying a rod past two humans.
+    """Batch-first simulator of two robots carrying a rod past one to three humans.
 
     Parameters
     ----------
@@ -76,13 +83,18 @@ class TransportSimulator:
         self.parameters = p
         self.compiled = kernel.AVAILABLE if compiled is None else (compiled and kernel.AVAILABLE)
         # the two implementations differ in the last bits: keep their cache entries apart
-        self.version = "collaborative-transport/1+" + ("numba" if self.compiled else "numpy")
+        self.version = "collaborative-transport/2+" + ("numba" if self.compiled else "numpy")
         self._kernel_parameters = kernel.parameter_array(p)
         self.half = p.rod_length / 2
         self.inertia = p.rod_mass * p.rod_length**2 / 12
         self.goal = np.array([p.goal_x, p.goal_y])
         self.robot_goals = np.array([[p.goal_x - self.half, p.goal_y], [p.goal_x + self.half, p.goal_y]])
-        self.human_goals = np.array([[p.human1_goal_x, p.human1_goal_y], [p.human2_goal_x, p.human2_goal_y]])
+        self.humans = int(p.humans)
+        self.human_goals = np.array(
+            [[getattr(p, f"human{h + 1}_goal_x"), getattr(p, f"human{h + 1}_goal_y")] for h in range(self.humans)]
+        )
+        self.max_force = np.array(p.robot("max_force"))
+        self.weights = np.array([p.robot("time_cost"), p.robot("proximity_cost"), p.robot("control_cost")])  # (3, 2)
 
     # ------------------------------------------------------------------ states
     def initial_state(self) -> np.ndarray:
@@ -91,8 +103,8 @@ class TransportSimulator:
         state = np.zeros(STATE_SIZE)
         state[0:2] = p.start_x, p.start_y
         state[4] = p.start_angle
-        state[6:8] = p.human1_start_x, p.human1_start_y
-        state[10:12] = p.human2_start_x, p.human2_start_y
+        for h in range(HUMAN_SLOTS):
+            state[6 + 4 * h : 8 + 4 * h] = getattr(p, f"human{h + 1}_start_x"), getattr(p, f"human{h + 1}_start_y")
         return state
 
     def robot_positions(self, states: np.ndarray) -> np.ndarray:
@@ -101,8 +113,12 @@ class TransportSimulator:
         return states[:, None, 0:2] + _SIGNS[None, :, None] * self.half * direction[:, None, :]
 
     def human_positions(self, states: np.ndarray) -> np.ndarray:
-        """Positions of both humans, ``(B, 2, 2)``."""
-        return np.stack([states[:, 6:8], states[:, 10:12]], axis=1)
+        """Positions of the humans taking part, ``(B, humans, 2)``."""
+        return np.stack([states[:, 6 + 4 * h : 8 + 4 * h] for h in range(self.humans)], axis=1)
+
+    def human_velocities(self, states: np.ndarray) -> np.ndarray:
+        """Velocities of the humans taking part, ``(B, humans, 2)``."""
+        return np.stack([states[:, 8 + 4 * h : 10 + 4 * h] for h in range(self.humans)], axis=1)
 
     def human_distance(self, states: np.ndarray) -> np.ndarray:
         """Least distance from the rod (a segment) to any human, ``(B,)``."""
@@ -129,7 +145,7 @@ class TransportSimulator:
         angle = np.arctan2(sin, cos)  # wrapped
         torque = -p.orientation_gain * angle - p.orientation_damping * omega
         u_orient = (torque / self.half)[:, None, None] * _SIGNS[None, :, None] * normal[:, None, :]
-        humans = np.stack([states[:, 6:8], states[:, 10:12]], axis=1)  # (B, human, 2)
+        humans = self.human_positions(states)  # (B, human, 2)
         away = positions[:, :, None, :] - humans[:, None, :, :]  # (B, robot, human, 2)
         gap = np.maximum(np.sqrt(np.einsum("brhk,brhk->brh", away, away)), 1e-6)
         push = np.maximum(1.0 / gap - 1.0 / p.avoidance_radius, 0.0) / gap
@@ -139,15 +155,16 @@ class TransportSimulator:
         u_follower = w * p.beta * u_leader + (1 - w) * u_orient + u_avoid
         forces = np.where((roles == LEADER)[..., None], u_leader, u_follower)
         norm = np.sqrt(np.einsum("brk,brk->br", forces, forces))
-        return forces * np.minimum(1.0, p.max_force / np.maximum(norm, 1e-12))[..., None]
+        return forces * np.minimum(1.0, self.max_force[None] / np.maximum(norm, 1e-12))[..., None]
 
     def step(self, states: np.ndarray, roles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """One step of every state: ``(new states (B, 15), stage costs (B, 2))``."""
+        """One step of every state: ``(new states (B, 19), stage costs (B, 2))``."""
         p = self.parameters
         forces = self.controls(states, roles)
         effort = np.sqrt(np.einsum("brk,brk->br", forces, forces))
         distance = np.maximum(self.human_distance(states), p.min_distance)
-        costs = p.time_cost + p.proximity_cost / distance[:, None] + p.control_cost * effort
+        p1, p2, p3 = self.weights
+        costs = p1[None] + p2[None] / distance[:, None] + p3[None] * effort
         new = states.copy()
         cos, sin = np.cos(states[:, 4]), np.sin(states[:, 4])
         # rod: translation and rotation
@@ -160,8 +177,8 @@ class TransportSimulator:
         new[:, 4] += new[:, 5] * p.dt
         # humans: potential field (goal attraction, repulsion from robots), damping, speed cap
         robots = self.robot_positions(states)
-        humans = np.stack([states[:, 6:8], states[:, 10:12]], axis=1)
-        velocities = np.stack([states[:, 8:10], states[:, 12:14]], axis=1)
+        humans = self.human_positions(states)
+        velocities = self.human_velocities(states)
         to_goal = self.human_goals[None] - humans
         attraction = to_goal / np.maximum(np.einsum("bhk,bhk->bh", to_goal, to_goal), 1.0)[..., None]
         away = humans[:, :, None, :] - robots[:, None, :, :]  # (B, human, robot, 2)
@@ -171,18 +188,19 @@ class TransportSimulator:
         speed = np.sqrt(np.einsum("bhk,bhk->bh", velocities, velocities))
         velocities = velocities * np.minimum(1.0, p.human_max_speed / np.maximum(speed, 1e-12))[..., None]
         humans = humans + velocities * p.dt
-        new[:, 6:8], new[:, 10:12] = humans[:, 0], humans[:, 1]
-        new[:, 8:10], new[:, 12:14] = velocities[:, 0], velocities[:, 1]
+        for h in range(self.humans):
+            new[:, 6 + 4 * h : 8 + 4 * h] = humans[:, h]
+            new[:, 8 + 4 * h : 10 + 4 * h] = velocities[:, h]
         reached = np.hypot(new[:, 0] - self.goal[0], new[:, 1] - self.goal[1]) < p.goal_radius
-        new[:, 14] = np.maximum(states[:, 14], reached)
-        finished = states[:, 14] > 0.5  # absorbing: no motion, no cost
+        new[:, DONE] = np.maximum(states[:, DONE], reached)
+        finished = states[:, DONE] > 0.5  # absorbing: no motion, no cost
         if finished.any():
             new[finished] = states[finished]
             costs[finished] = 0.0
         return new, costs
 
     def advance(self, states: np.ndarray, roles: np.ndarray, steps: int) -> tuple[np.ndarray, np.ndarray]:
-        """Advance ``states (B, 15)`` by ``steps`` with ``roles (B, 2)`` held; costs summed, ``(B, 2)``."""
+        """Advance ``states (B, 19)`` by ``steps`` with ``roles (B, 2)`` held; costs summed, ``(B, 2)``."""
         states = np.asarray(states, dtype=float)
         roles = np.asarray(roles)
         if states.ndim != 2 or states.shape[1] != STATE_SIZE:
@@ -207,9 +225,9 @@ class TransportSimulator:
     def terminal_cost(self, states: np.ndarray) -> np.ndarray:
         """Cost-to-go at the end of a look-ahead: time cost of the way left at a nominal speed, ``(B, 2)``."""
         p = self.parameters
-        left = np.hypot(states[:, 0] - self.goal[0], states[:, 1] - self.goal[1]) * (states[:, 14] < 0.5)
+        left = np.hypot(states[:, 0] - self.goal[0], states[:, 1] - self.goal[1]) * (states[:, DONE] < 0.5)
         steps_left = left / (p.terminal_speed * p.dt)
-        return np.repeat((p.cost_to_go * p.time_cost * steps_left)[:, None], 2, axis=1)
+        return p.cost_to_go * steps_left[:, None] * self.weights[0][None]
 
 
 def _segment_distance(a: np.ndarray, b: np.ndarray, points: np.ndarray, length: float) -> np.ndarray:

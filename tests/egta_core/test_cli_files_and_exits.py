@@ -249,7 +249,7 @@ def test_reproduce_refuses_a_domain_without_an_experiment(tmp_path, with_test_pl
 def test_domains_params_lists_defaults_units_and_meanings(capsys):
     assert cli.main(["domains", "--params", "collaborative-transport"]) == 0
     out = capsys.readouterr().out
-    assert "control_cost" in out and "p3" in out and "N s/m" in out
+    assert "robot2_control_cost" in out and "p^2_3" in out and "N s/m" in out
     assert "closed-loop 5" in out and "horizon 100" in out
 
 

@@ -32,9 +32,11 @@ def test_an_arriving_run_pays_no_penalty_and_a_closer_failure_pays_less():
     near, far = state.copy(), state.copy()
     near[0:2] = goal - 0.5
     far[0:2] = goal - 5.0
-    assert failure_penalty(domain, near)[0] < failure_penalty(domain, far)[0]
+    for robot in (0, 1):
+        assert failure_penalty(domain, near)[0][robot] < failure_penalty(domain, far)[0][robot]
+    assert failure_penalty(domain, near)[1] < failure_penalty(domain, far)[1]
     arrived = summarize(*run_static(CollaborativeTransport, (0, 0)))
-    assert arrived["success"] and arrived["failure_penalty"] == [0.0, 0.0]
+    assert arrived["success"] and arrived["failure_penalty"] == [0.0, 0.0, 0.0]
     assert arrived["scored_player_costs"] == arrived["player_costs"]
 
 

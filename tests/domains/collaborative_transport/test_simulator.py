@@ -4,7 +4,7 @@ import pytest
 from egta_core.errors import EgtaError, UnknownNameError
 from egtakit_domains.collaborative_transport import CollaborativeTransport
 from egtakit_domains.collaborative_transport.parameters import TransportParameters
-from egtakit_domains.collaborative_transport.simulator import FOLLOWER, LEADER, TransportSimulator
+from egtakit_domains.collaborative_transport.simulator import DONE, FOLLOWER, LEADER, STATE_SIZE, TransportSimulator
 
 
 def free_simulator(**overrides):
@@ -59,9 +59,9 @@ def test_translating_the_whole_scene_translates_the_trajectory():
     roles = np.array([[LEADER, FOLLOWER]])
     a, cost_a = base.advance(base.initial_state()[None], roles, 40)
     b, cost_b = shifted.advance(shifted.initial_state()[None], roles, 40)
-    offset = np.zeros(15)
-    offset[[0, 6, 10]] = shift["x"]
-    offset[[1, 7, 11]] = shift["y"]
+    offset = np.zeros(STATE_SIZE)
+    offset[[0, 6, 10, 14]] = shift["x"]
+    offset[[1, 7, 11, 15]] = shift["y"]
     np.testing.assert_allclose(b[0], a[0] + offset, atol=1e-9)
     np.testing.assert_allclose(cost_b, cost_a, atol=1e-9)
 
@@ -125,7 +125,7 @@ def test_distance_is_to_the_rod_segment_not_its_ends():
 def test_episode_end_is_absorbing():
     sim = TransportSimulator()
     state = sim.initial_state()
-    state[14] = 1.0
+    state[DONE] = 1.0
     out, costs = sim.advance(state[None], np.array([[LEADER, LEADER]]), 5)
     np.testing.assert_array_equal(out[0], state)
     assert not costs.any()
@@ -136,7 +136,7 @@ def test_reaching_the_goal_sets_done():
     state = sim.initial_state()
     state[0:2] = sim.goal + 0.05
     out, _ = sim.step(state[None], np.array([[LEADER, LEADER]]))
-    assert out[0, 14] == 1.0
+    assert out[0, DONE] == 1.0
 
 
 def test_parameters_are_validated_and_overridable_by_name():
@@ -157,19 +157,33 @@ def test_bad_roles_are_refused():
         sim.advance(sim.initial_state()[None], np.array([[0, 2]]), 1)
 
 
-def test_compiled_kernel_gives_the_reference_numbers():
+HETEROGENEOUS = {
+    "humans": 3,
+    "human3_start_x": 4.0,
+    "human3_start_y": 3.0,
+    "robot1_time_cost": 1.3,
+    "robot2_proximity_cost": 0.4,
+    "robot1_control_cost": 2.0,
+    "robot2_max_force": 3.5,
+}
+
+
+@pytest.mark.parametrize("overrides", [{}, {"humans": 1}, HETEROGENEOUS], ids=["paper", "one-human", "heterogeneous"])
+def test_compiled_kernel_gives_the_reference_numbers(overrides):
     from egtakit_domains.collaborative_transport import kernel
 
     if not kernel.AVAILABLE:
         pytest.fail("numba is a dependency: the compiled kernel must be available in the test install")
     rng = np.random.default_rng(4)
-    reference = TransportSimulator(compiled=False)
-    compiled = TransportSimulator(compiled=True)
+    parameters = TransportParameters().with_overrides(overrides)
+    reference = TransportSimulator(parameters, compiled=False)
+    compiled = TransportSimulator(parameters, compiled=True)
     states = np.repeat(reference.initial_state()[None], 32, axis=0)
     states[:, 0:2] += rng.normal(size=(32, 2))
     states[:, 4] += rng.normal(size=32) * 0.3
     states[:, 6:8] += rng.normal(size=(32, 2))
-    states[:3, 14] = 1.0
+    states[:, 14:16] += rng.normal(size=(32, 2))
+    states[:3, DONE] = 1.0
     roles = rng.integers(0, 2, (32, 2))
     for steps in (0, 1, 7, 60):
         a_states, a_costs = reference.advance(states, roles, steps)
@@ -185,3 +199,45 @@ def test_both_implementations_pass_the_conformance_check():
     for compiled in (False, True):
         sim = TransportSimulator(compiled=compiled)
         check_simulator(sim, sim.initial_state())
+
+
+def test_each_robot_pays_with_its_own_weights_and_pushes_within_its_own_limit():
+    both = TransportParameters()
+    sim = TransportSimulator(both)
+    state = sim.initial_state()[None]
+    roles = np.array([[LEADER, LEADER]])
+    _, costs = sim.advance(state, roles, 1)
+    forces = sim.controls(state, roles)[0]
+    distance = max(sim.human_distance(state)[0], both.min_distance)
+    mine = TransportSimulator(both.with_overrides({"robot2_time_cost": 3.0, "robot2_proximity_cost": 2.0}))
+    _, own = mine.advance(state, roles, 1)
+    assert own[0, 0] == pytest.approx(costs[0, 0])  # robot 1's weights did not change
+    expected = 3.0 + 2.0 / distance + both.robot2_control_cost * np.linalg.norm(forces[1])
+    assert own[0, 1] == pytest.approx(expected)
+    weak = TransportSimulator(both.with_overrides({"robot1_max_force": 1.0}))
+    limited = weak.controls(state, roles)[0]
+    assert np.linalg.norm(limited[0]) == pytest.approx(1.0)  # saturated at robot 1's own limit
+    np.testing.assert_allclose(limited[1], forces[1])
+
+
+def test_a_shorthand_sets_both_robots_and_the_humans_count_is_checked():
+    p = TransportParameters().with_overrides({"control_cost": "2", "robot2_max_force": 3})
+    assert p.robot("control_cost") == (2.0, 2.0) and p.robot("max_force") == (5.6, 3.0)
+    with pytest.raises(EgtaError, match="'humans' must be 1, 2 or 3"):
+        TransportParameters().with_overrides({"humans": 4})
+    with pytest.raises(UnknownNameError, match="control_cost"):
+        TransportParameters().with_overrides({"contrl_cost": 1})
+
+
+def test_an_absent_human_is_seen_by_nobody():
+    """With humans = 1, human 2's slot neither moves nor enters the distance, the avoidance or the costs."""
+    one = TransportSimulator(TransportParameters().with_overrides({"humans": 1}))
+    state = one.initial_state()
+    state[10:12] = state[0:2] + 0.05  # human 2's slot right on the rod: ignored
+    out, costs = one.advance(state[None], np.array([[LEADER, FOLLOWER]]), 10)
+    far = state.copy()
+    far[10:12] = 100.0
+    out_far, costs_far = one.advance(far[None], np.array([[LEADER, FOLLOWER]]), 10)
+    np.testing.assert_allclose(costs, costs_far)
+    np.testing.assert_allclose(out[0, :10], out_far[0, :10])
+    assert one.human_positions(out).shape == (1, 1, 2)
