@@ -48,6 +48,10 @@ class IterativeSolver:
         Number of random starts run side by side (the first is uniform).
     check_every : int
         Iterations between convergence checks.
+    uniform_start : bool
+        Whether the first start is the uniform profile (default). ``False``: every start
+        is drawn from the seed, so ``starts=1, uniform_start=False`` is the paper's plain
+        dynamics from one random start.
     """
 
     name = "iterative"
@@ -66,6 +70,7 @@ class IterativeSolver:
         check_every: int = 16,
         patience: float = 2.0,
         stall_iterations: int | None = None,
+        uniform_start: bool = True,
     ) -> None:
         if max_iterations < 1:
             raise ValueError("max_iterations must be at least 1")
@@ -77,6 +82,7 @@ class IterativeSolver:
         self.check_every = max(1, check_every)
         self.patience = patience
         self.stall_iterations = self.default_stall_iterations if stall_iterations is None else stall_iterations
+        self.uniform_start = uniform_start
 
     def supports(self, game: MetaGame) -> bool:
         """Iterative dynamics apply to any complete game with any number of players."""
@@ -97,11 +103,12 @@ class IterativeSolver:
 
     # -- the loop ---------------------------------------------------------------------
     def initial_profiles(self, game: MetaGame, rng: np.random.Generator) -> list[np.ndarray]:
-        """``starts`` seeded initial profiles: the first uniform, the rest Dirichlet(1)."""
+        """``starts`` seeded initial profiles: Dirichlet(1) draws, the first uniform if ``uniform_start``."""
         batch = []
         for size in game.shape:
             mixes = rng.dirichlet(np.ones(size), size=self.starts)
-            mixes[0] = 1.0 / size
+            if self.uniform_start:
+                mixes[0] = 1.0 / size
             batch.append(mixes)
         return batch
 

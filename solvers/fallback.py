@@ -1,4 +1,8 @@
-"""``pure-then-replicator``: every pure equilibrium if there is one, else replicator dynamics.
+"""Fast planning solvers: every pure equilibrium if there is one, else a fallback.
+
+``pure-then-replicator`` falls back to replicator dynamics; ``pure-or-least-regret`` (the
+planner's default) to the pure profiles of least regret, so that its answer depends on the
+game alone — never on a seed — and is always one pure profile every robot can take.
 
 For planners that must decide in a millisecond. Pure-strategy enumeration is exact and
 takes ~20 µs on an 8x8 game; when the game has a pure equilibrium it returns *all* of
@@ -8,7 +12,9 @@ any seed. Only a game without a pure equilibrium pays for replicator dynamics.
 
 from __future__ import annotations
 
-from egta_core.game import MetaGame
+import numpy as np
+
+from egta_core.game import DEFAULT_TOLERANCE, MetaGame, cost_scale
 from egta_core.solver import SolverOutput
 
 from .pure_equilibria import PureEquilibria
@@ -39,3 +45,53 @@ class PureThenReplicator:
         fallback = self.replicator.solve(game, seed=seed, deadline=deadline)
         fallback.notes.insert(0, "no pure equilibrium: replicator dynamics was used")
         return fallback
+
+
+def pure_regrets(costs: np.ndarray) -> np.ndarray:
+    """Each pure profile's regret: the most any player saves by deviating alone, shape ``costs.shape[:-1]``."""
+    regret = np.zeros(costs.shape[:-1])
+    for i in range(costs.ndim - 1):
+        own = costs[..., i]
+        np.maximum(regret, own - own.min(axis=i, keepdims=True), out=regret)
+    return regret
+
+
+class PureOrLeastRegret:
+    """All pure equilibria when any exist; otherwise the pure profiles of least regret (N players).
+
+    A game without a pure equilibrium still gets a *pure* answer: every profile whose
+    regret is within ``tolerance`` (relative to the cost range) of the least, in row-major
+    order — an ε-equilibrium with the smallest ε any pure profile has, reported as not
+    converged with ε in a note. No random number is drawn, so robots that build the same
+    game select the same profile whatever their seeds, and never have to draw roles from
+    a mixed strategy.
+    """
+
+    name = "pure-or-least-regret"
+    summary = "every pure equilibrium, else the pure profiles of least regret (N players; seed-free planning)"
+    requirement = "any complete game"
+    checks_deadline = True
+
+    def __init__(self, *, tolerance: float = DEFAULT_TOLERANCE) -> None:
+        self.pure = PureEquilibria(tolerance=tolerance)
+        self.tolerance = tolerance
+
+    def supports(self, game: MetaGame) -> bool:
+        """Applies to every complete game."""
+        return True
+
+    def solve(self, game: MetaGame, *, seed: int = 0, deadline: float | None = None) -> SolverOutput:
+        """Pure equilibria, or the least-regret pure profiles with a note giving their regret (``seed`` unused)."""
+        output = self.pure.solve(game, seed=seed, deadline=deadline)
+        if output.profiles:
+            return output
+        regret = pure_regrets(game.costs)
+        least = float(regret.min())
+        found = np.nonzero(regret <= least + self.tolerance * cost_scale(game.costs))
+        eyes = [np.eye(n) for n in game.shape]
+        profiles = [[eyes[i][k] for i, k in enumerate(p)] for p in zip(*found, strict=True)]
+        note = (
+            f"no pure equilibrium: {len(profiles)} pure profile(s) of least regret {least:.4g} "
+            f"({least / cost_scale(game.costs):.2%} of the cost range), an epsilon-equilibrium"
+        )
+        return SolverOutput(profiles, converged=False, notes=[note])

@@ -92,6 +92,12 @@ pure_then_replicator = LazySolvers(
             "fallback",
             "PureThenReplicator",
             "every pure equilibrium if the game has one, else replicator dynamics (N players; fast planning)",
-        )
+        ),
+        _entry(
+            "pure-or-least-regret",
+            "fallback",
+            "PureOrLeastRegret",
+            "every pure equilibrium, else the pure profiles of least regret (N players; seed-free planning)",
+        ),
     ]
 )

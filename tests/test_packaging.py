@@ -27,6 +27,7 @@ BUILTIN_SOLVERS = {
     "nashpy-vertex-enumeration",
     "nashpy-lemke-howson",
     "pure-then-replicator",
+    "pure-or-least-regret",
 }
 BUILTIN_DOMAINS = {"collaborative-transport", "json-lines"}
 

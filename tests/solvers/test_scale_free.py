@@ -27,7 +27,14 @@ GAMES = {
     "three-player": three_player_coordination,
     "random-5x4": lambda: MetaGame(np.random.default_rng(7).normal(size=(5, 4, 2)).round(3)),
 }
-SOLVERS = ["pure-equilibria", "vertex-enumeration", "replicator-dynamics", "fictitious-play", "pure-then-replicator"]
+SOLVERS = [
+    "pure-equilibria",
+    "vertex-enumeration",
+    "replicator-dynamics",
+    "fictitious-play",
+    "pure-then-replicator",
+    "pure-or-least-regret",
+]
 
 
 def _answer(game: MetaGame, solver: str):
