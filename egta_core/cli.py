@@ -10,7 +10,7 @@ Stable forms (scripts depend on them)::
     egta game DOMAIN [--k K] [--steps-per-role S] [--param name=value]... -o GAME
     egta plan DOMAIN [--mode open-loop|closed-loop|random] [--solver NAME[:key=value,...]] [--k K]
               [--steps-per-role S] [--horizon T] [--seed N] [--param name=value]... --out DIR
-    egta reproduce [DOMAIN] [--out DIR] [--seeds N]
+    egta reproduce [DOMAIN] [--out DIR] [--seeds N] [--scenarios M] [--workers N] [--no-gif]
     egta cache info|clear [PATH]
 
 Exit status: 0 success; 1 the command ran but its result is incomplete (profiles failed
@@ -51,6 +51,7 @@ from egta_core.contracts import (
     HasEvaluator,
     HasPlanningDefaults,
     PlanningDefaults,
+    ScenarioSuite,
     implements,
 )
 from egta_core.errors import EgtaError, GameFormatError, PluginBugError
@@ -66,7 +67,7 @@ EXIT_INCOMPLETE = 1
 EXIT_USER_ERROR = 2
 EXIT_PLUGIN_BUG = 3
 #: The solver ``egta plan`` and ``egta reproduce`` use by default.
-DEFAULT_PLAN_SOLVER = "pure-then-replicator"
+DEFAULT_PLAN_SOLVER = "pure-or-least-regret"
 
 
 class _Parser(argparse.ArgumentParser):
@@ -287,7 +288,8 @@ def _build_parser() -> argparse.ArgumentParser:
         "--solver",
         default=DEFAULT_PLAN_SOLVER,
         metavar="NAME",
-        help=f"{_SOLVER_HELP} (default: {DEFAULT_PLAN_SOLVER}: every pure equilibrium, else replicator dynamics)",
+        help=f"{_SOLVER_HELP} (default: {DEFAULT_PLAN_SOLVER}: every pure equilibrium, else the least-regret pure "
+        "profiles; no seed enters, so independent robots agree)",
     )
     plan.add_argument("--horizon", type=_count(1), metavar="T", help="episode length in steps (default: the domain's)")
     plan.add_argument(
@@ -309,12 +311,17 @@ def _build_parser() -> argparse.ArgumentParser:
 
     reproduce = commands.add_parser(
         "reproduce",
-        help="run a domain's experiment (default: the paper's case study), with its table and figures",
+        help="run a domain's experiment (default: the paper's case study), with its tables and figures",
         description="Run the experiment a domain provides. The default domain is the one that registers the "
-        "paper's case study (registered with experiment=True by egtakit): random roles over N seeds, open-loop "
-        "and closed-loop planning; it writes DIR/costs.csv and DIR/costs.md (the paper's numbers beside ours) "
-        "and each run's files and figures.",
-        epilog="examples:\n  egta reproduce --out results --seeds 20\n"
+        "paper's case study (registered with experiment=True by egtakit). The case study runs every method "
+        "(random roles every 5 and 33 steps over N seeds, the four static role pairs, open-loop and closed-loop "
+        "planning with and without the cost-to-go, and with the paper's replicator dynamics) on the paper's "
+        "scenario (DIR/costs.md, the paper's numbers beside ours, and each run's files and figures) and on a "
+        "seeded suite of M scenarios (DIR/suite.md and suite.csv: means with 95 % confidence intervals, one "
+        "CSV row per scenario, method and seed), counts the paper's claims (DIR/claims.md), and checks which "
+        "survive a ±20 % change of each parameter (DIR/sensitivity.png).",
+        epilog="examples:\n  egta reproduce --out results\n  egta reproduce --scenarios 200 --workers 4 --no-gif\n"
+        "  egta reproduce --scenarios 0 --seeds 8   (the paper's scenario only)\n"
         "  egta reproduce DOMAIN --param NAME=VALUE --out results-2",
         formatter_class=formatter,
     )
@@ -325,7 +332,11 @@ def _build_parser() -> argparse.ArgumentParser:
         "--out", type=Path, default=Path("results"), metavar="DIR", help="output folder (default: results)"
     )
     reproduce.add_argument(
-        "--seeds", type=_count(1), default=20, metavar="N", help="random-baseline seeds (default: 20)"
+        "--seeds",
+        type=_count(1),
+        default=20,
+        metavar="N",
+        help="random-baseline runs on the paper's scenario, and seed pairs for its coordination count (default: 20)",
     )
     reproduce.add_argument(
         "--solver",
@@ -335,6 +346,21 @@ def _build_parser() -> argparse.ArgumentParser:
     )
     reproduce.add_argument(
         "--param", action="append", default=[], metavar="NAME=VALUE", help="override a domain parameter"
+    )
+    reproduce.add_argument(
+        "--scenarios",
+        type=_count(0),
+        default=None,
+        metavar="M",
+        help="size of the seeded scenario suite run besides the paper's scenario; 0: none "
+        "(default: the domain's, 50 for the case study)",
+    )
+    reproduce.add_argument(
+        "--workers",
+        type=_count(1),
+        default=None,
+        metavar="N",
+        help="processes for the suite (default: the CPUs this process may use, at most 4)",
     )
     reproduce.add_argument("--no-gif", action="store_true", help="skip the animations (faster)")
     return parser
@@ -721,15 +747,31 @@ def _experiment_domain(host: PluginHost) -> str:
     raise EgtaError("several domains provide experiments: " + ", ".join(e.name for e in marked) + "; name one")
 
 
+def _default_workers() -> int:
+    """The CPUs this process may run on, at most 4."""
+    try:
+        available = len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        available = os.cpu_count() or 1
+    return max(1, min(4, available))
+
+
 def _command_reproduce(host: PluginHost, args: argparse.Namespace) -> int:
     name = args.domain or _experiment_domain(host)
     domain = host.domain(name, **_parameters(args.param))
     if not implements(domain, Experiment):
         raise EgtaError(f"domain {name!r} provides no experiment (it has no reproduce method)")
+    experiment: Experiment = domain
+    suite: dict[str, int] = {}
+    if implements(domain, ScenarioSuite):
+        scenarios = domain.default_scenarios if args.scenarios is None else args.scenarios
+        suite = {"scenarios": scenarios, "workers": args.workers or _default_workers()}
+    elif args.scenarios is not None or args.workers is not None:
+        raise EgtaError(f"domain {name!r} runs no scenario suite: --scenarios and --workers do not apply")
     out = _prepare_output_folder(args.out)
     make_solver = _solver_factory(host, args.solver)
     _notes_for_domain(host, name)
-    domain.reproduce(make_solver, out, seeds=args.seeds, gif=not args.no_gif)
+    experiment.reproduce(make_solver, out, seeds=args.seeds, gif=not args.no_gif, **suite)
     table = out / "costs.md"
     if table.exists():
         print(table.read_text(encoding="utf-8"))

@@ -26,6 +26,7 @@ protocol                    member                               without it
 :class:`EpisodeEnd`         ``domain.is_done(state)``            episodes run to the horizon
 :class:`EpisodeWriter`      ``domain.write_episode(...)``        the core's generic episode files
 :class:`Experiment`         ``domain.reproduce(...)``            ``egta reproduce DOMAIN`` refuses the domain
+:class:`ScenarioSuite`      ``domain.default_scenarios``         ``egta reproduce --scenarios/--workers`` refused
 :class:`PlanningDefaults`   ``domain.planning_defaults``         :data:`GENERIC_DEFAULTS`
 :class:`DescribesParameters`  ``factory.parameter_info()``       ``egta domains --params`` lists no parameters
 :class:`Preparable`         ``solver.prepare()``                 nothing is set up before the timed call
@@ -233,6 +234,18 @@ class Experiment(Protocol):
     def reproduce(self, solver_factory: Any, out: Path, *, seeds: int = 20, gif: bool = True) -> list[dict[str, Any]]:
         """Run it with solvers from ``solver_factory()``; write into ``out``, including ``out/costs.md``."""
         ...
+
+
+@runtime_checkable
+class ScenarioSuite(Protocol):
+    """Optional on an :class:`Experiment` domain: its experiment runs a seeded scenario suite.
+
+    Declaring ``default_scenarios`` promises that ``reproduce`` also accepts the keywords
+    ``scenarios: int`` (suite size; 0 runs none) and ``workers: int`` (processes); ``egta
+    reproduce`` passes ``--scenarios`` (default: ``default_scenarios``) and ``--workers``.
+    """
+
+    default_scenarios: int
 
 
 @dataclass(frozen=True)

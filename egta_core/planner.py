@@ -69,19 +69,30 @@ def select_equilibrium(result: SolverResult, tolerance: float = EQUILIBRIUM_TOLE
 def miscoordinated_switches(planners: list[RecedingHorizonPlanner]) -> tuple[int, int]:
     """``(switches planned, switches miscoordinated)`` over the planners' histories.
 
-    A switch is *coordinated* when every robot planned at it and all selected the same
-    **pure** profile, so the roles they take form that profile; otherwise (different
-    selections, or a mixed one whose independent draws need not form a profile) it is
-    miscoordinated.
+    A switch is *coordinated* when every robot planned at it, all selected profiles have
+    the same most likely pure profile ``P`` (a pure selection is its own ``P``), and every
+    robot took its part of ``P``: the roles they took form the profile they all selected.
+    Otherwise it is miscoordinated — different selections, or a mixed selection whose
+    independent draws left the robots outside ``P``.
     """
     by_step = [{record.step: record for record in planner.history} for planner in planners]
     steps = sorted(set().union(*by_step))
     bad = 0
     for step in steps:
         records = [history.get(step) for history in by_step]
-        chosen = {r.selected.pure_profile() for r in records if r is not None}
-        if any(r is None or not r.selected.is_pure for r in records) or len(chosen) != 1:
+        if any(r is None for r in records):
             bad += 1
+            continue
+        chosen = {r.selected.pure_profile() for r in records if r is not None}
+        if len(chosen) != 1:
+            bad += 1
+            continue
+        (profile,) = chosen
+        taken = all(
+            r is not None and r.strategy == profile[planner.player]
+            for r, planner in zip(records, planners, strict=True)
+        )
+        bad += not taken
     return len(steps), bad
 
 

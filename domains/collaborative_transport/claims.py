@@ -57,8 +57,8 @@ def evaluate_claims(
     open_loop, closed_loop = _costs(rows["open-loop"]), _costs(rows["closed-loop"])
     out = []
 
-    def claim(index: int, holds: bool, evidence: str) -> None:
-        out.append({"claim": CLAIMS[index], "holds": bool(holds), "evidence": evidence})
+    def claim(index: int, holds: bool, evidence: str, applies: bool = True) -> None:
+        out.append({"claim": CLAIMS[index], "holds": bool(holds), "applies": bool(applies), "evidence": evidence})
 
     def triple(values: tuple[float, float, float]) -> str:
         return " / ".join(f"{v:.2f}" for v in values)
@@ -94,6 +94,7 @@ def evaluate_claims(
         f"collisions per run: open-loop {rows['open-loop']['collisions']:g}, closed-loop "
         f"{rows['closed-loop']['collisions']:g}, random/5 {rows['random']['collisions']:g}, "
         f"random/33 {rows['random every 33']['collisions']:g}",
+        applies=naive_collide,  # where random roles do not collide there is nothing to avoid
     )
     changes = sum(a != b for a, b in itertools.pairwise(closed_loop_roles))
     differentiated = sum(len(set(roles)) > 1 for roles in closed_loop_roles)
@@ -108,23 +109,72 @@ def evaluate_claims(
     return out
 
 
-def claims_markdown(claims: Sequence[Mapping[str, Any]], margin: tuple[float | None, int]) -> str:
-    """``claims.md``: each claim, holds or fails on this scenario, and its evidence."""
-    lines = [
-        "# The paper's claims, on this run's scenario",
-        "",
-        "One scenario (the paper's layout, egtakit's parameters): each claim holds or fails here. "
-        "The fraction of a seeded scenario suite in which each holds is not measured yet (no suite).",
-        "",
-        "| claim | here | evidence |",
-        "|---|---|---|",
+def evaluate_runs(rows: Mapping[str, Mapping[str, Any]], open_loop: tuple, closed_loop: tuple) -> list[dict[str, Any]]:
+    """:func:`evaluate_claims` from the runs themselves: ``open_loop`` and ``closed_loop`` are
+    ``(episode, planners, summary)`` of one planned episode each."""
+    from .experiment import SETTINGS
+
+    open_episode, open_planners, _ = open_loop
+    closed_episode, _, closed_summary = closed_loop
+    k, steps = SETTINGS["open-loop"]
+    periods = [
+        [open_episode.role_names[i][int(r)] for i, r in enumerate(open_episode.roles[t])]
+        for t in range(0, min(k * steps, open_episode.steps), steps)
     ]
-    for c in claims:
-        lines.append(f"| {c['claim']} | {'holds' if c['holds'] else 'fails'} | {c['evidence']} |")
+    return evaluate_claims(
+        rows,
+        open_planners[0].history[0],
+        periods,
+        [s["roles"] for s in closed_summary["roles"]],
+        open_episode.states[:, 4],
+        closed_episode.states[:, 4],
+    )
+
+
+def claims_markdown(
+    claims: Sequence[Mapping[str, Any]],
+    margin: tuple[float | None, int],
+    fractions: Sequence[Mapping[str, Any]] = (),
+    survival: Sequence[tuple[int, int]] = (),
+) -> str:
+    """``claims.md``: each claim on the paper's scenario (holds / fails, evidence), over the suite, under ±20 %.
+
+    ``fractions`` come from :func:`~.suite.claim_fractions` (empty: no suite was run);
+    ``survival`` is, per claim, ``(parameter changes under which it holds, changes)``.
+    """
+    lines = [
+        "# The paper's claims",
+        "",
+        "**Paper's scenario**: holds or fails on the paper's layout with egtakit's parameters. "
+        + (
+            f"**Suite**: in how many of the {fractions[0]['scenarios']} seeded scenarios it holds (of those where "
+            "it applies: the avoidance claim needs random roles that collide). "
+            if fractions
+            else "No scenario suite was run. "
+        )
+        + (
+            f"**±20 %**: under how many of the {survival[0][1]} one-parameter changes of the paper's scenario "
+            "it still holds (sensitivity.csv)."
+            if survival
+            else ""
+        ),
+        "",
+        "| claim | paper's scenario | suite | ±20 % | evidence (paper's scenario) |",
+        "|---|---|---:|---:|---|",
+    ]
+    for index, c in enumerate(claims):
+        suite = "–"
+        if fractions:
+            f = fractions[index]
+            suite = f"{f['holds']} of {f['applies']} ({f['holds'] / f['applies']:.0%})" if f["applies"] else "n/a"
+        survived = f"{survival[index][0]} of {survival[index][1]}" if survival else "–"
+        lines.append(
+            f"| {c['claim']} | {'holds' if c['holds'] else 'fails'} | {suite} | {survived} | {c['evidence']} |"
+        )
     value, count = margin
     lines += [
         "",
-        "Equilibrium selection on this scenario (open-loop, at step 0): "
+        "Equilibrium selection on the paper's scenario (open-loop, at step 0): "
         + (
             f"{count} pure candidate(s); the runner-up's social cost exceeds the selected one's by {value:.3f}."
             if value is not None

@@ -60,14 +60,35 @@ class CollaborativeTransport:
 
         return write_episode(self, episode, out, title=title, gif=gif)
 
-    def reproduce(
-        self, solver_factory: Callable[[], Solver], out: Path, *, seeds: int = 20, gif: bool = True
-    ) -> list[dict[str, Any]]:
-        """The paper's experiment with this domain's parameters; see ``experiment.reproduce``."""
-        from .experiment import reproduce
+    #: Scenarios of the seeded suite ``egta reproduce`` runs unless told ``--scenarios M``.
+    default_scenarios = 50
 
-        overrides = self.parameters
-        return reproduce(lambda: CollaborativeTransport(**overrides), solver_factory, out, seeds=seeds, gif=gif)
+    def reproduce(
+        self,
+        solver_factory: Callable[[], Solver],
+        out: Path,
+        *,
+        seeds: int = 20,
+        gif: bool = True,
+        scenarios: int | None = None,
+        workers: int = 1,
+    ) -> list[dict[str, Any]]:
+        """The paper's scenario, the seeded suite and the claims with this domain's parameters.
+
+        See :func:`~.reproduce.reproduce`; ``scenarios`` defaults to :attr:`default_scenarios`.
+        """
+        from .reproduce import reproduce
+
+        return reproduce(
+            CollaborativeTransport,
+            self.parameters,
+            solver_factory,
+            out,
+            seeds=seeds,
+            scenarios=self.default_scenarios if scenarios is None else scenarios,
+            workers=workers,
+            gif=gif,
+        )
 
     def is_done(self, state: np.ndarray) -> bool:
         """Whether the rod has reached its goal (the episode ends)."""

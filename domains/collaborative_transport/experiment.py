@@ -1,18 +1,16 @@
-"""The paper's experiment (Section V-B, Table 1): random, open-loop and closed-loop roles."""
+"""The paper's experiment (Section V-B, Table 1): its methods, run one episode at a time.
+
+:mod:`.suite` runs them over scenarios, :mod:`.reproduce` writes the whole experiment.
+"""
 
 from __future__ import annotations
 
 import csv
 import io
 import math
-import sys
-import time
-from pathlib import Path
-from typing import Any
 
 import numpy as np
 
-from egta_core.atomic import write_text_atomic
 from egta_core.contracts import Mode
 from egta_core.episode import run_episode
 from egta_core.planner import RecedingHorizonPlanner, miscoordinated_switches
@@ -108,130 +106,8 @@ def run_random(domain_factory, *, seed: int, cadence: int, horizon: int = HORIZO
     return domain, run_episode(domain, planners, horizon=horizon, steps_per_role=cadence)
 
 
-def reproduce(
-    domain_factory, solver_factory, out: Path, *, seeds: int = 20, gif: bool = True, log=sys.stderr
-) -> list[dict]:
-    """Run the experiment, write ``costs.csv``, ``coordination.csv``, ``costs.md`` and every run's files under ``out``.
-
-    Methods: random roles redrawn every 5 and every 33 steps (``seeds`` runs each), the four
-    static role pairs, open-loop and closed-loop planning. Every run is scored with
-    :func:`~.report.failure_penalty` if it does not reach the goal. Returns the rows of the table.
-    """
-    from .report import write_episode
-
-    out.mkdir(parents=True, exist_ok=True)
-    rows = []
-    notes: set[str] = set()
-    start = time.perf_counter()
-
-    def record(name: str, runs: list[dict]) -> None:
-        rows.append(_row(name, runs))
-
-    def write(domain, episode, folder: Path, title: str) -> dict:
-        summary = write_episode(domain, episode, folder, title=title, gif=gif)
-        notes.update(summary.get("notes", []))
-        return summary
-
-    for cadence in RANDOM_CADENCES:
-        runs = []
-        for seed in range(seeds):
-            domain, episode = run_random(domain_factory, seed=seed, cadence=cadence)
-            folder = out / (f"random-seed{seed}" if cadence == 5 else f"random{cadence}-seed{seed}")
-            summary = write(domain, episode, folder, f"random roles every {cadence} steps (seed {seed})")
-            runs.append(summary)
-            print(
-                f"random every {cadence} steps, seed {seed} ({seed + 1} of {seeds}): costs "
-                f"{np.round(summary['scored_player_costs'], 1).tolist()}, success {summary['success']}; "
-                f"wrote {folder}/",
-                file=log,
-                flush=True,
-            )
-        record("random" if cadence == 5 else f"random every {cadence}", runs)
-    for name, roles in STATIC_PAIRS.items():
-        domain, episode = run_static(domain_factory, roles)
-        folder = out / name.replace(" ", "-").replace("/", "")
-        summary = write(domain, episode, folder, name)
-        record(name, [summary])
-        print(
-            f"{name}: costs {np.round(summary['scored_player_costs'], 1).tolist()}, success {summary['success']}",
-            file=log,
-            flush=True,
-        )
-    base = domain_factory()
-    kept: dict[str, tuple] = {}
-
-    def without_cost_to_go():  # the paper's model: the planners see only the stage costs
-        return type(base)(**{**base.parameters, "cost_to_go": 0.0})
-
-    plans: list[tuple[Mode, Any, str]] = [
-        ("open-loop", domain_factory, "open-loop"),
-        ("closed-loop", domain_factory, "closed-loop"),
-        ("open-loop", without_cost_to_go, "open-loop, no cost-to-go"),
-        ("closed-loop", without_cost_to_go, "closed-loop, no cost-to-go"),
-    ]
-    for mode, factory, label in plans:
-        if label.endswith("no cost-to-go") and base.parameters.get("cost_to_go") == 0:
-            continue  # already the paper's model
-        domain, episode, planners = run_planners(factory, mode, solver_factory)
-        summary = write(domain, episode, out / label.replace(", ", "-").replace(" ", "-"), label)
-        record(label, [summary])
-        kept[label] = (episode, planners, summary)
-        print(
-            f"{label}: costs {np.round(summary['player_costs'], 1).tolist()}, team {summary['team_cost']:.1f}, "
-            f"success {summary['success']}, roles "
-            f"{' '.join(''.join(r[0].upper() for r in s['roles']) for s in summary['roles'])}",
-            file=log,
-            flush=True,
-        )
-    from egta_core.api import default_host
-
-    probe = solver_factory()
-    solvers = {"replicator-dynamics (the paper's)": lambda: default_host().solver("replicator-dynamics")}
-    if probe.name != "replicator-dynamics":
-        solvers[f"{probe.name} (this run's)"] = solver_factory
-    coordination = coordination_rows(domain_factory, solvers, seeds=seeds)
-    for row in coordination:
-        print(
-            f"independent seeds, {row['solver']}, {row['mode']}: {row['miscoordinated']} of {row['switches']} "
-            "switches miscoordinated",
-            file=log,
-            flush=True,
-        )
-    from .claims import claims_markdown, evaluate_claims, selection_margin
-
-    by_method = {r["method"]: r for r in rows}
-    open_episode, open_planners, _ = kept["open-loop"]
-    closed_episode, _, closed_summary = kept["closed-loop"]
-    k, steps = SETTINGS["open-loop"]
-    periods = [
-        [open_episode.role_names[i][int(r)] for i, r in enumerate(open_episode.roles[t])]
-        for t in range(0, min(k * steps, open_episode.steps), steps)
-    ]
-    claims = evaluate_claims(
-        by_method,
-        open_planners[0].history[0],
-        periods,
-        [s["roles"] for s in closed_summary["roles"]],
-        open_episode.states[:, 4],
-        closed_episode.states[:, 4],
-    )
-    write_text_atomic(out / "claims.md", claims_markdown(claims, selection_margin(open_planners[0].history[0])))
-    for c in claims:
-        print(f"claim {'holds' if c['holds'] else 'fails'}: {c['claim']}", file=log, flush=True)
-    write_text_atomic(out / "costs.csv", _csv(rows))
-    write_text_atomic(out / "coordination.csv", _csv(coordination))
-    write_text_atomic(out / "costs.md", _markdown(rows) + _coordination_markdown(coordination))
-    for note in sorted(notes):
-        print(f"note: {note}", file=log)
-    print(
-        f"wrote {out}/costs.csv, coordination.csv, costs.md and figures in {time.perf_counter() - start:.1f} s",
-        file=log,
-    )
-    return rows
-
-
-def _row(method: str, runs: list[dict]) -> dict:
-    paper = PAPER_TABLE.get(method, (math.nan, math.nan, math.nan))
+def aggregate(method: str, runs: list[dict]) -> dict:
+    """One table row: the mean over ``runs`` (episode summaries) of each cost, success and collisions."""
     scored = np.array([r["scored_player_costs"] for r in runs])
     raw = np.array([r["player_costs"] for r in runs])
     return {
@@ -246,13 +122,11 @@ def _row(method: str, runs: list[dict]) -> dict:
         "collisions": float(np.mean([r["collisions"] for r in runs])),
         "min_human_distance": float(min(r["min_human_distance"] for r in runs)),
         "runs": len(runs),
-        "paper_player_1_cost": paper[0],
-        "paper_player_2_cost": paper[1],
-        "paper_team_cost": paper[2],
     }
 
 
-def _csv(rows: list[dict]) -> str:
+def csv_text(rows: list[dict]) -> str:
+    """``rows`` (dictionaries with the same keys) as CSV text with a header."""
     buffer = io.StringIO()
     writer = csv.DictWriter(buffer, fieldnames=list(rows[0]), lineterminator="\n")
     writer.writeheader()
@@ -260,7 +134,8 @@ def _csv(rows: list[dict]) -> str:
     return buffer.getvalue()
 
 
-def _markdown(rows: list[dict]) -> str:
+def markdown_table(rows: list[dict]) -> str:
+    """``costs.md``'s table: one column per method, the paper's numbers beside ours."""
     lines = [
         "# Cost comparison (the paper's Table 1, egtakit's parameters)",
         "",
@@ -287,21 +162,4 @@ def _markdown(rows: list[dict]) -> str:
         lines.append(f"| {label} | " + " | ".join("–" if math.isnan(r[key]) else f"{r[key]:.2f}" for r in rows) + " |")
     for label, key in (("success rate", "success_rate"), ("collisions", "collisions"), ("runs", "runs")):
         lines.append(f"| {label} | " + " | ".join(f"{r[key]:g}" for r in rows) + " |")
-    return "\n".join(lines) + "\n"
-
-
-def _coordination_markdown(rows: list[dict]) -> str:
-    lines = [
-        "",
-        "## Independent robots",
-        "",
-        f"Each robot plans with its own seed (robot 1: s, robot 2: s + {ROBOT_SEED_OFFSET}, s = 0 … "
-        f"{rows[0]['seed_pairs'] - 1}); a switch is miscoordinated when the robots did not select the same "
-        "pure profile.",
-        "",
-        "| solver | mode | switches | miscoordinated | rate |",
-        "|---|---|---:|---:|---:|",
-    ]
-    for r in rows:
-        lines.append(f"| {r['solver']} | {r['mode']} | {r['switches']} | {r['miscoordinated']} | {r['rate']:.1%} |")
     return "\n".join(lines) + "\n"

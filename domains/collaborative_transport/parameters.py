@@ -60,7 +60,7 @@ class TransportParameters:
     velocity_damping: float = 2.46  #: N s/m; damping of the robot end's velocity in u^g
     orientation_gain: float = 1.88  #: N m / rad; u^o levels the rod
     orientation_damping: float = 1.0  #: N m s / rad
-    avoidance_gain: float = 0.5  #: u^ca, potential-field push away from humans
+    avoidance_gain: float = 5.0  #: u^ca, potential-field push away from humans (tuned on the tuning set)
     avoidance_radius: float = 2.0  #: m; humans farther than this are ignored by u^ca
     weight_distance: float = 4.06  #: w = clip(1 - distance to goal / weight_distance, 0, 1)
     beta: float = 0.61  #: the follower copies beta of its leader control (0 < beta < 1)
@@ -76,7 +76,7 @@ class TransportParameters:
     min_distance: float = 0.1  #: m; d_h is floored here inside 1 / d_h
     collision_distance: float = 0.4  #: m; closer than this counts as a collision
     terminal_speed: float = 0.4  #: m/s; cost-to-go = p1 * distance left / (speed * dt), see docs
-    cost_to_go: float = 1.0  #: weight of that cost-to-go in the planners' look-ahead (0: the paper's model, none)
+    cost_to_go: float = 2.0  #: weight of that cost-to-go in the planners' look-ahead (0: the paper's model, none)
 
     def __post_init__(self) -> None:
         for field in dataclasses.fields(self):

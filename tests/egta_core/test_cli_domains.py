@@ -63,7 +63,7 @@ def test_plan_writes_trajectory_summary_and_figures(tmp_path):
 
 def test_reproduce_writes_the_cost_table(tmp_path):
     out = tmp_path / "results"
-    completed = run("reproduce", "--out", str(out), "--seeds", "2", "--no-gif")
+    completed = run("reproduce", "--out", str(out), "--seeds", "2", "--scenarios", "0", "--no-gif")
     table = (out / "costs.csv").read_text().splitlines()
     assert table[0].startswith("method,player_1_cost,player_2_cost,team_cost")
     assert [row[0] for row in csv.reader(table[1:])] == [
@@ -77,6 +77,8 @@ def test_reproduce_writes_the_cost_table(tmp_path):
         "closed-loop",
         "open-loop, no cost-to-go",
         "closed-loop, no cost-to-go",
+        "open-loop, replicator-dynamics",
+        "closed-loop, replicator-dynamics",
     ]
     assert "1093.80" in (out / "costs.md").read_text()  # the paper's number beside ours
     assert (out / "open-loop" / "trajectory.png").exists() and (out / "random-seed1" / "trajectory.png").exists()

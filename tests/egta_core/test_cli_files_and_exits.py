@@ -115,14 +115,31 @@ def test_progress_lines_end_with_a_newline_in_a_log(tmp_path):
     assert progress[0].endswith("0/16 profiles") and progress[-1].endswith("16/16 profiles")
 
 
-def test_reproduce_writes_the_same_files_for_every_run_and_numbers_seeds_alike(tmp_path):
-    completed = run_egta("reproduce", "--seeds", "2", "--no-gif", "--out", str(tmp_path))
+def test_reproduce_writes_every_runs_files_the_suite_and_the_claims(tmp_path):
+    import csv
+
+    completed = run_egta(
+        "reproduce", "--seeds", "2", "--scenarios", "2", "--workers", "2", "--no-gif", "--out", str(tmp_path)
+    )
     folders = ["random-seed0", "random-seed1", "random33-seed0", "random33-seed1", "static-LL", "static-FF"]
-    for folder in [*folders, "open-loop", "closed-loop", "open-loop-no-cost-to-go"]:
+    for folder in [*folders, "open-loop", "closed-loop", "open-loop-no-cost-to-go", "closed-loop-replicator-dynamics"]:
         names = {p.name for p in (tmp_path / folder).iterdir()}
         assert {"summary.json", "trajectory.csv", "trajectory.png"} <= names, folder
-    assert "seed 0 (1 of 2)" in completed.stderr and "seed 1 (2 of 2)" in completed.stderr
-    assert "random-seed0" in completed.stderr
+    assert "scenario suite-001 (2 of 2)" in completed.stderr or "scenario suite-000 (2 of 2)" in completed.stderr
+    for name in ("costs.md", "claims.md", "suite.md", "table1.png", "sensitivity.png", "scenarios.csv"):
+        assert (tmp_path / name).stat().st_size > 100, name
+    with open(tmp_path / "suite.csv", newline="") as handle:
+        runs = list(csv.DictReader(handle))
+    # per scenario: 5 random seeds at each of 2 cadences, 4 static pairs, 6 planned runs
+    assert len(runs) == 2 * (2 * 5 + 4 + 6)
+    assert {r["scenario"] for r in runs} == {"suite-000", "suite-001"}
+    with open(tmp_path / "coordination.csv", newline="") as handle:
+        coordination = [r for r in csv.DictReader(handle) if r["scope"].startswith("suite")]
+    default = [r for r in coordination if "this run's" in r["solver"]]
+    assert len(default) == 2 and all(r["miscoordinated"] == "0" and int(r["switches"]) > 0 for r in default)
+    with open(tmp_path / "sensitivity.csv", newline="") as handle:
+        assert len(list(csv.DictReader(handle))) == 42
+    assert "of 2 (" in (tmp_path / "claims.md").read_text()
 
 
 def test_a_killed_parallel_build_leaves_no_process_behind(tmp_path):
@@ -186,6 +203,16 @@ class MalformedWriter(PlainDomain):
         return {"cost": 1}
 
 
+class OneExperiment(PlainDomain):
+    """An experiment without a scenario suite: it must never be handed --scenarios or --workers."""
+
+    name = "one-experiment"
+
+    def reproduce(self, solver_factory, out, *, seeds=20, gif=True):
+        (out / "costs.md").write_text(f"ran with {seeds} seeds\n")
+        return []
+
+
 def _buggy_factory(**options):
     raise TypeError("this factory has a bug")
 
@@ -198,6 +225,7 @@ def _host() -> PluginHost:
     def egta_register_domains(registry):
         registry.add("plain", PlainDomain)
         registry.add("malformed", MalformedWriter)
+        registry.add("one-experiment", OneExperiment)
 
     @hookimpl
     def egta_register_solvers(registry):
@@ -239,6 +267,14 @@ def test_a_type_error_inside_a_plugin_factory_is_the_plugins_bug(tmp_path, with_
     err = capsys.readouterr().err
     assert "Traceback" in err and "this factory has a bug" in err
     assert "plugin 'test-plugin'" in err and "test-distribution" in err and "bug in that plugin" in err
+
+
+def test_reproduce_hands_suite_options_only_to_a_domain_that_declares_a_suite(tmp_path, with_test_plugins, capsys):
+    assert cli.main(["reproduce", "one-experiment", "--seeds", "3", "--out", str(tmp_path / "a")]) == 0
+    assert "ran with 3 seeds" in capsys.readouterr().out
+    for option in (["--scenarios", "5"], ["--workers", "2"]):
+        assert cli.main(["reproduce", "one-experiment", *option, "--out", str(tmp_path / "b")]) == 2
+        assert "runs no scenario suite" in capsys.readouterr().err
 
 
 def test_reproduce_refuses_a_domain_without_an_experiment(tmp_path, with_test_plugins, capsys):

@@ -171,3 +171,33 @@ def test_with_an_exact_solver_copies_given_different_seeds_still_agree():
     ]
     other = run_episode(CollaborativeTransport(), mixed_seeds, horizon=30, steps_per_role=5)
     assert other.switches == same.switches
+
+
+def _record(step: int, strategies, taken: int):
+    from types import SimpleNamespace
+
+    from egta_core.solver import Equilibrium
+
+    selected = Equilibrium.__new__(Equilibrium)
+    object.__setattr__(selected, "strategies", [np.asarray(s, float) for s in strategies])
+    return SimpleNamespace(step=step, selected=selected, strategy=taken)
+
+
+def test_a_switch_is_coordinated_when_the_roles_taken_form_the_profile_both_selected():
+    from types import SimpleNamespace
+
+    from egta_core.planner import miscoordinated_switches
+
+    pure = [[1, 0], [0, 1]]
+    mixed = [[0.9, 0.1], [0.2, 0.8]]
+    other = [[0, 1], [0, 1]]
+    histories = [
+        [_record(0, pure, 0), _record(5, mixed, 0), _record(10, mixed, 1), _record(15, pure, 0)],
+        [_record(0, pure, 1), _record(5, mixed, 1), _record(10, mixed, 1), _record(15, other, 1)],
+    ]
+    planners = [SimpleNamespace(player=i, history=h) for i, h in enumerate(histories)]
+    # 0: same pure profile, taken; 5: same mixed selection, draws inside its most likely profile;
+    # 10: robot 1 drew outside it; 15: different selections
+    assert miscoordinated_switches(planners) == (4, 2)
+    planners[1].history = planners[1].history[:2]  # robot 2 did not plan at 10 and 15
+    assert miscoordinated_switches(planners) == (4, 2)

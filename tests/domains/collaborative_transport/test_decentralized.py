@@ -19,14 +19,14 @@ from egtakit_domains.collaborative_transport import CollaborativeTransport
 SETTINGS = {"open-loop": (3, 33), "closed-loop": (3, 5)}
 
 
-def _robot(player: int, seed: int, mode: str, solver: str, connection) -> None:
+def _robot(player: int, seed: int, mode: str, solver: str, parameters: dict, connection) -> None:
     """One robot: its own domain model, planner and seed; talks to the world over a pipe only."""
     from egta_core.planner import RecedingHorizonPlanner
     from egta_core.plugins import load_plugins
 
     k, steps = SETTINGS[mode]
     planner = RecedingHorizonPlanner(
-        CollaborativeTransport(),
+        CollaborativeTransport(**parameters),
         player,
         solver=load_plugins().solver(solver),
         k=k,
@@ -60,18 +60,21 @@ class RemoteRobot:
         return role
 
 
-def _run(mode: str, solver: str, seeds: tuple[int, int]):
+def _run(mode: str, solver: str, seeds: tuple[int, int], parameters: dict | None = None):
+    parameters = parameters or {}
     context = multiprocessing.get_context("spawn")  # nothing shared with the world, not even memory
     pipes = [context.Pipe() for _ in seeds]
     processes = [
-        context.Process(target=_robot, args=(i, seed, mode, solver, child), daemon=True)
+        context.Process(target=_robot, args=(i, seed, mode, solver, parameters, child), daemon=True)
         for i, (seed, (_, child)) in enumerate(zip(seeds, pipes, strict=True))
     ]
     for process in processes:
         process.start()
     robots = [RemoteRobot(parent) for parent, _ in pipes]
     try:
-        episode = run_episode(CollaborativeTransport(), robots, horizon=100, steps_per_role=SETTINGS[mode][1])
+        episode = run_episode(
+            CollaborativeTransport(**parameters), robots, horizon=100, steps_per_role=SETTINGS[mode][1]
+        )
     finally:
         for parent, _ in pipes:
             parent.send(None)
@@ -80,10 +83,27 @@ def _run(mode: str, solver: str, seeds: tuple[int, int]):
     return episode, robots
 
 
-@pytest.mark.parametrize("mode", ["open-loop", "closed-loop"])
-@pytest.mark.parametrize("seeds", [(0, 1000), (7, 31337)])
-def test_robots_in_separate_processes_with_their_own_seeds_form_the_selected_profile(mode, seeds):
-    episode, robots = _run(mode, "pure-then-replicator", seeds)
+def _suite_parameters(index: int) -> dict:
+    from egtakit_domains.collaborative_transport.scenarios import suite
+
+    return suite(index + 1)[index].parameters(CollaborativeTransport().parameters)
+
+
+CASES = [
+    ("open-loop", (0, 1000), None),
+    ("closed-loop", (0, 1000), None),
+    ("open-loop", (7, 31337), None),
+    ("closed-loop", (7, 31337), None),
+    # suite scenarios in which some closed-loop game has no pure equilibrium (the fallback decides)
+    ("closed-loop", (30, 1030), 30),
+    ("closed-loop", (5, 99), 40),
+]
+
+
+@pytest.mark.parametrize(("mode", "seeds", "scenario"), CASES)
+def test_robots_in_separate_processes_with_their_own_seeds_form_the_selected_profile(mode, seeds, scenario):
+    parameters = None if scenario is None else _suite_parameters(scenario)
+    episode, robots = _run(mode, "pure-or-least-regret", seeds, parameters)
     k, steps = SETTINGS[mode]
     size = 2  # roles per robot
     planned = [step for step in robots[0].log if robots[0].log[step][1] is not None]

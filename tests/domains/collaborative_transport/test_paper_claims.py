@@ -65,13 +65,16 @@ def test_reproduce_writes_claims_with_evidence_for_every_claim(tmp_path):
 
     from egta_core.api import default_host
     from egtakit_domains.collaborative_transport.claims import CLAIMS
-    from egtakit_domains.collaborative_transport.experiment import reproduce
+    from egtakit_domains.collaborative_transport.reproduce import reproduce
 
     reproduce(
         CollaborativeTransport,
-        lambda: default_host().solver("pure-then-replicator"),
+        CollaborativeTransport().parameters,
+        lambda: default_host().solver("pure-or-least-regret"),
         tmp_path,
         seeds=2,
+        scenarios=0,
+        sensitivity=False,
         gif=False,
         log=io.StringIO(),
     )
@@ -80,6 +83,7 @@ def test_reproduce_writes_claims_with_evidence_for_every_claim(tmp_path):
         line for line in text.splitlines() if line.startswith("| ") and ("| holds |" in line or "| fails |" in line)
     ]
     assert len(rows) == len(CLAIMS)
-    assert "| the open-loop equilibrium is pure, with one leader and one follower in each period | holds |" in text
+    assert "No scenario suite was run" in text
     assert "runner-up's social cost exceeds" in text
     assert (tmp_path / "coordination.csv").exists() and (tmp_path / "static-FF" / "summary.json").exists()
+    assert not (tmp_path / "suite.csv").exists()

@@ -1,0 +1,394 @@
+"""``egta reproduce``: the paper's scenario (Table 1), a seeded scenario suite, the claims and their sensitivity.
+
+:func:`reproduce` writes into ``out``:
+
+- ``costs.csv`` / ``costs.md`` — Table 1 on the paper's scenario (every method; the paper's
+  numbers beside ours), and each of its runs' folders (trajectory, summary, figures);
+- ``coordination.csv`` — miscoordination of independent robots, on the paper's scenario
+  over ``seeds`` seed pairs and over the suite;
+- ``suite.csv`` — one row per (scenario, method, seed); ``scenarios.csv`` — each suite
+  scenario's parameters; ``suite_summary.csv`` / ``suite.md`` — per method, means over the
+  suite with 95 % confidence intervals; ``table1.png`` — the same as a figure;
+- ``claims.md`` — each of the paper's claims: holds or fails on the paper's scenario, the
+  fraction of suite scenarios in which it holds, and how many ±20 % parameter changes it
+  survives; ``sensitivity.csv`` / ``sensitivity.png`` — those changes claim by claim.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from egta_core.atomic import write_text_atomic
+
+from .claims import CLAIMS, claims_markdown, selection_margin
+from .experiment import PAPER_TABLE, ROBOT_SEED_OFFSET, aggregate, coordination_rows, csv_text, markdown_table
+from .scenarios import PAPER, Scenario, suite
+from .suite import (
+    PAPER_SOLVER,
+    PAPER_SOLVER_OPTIONS,
+    ScenarioResult,
+    claim_fractions,
+    method_summary,
+    paper_solver,
+    run_scenario,
+    run_suite,
+)
+
+#: Scenarios ``egta reproduce`` runs by default.
+DEFAULT_SCENARIOS = 50
+#: Random-baseline runs per suite scenario (the paper's scenario has ``--seeds``).
+SUITE_RANDOM_SEEDS = 5
+#: Parameters the sensitivity analysis changes by ±20 % (shorthands change both robots' values).
+SENSITIVITY = (
+    "rod_mass",
+    "rod_drag",
+    "rod_angular_drag",
+    "human_attraction",
+    "human_repulsion",
+    "human_damping",
+    "human_max_speed",
+    "goal_gain",
+    "velocity_damping",
+    "orientation_gain",
+    "orientation_damping",
+    "avoidance_gain",
+    "avoidance_radius",
+    "weight_distance",
+    "beta",
+    "max_force",
+    "time_cost",
+    "proximity_cost",
+    "control_cost",
+    "terminal_speed",
+    "cost_to_go",
+)
+SENSITIVITY_FACTORS = (0.8, 1.2)
+#: Methods whose run on the paper's scenario gets an animation (random roles: seed 0); ~6 s each.
+ANIMATED = ("random", "random every 33", "open-loop", "closed-loop")
+
+
+def sensitivity_scenarios(names: Sequence[str] = SENSITIVITY) -> list[Scenario]:
+    """The paper's scenario with one parameter times 0.8 or 1.2 each (random seeds as the paper's scenario's)."""
+    from .parameters import BOTH_ROBOTS
+
+    out: list[Scenario] = []
+    for name in names:
+        for factor in SENSITIVITY_FACTORS:
+            fields = BOTH_ROBOTS.get(name, (name,))
+            label = f"{name} {'-' if factor < 1 else '+'}{abs(factor - 1):.0%}"
+            out.append(
+                Scenario("sensitivity", len(out), scales=dict.fromkeys(fields, factor), label=label, seed_index=0)
+            )
+    return out
+
+
+def reproduce(
+    domain_class: Callable[..., Any],
+    base: Mapping[str, float],
+    solver_factory: Callable[[], Any],
+    out: Path,
+    *,
+    seeds: int = 20,
+    scenarios: int = DEFAULT_SCENARIOS,
+    workers: int = 1,
+    gif: bool = True,
+    sensitivity: bool = True,
+    log=sys.stderr,
+) -> list[dict]:
+    """Run the whole experiment (see the module docstring); returns the rows of Table 1 (the paper's scenario).
+
+    Parameters
+    ----------
+    domain_class : callable
+        Builds a domain from parameters by name (``CollaborativeTransport``).
+    base : mapping
+        Every parameter of the run (the defaults with ``--param`` overrides); scenarios
+        are applied on top.
+    solver_factory : callable
+        A new solver for each robot's planner.
+    seeds : int
+        Random-baseline runs, and seed pairs for the coordination count, on the paper's scenario.
+    scenarios : int
+        Suite size (0: the paper's scenario only).
+    out : Path
+        The output folder (created).
+    workers : int
+        Processes for the suite and the sensitivity runs.
+    gif : bool
+        Write an animation of each :data:`ANIMATED` method's run (random roles: seed 0).
+    sensitivity : bool
+        Run the ±20 % changes of the paper's scenario.
+    log : file
+        Where progress lines go.
+    """
+    from .report import write_episode
+
+    out.mkdir(parents=True, exist_ok=True)
+    start = time.perf_counter()
+    notes: set[str] = set()
+    probe = solver_factory()
+    paper_factory = None if probe.name == PAPER_SOLVER else paper_solver
+
+    # 1. the paper's scenario: Table 1, every run's files
+    paper = run_scenario(PAPER, domain_class, base, solver_factory, paper_factory, random_seeds=seeds, keep=True)
+    for (method, seed), (domain, episode) in paper.episodes.items():
+        folder = out / _folder(method, seed)
+        single = sum(1 for m, _ in paper.episodes if m == method) == 1
+        summary = write_episode(
+            domain,
+            episode,
+            folder,
+            title=f"{method}" + ("" if single else f" (seed {seed})"),
+            gif=gif and seed == 0 and method in ANIMATED,
+        )
+        notes.update(summary.get("notes", []))
+        if single or seed == 0:
+            print(f"{method}: {_run_line(summary)}; wrote {folder}/", file=log, flush=True)
+    rows = [_with_paper(row) for row in paper.table.values()]
+    write_text_atomic(out / "costs.csv", csv_text(rows))
+
+    # 2. independent robots on the paper's scenario, seed pair by seed pair
+    solvers = {f"{PAPER_SOLVER} (the paper's)": paper_solver, f"{probe.name} (this run's)": solver_factory}
+    if paper_factory is None:
+        solvers = {f"{PAPER_SOLVER} (this run's)": solver_factory}
+    coordination = [
+        {"scope": f"paper's scenario, {seeds} seed pairs", **row}
+        for row in coordination_rows(lambda: domain_class(**base), solvers, seeds=seeds)
+    ]
+
+    # 3. the suite
+    results: list[ScenarioResult] = []
+    summary_rows: list[dict] = []
+    if scenarios:
+        chosen = suite(scenarios)
+        print(f"scenario suite: {scenarios} scenarios, {workers} worker(s)", file=log, flush=True)
+        results = run_suite(
+            chosen,
+            domain_class,
+            base,
+            solver_factory,
+            paper_factory,
+            random_seeds=SUITE_RANDOM_SEEDS,
+            workers=workers,
+            log=log,
+        )
+        runs = [row for result in results for row in result.runs]
+        write_text_atomic(out / "suite.csv", csv_text(runs))
+        write_text_atomic(out / "scenarios.csv", csv_text([_scenario_row(s, base) for s in chosen]))
+        summary_rows = method_summary(results)
+        write_text_atomic(out / "suite_summary.csv", csv_text(summary_rows))
+        write_text_atomic(out / "suite.md", suite_markdown(summary_rows, scenarios))
+        for label in solvers:
+            methods = ("open-loop", "closed-loop")
+            if label.startswith(PAPER_SOLVER) and paper_factory is not None:
+                methods = (f"open-loop, {PAPER_SOLVER}", f"closed-loop, {PAPER_SOLVER}")
+            by_method = {r["method"]: r for r in summary_rows}
+            for mode, method in zip(("open-loop", "closed-loop"), methods, strict=True):
+                row = by_method[method]
+                coordination.append(
+                    {
+                        "scope": f"suite, {scenarios} scenarios",
+                        "solver": label,
+                        "mode": mode,
+                        "seed_pairs": scenarios,
+                        "switches": row["switches"],
+                        "miscoordinated": row["miscoordinated"],
+                        "rate": row["miscoordinated"] / row["switches"] if row["switches"] else 0.0,
+                    }
+                )
+    write_text_atomic(out / "coordination.csv", csv_text(coordination))
+    for row in coordination:
+        print(
+            f"independent seeds ({row['scope']}), {row['solver']}, {row['mode']}: {row['miscoordinated']} of "
+            f"{row['switches']} switches miscoordinated",
+            file=log,
+            flush=True,
+        )
+
+    # 4. sensitivity of the claims on the paper's scenario
+    perturbed: list[ScenarioResult] = []
+    if sensitivity:
+        changes = sensitivity_scenarios()
+        print(f"sensitivity: {len(changes)} parameter changes of the paper's scenario", file=log, flush=True)
+        perturbed = run_suite(
+            changes,
+            domain_class,
+            base,
+            solver_factory,
+            None,
+            random_seeds=seeds,
+            variants=False,
+            workers=workers,
+            log=log,
+            describe=_claims_line,
+        )
+        write_text_atomic(out / "sensitivity.csv", csv_text(_sensitivity_rows(perturbed)))
+
+    # 5. claims, figures, tables
+    margin = selection_margin(paper.planned["open-loop"][1][0].history[0])
+    write_text_atomic(
+        out / "claims.md", claims_markdown(paper.claims, margin, claim_fractions(results), _survival(perturbed))
+    )
+    for claim in paper.claims:
+        print(f"claim {'holds' if claim['holds'] else 'fails'} on the paper's scenario: {claim['claim']}", file=log)
+    from egta_core.episode_files import matplotlib_available
+
+    if matplotlib_available():
+        from .suite_figures import plot_sensitivity, plot_table1
+
+        if summary_rows:
+            plot_table1(summary_rows, out / "table1.png", scenarios)
+        if perturbed:
+            plot_sensitivity(paper.claims, perturbed, out / "sensitivity.png")
+    write_text_atomic(
+        out / "costs.md",
+        markdown_table(rows) + _coordination_markdown(coordination) + (_suite_pointer(scenarios) if scenarios else ""),
+    )
+    for note in sorted(notes):
+        print(f"note: {note}", file=log)
+    print(f"wrote {out}/costs.md, claims.md, suite.md and the rest in {time.perf_counter() - start:.1f} s", file=log)
+    return rows
+
+
+def _folder(method: str, seed: int) -> str:
+    """The run folder's name: ``random-seed3``, ``random33-seed3``, ``static-LF``, ``open-loop-no-cost-to-go``."""
+    if method == "random":
+        return f"random-seed{seed}"
+    if method.startswith("random every "):
+        return f"random{method.rsplit(' ', 1)[1]}-seed{seed}"
+    return method.replace(", ", "-").replace(" ", "-").replace("/", "")
+
+
+def _run_line(summary: Mapping[str, Any]) -> str:
+    roles = " ".join("".join(r[0].upper() for r in s["roles"]) for s in summary["roles"])
+    return (
+        f"costs {np.round(summary['scored_player_costs'], 1).tolist()}, team {summary['scored_team_cost']:.1f}, "
+        f"success {summary['success']}, collisions {summary['collisions']}, roles {roles}"
+    )
+
+
+def _with_paper(row: Mapping[str, Any]) -> dict:
+    paper = PAPER_TABLE.get(row["method"], (float("nan"),) * 3)
+    return {
+        **row,
+        "paper_player_1_cost": paper[0],
+        "paper_player_2_cost": paper[1],
+        "paper_team_cost": paper[2],
+    }
+
+
+#: Columns of ``scenarios.csv`` after ``scenario``: the layout, each human's start and goal, each robot's weights.
+SCENARIO_COLUMNS = (
+    "humans",
+    "start_x",
+    "start_y",
+    "start_angle",
+    "goal_x",
+    "goal_y",
+    *(f"human{h}_{end}_{axis}" for h in (1, 2, 3) for end in ("start", "goal") for axis in "xy"),
+    *(f"robot{i}_{name}" for name in ("time_cost", "proximity_cost", "control_cost", "max_force") for i in (1, 2)),
+)
+
+
+def _scenario_row(scenario: Scenario, base: Mapping[str, float]) -> dict:
+    """The scenario's parameters; an absent human's columns are empty."""
+    parameters = scenario.parameters(base)
+    row: dict[str, Any] = {"scenario": scenario.name}
+    for name in SCENARIO_COLUMNS:
+        absent = name.startswith("human") and name[5].isdigit() and int(name[5]) > scenario.humans
+        row[name] = "" if absent else parameters[name]
+    return row
+
+
+def _claims_line(result: ScenarioResult) -> str:
+    held = sum(c["holds"] for c in result.claims)
+    return f"{result.scenario.label}: {held} of {len(result.claims)} claims hold"
+
+
+def _sensitivity_rows(results: Sequence[ScenarioResult]) -> list[dict]:
+    rows = []
+    for result in results:
+        row: dict[str, Any] = {"change": result.scenario.label}
+        for index, claim in enumerate(result.claims):
+            row[f"claim {index + 1}"] = "holds" if claim["holds"] else ("fails" if claim["applies"] else "n/a")
+        rows.append(row)
+    return rows
+
+
+def _survival(results: Sequence[ScenarioResult]) -> list[tuple[int, int]]:
+    """Per claim: (changes under which it holds, changes)."""
+    if not results:
+        return []
+    return [(sum(r.claims[i]["holds"] for r in results), len(results)) for i in range(len(CLAIMS))]
+
+
+def _interval(row: Mapping[str, Any], key: str, digits: int = 1) -> str:
+    mean, low, high = row[key], row[f"{key}_low"], row[f"{key}_high"]
+    if not np.isfinite(mean):
+        return "–"
+    if not np.isfinite(low):
+        return f"{mean:.{digits}f}"
+    return f"{mean:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
+
+
+def suite_markdown(rows: Sequence[Mapping[str, Any]], scenarios: int) -> str:
+    """``suite.md``: each method's means over the suite with 95 % intervals."""
+    lines = [
+        f"# Every method over the seeded suite ({scenarios} scenarios)",
+        "",
+        "Scored costs (failure penalty included), mean over scenarios with a 95 % Student-t interval (clipped "
+        "at 0; a "
+        f"scenario's value is the mean over its seeds; random roles: {SUITE_RANDOM_SEEDS} seeds a scenario). "
+        "Success and clean (arrived with no collision) rates count runs, with a Wilson interval. Time to goal: "
+        "seconds, over the runs that arrived. Miscoordinated: switches at which the two robots, each with its "
+        "own seed, did not select one pure profile.",
+        "",
+        "| method | player 1 cost | player 2 cost | team cost | success | clean | collisions | time to goal (s) | "
+        "miscoordinated |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for r in rows:
+        rate = f"{r['success_rate']:.0%} [{r['success_rate_low']:.0%}, {r['success_rate_high']:.0%}]"
+        clean = f"{r['clean_rate']:.0%} [{r['clean_rate_low']:.0%}, {r['clean_rate_high']:.0%}]"
+        missed = f"{r['miscoordinated']} of {r['switches']}" if r["switches"] else "–"
+        lines.append(
+            f"| {r['method']} | {_interval(r, 'player_1_cost')} | {_interval(r, 'player_2_cost')} | "
+            f"{_interval(r, 'team_cost')} | {rate} | {clean} | {_interval(r, 'collisions', 2)} | "
+            f"{_interval(r, 'time_to_goal', 2)} | {missed} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def _coordination_markdown(rows: Sequence[Mapping[str, Any]]) -> str:
+    lines = [
+        "",
+        "## Independent robots",
+        "",
+        f"Each robot plans with its own seed (robot 1: s, robot 2: s + {ROBOT_SEED_OFFSET}); a switch is "
+        "miscoordinated when the robots did not select the same pure profile. The paper's solver: "
+        f"{PAPER_SOLVER} with "
+        + ", ".join(f"{k}={v}" for k, v in PAPER_SOLVER_OPTIONS.items())
+        + " (one random start per robot).",
+        "",
+        "| where | solver | mode | switches | miscoordinated | rate |",
+        "|---|---|---|---:|---:|---:|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['scope']} | {r['solver']} | {r['mode']} | {r['switches']} | {r['miscoordinated']} | "
+            f"{r['rate']:.1%} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def _suite_pointer(scenarios: int) -> str:
+    return f"\nThe suite of {scenarios} scenarios: suite.md (means with 95 % intervals), suite.csv, claims.md.\n"
+
+
+__all__ = ["DEFAULT_SCENARIOS", "SENSITIVITY", "aggregate", "reproduce", "sensitivity_scenarios", "suite_markdown"]

@@ -1,0 +1,301 @@
+"""Every method of the experiment on every scenario of a seeded suite, with confidence intervals.
+
+:func:`run_suite` runs, on each scenario of :mod:`~.scenarios`: random roles redrawn every 5
+and every 33 steps (``random_seeds`` runs each), the four static role pairs, open-loop and
+closed-loop planning with the run's solver (with and without the cost-to-go), and the same
+two planners with the paper's replicator dynamics (for miscoordination). Each robot plans
+with its own seed (robot 1: the scenario's index, robot 2: that plus 1000). It returns one
+row per (scenario, method, seed) — ``suite.csv`` — and, per scenario, the paper's claims
+and the switches at which independent robots miscoordinated.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from egta_core.planner import miscoordinated_switches
+from egta_core.statistics import mean_interval, proportion_interval
+
+from .claims import CLAIMS, evaluate_runs
+from .experiment import RANDOM_CADENCES, STATIC_PAIRS, aggregate, run_planners, run_random, run_static
+from .report import summarize
+from .scenarios import Scenario
+
+#: The paper's solver, run beside the run's own to measure miscoordination: plain replicator
+#: dynamics from one random start, drawn from the robot's own seed.
+PAPER_SOLVER = "replicator-dynamics"
+PAPER_SOLVER_OPTIONS = {"starts": 1, "uniform_start": False}
+
+
+def paper_solver():
+    """The paper's solver as :data:`PAPER_SOLVER_OPTIONS` configure it."""
+    from egta_core.api import default_host
+
+    return default_host().solver(PAPER_SOLVER, **PAPER_SOLVER_OPTIONS)
+
+
+#: Columns of ``suite.csv`` (one row per scenario, method and seed).
+RUN_COLUMNS = (
+    "scenario",
+    "humans",
+    "method",
+    "seed",
+    "player_1_cost",
+    "player_2_cost",
+    "team_cost",
+    "raw_player_1_cost",
+    "raw_player_2_cost",
+    "raw_team_cost",
+    "success",
+    "collisions",
+    "clean",
+    "min_human_distance",
+    "time_to_goal",
+    "switches",
+    "miscoordinated",
+)
+
+
+@dataclass
+class ScenarioResult:
+    """What one scenario gave: its runs (``suite.csv`` rows) and its claims."""
+
+    scenario: Scenario
+    runs: list[dict[str, Any]] = field(default_factory=list)
+    claims: list[dict[str, Any]] = field(default_factory=list)
+    #: per method: the mean row over its runs (:func:`~.experiment.aggregate`)
+    table: dict[str, dict[str, Any]] = field(default_factory=dict)
+    #: ``(method, seed) -> (domain, episode)``, kept only when asked (to write each run's files)
+    episodes: dict[tuple[str, int], tuple[Any, Any]] = field(default_factory=dict)
+    #: ``method -> (episode, planners, summary)`` of the planned runs, kept with the episodes
+    planned: dict[str, tuple] = field(default_factory=dict)
+
+
+def _run_row(scenario: Scenario, method: str, seed: int, summary: Mapping[str, Any], planners=None) -> dict:
+    switches, missed = miscoordinated_switches(planners) if planners else (0, 0)
+    return {
+        "scenario": scenario.name,
+        "humans": scenario.humans,
+        "method": method,
+        "seed": seed,
+        "player_1_cost": summary["scored_player_costs"][0],
+        "player_2_cost": summary["scored_player_costs"][1],
+        "team_cost": summary["scored_team_cost"],
+        "raw_player_1_cost": summary["player_costs"][0],
+        "raw_player_2_cost": summary["player_costs"][1],
+        "raw_team_cost": summary["team_cost"],
+        "success": int(summary["success"]),
+        "collisions": summary["collisions"],
+        "clean": int(summary["success"] and summary["collisions"] == 0),
+        "min_human_distance": summary["min_human_distance"],
+        "time_to_goal": summary["time_to_goal"],
+        "switches": switches,
+        "miscoordinated": missed,
+    }
+
+
+def run_scenario(
+    scenario: Scenario,
+    domain_factory: Callable[..., Any],
+    base: Mapping[str, float],
+    solver_factory: Callable[[], Any],
+    paper_solver_factory: Callable[[], Any] | None,
+    *,
+    random_seeds: int,
+    variants: bool = True,
+    keep: bool = False,
+) -> ScenarioResult:
+    """Every method on one scenario (see the module docstring).
+
+    ``variants=False`` skips the planners without cost-to-go and with the paper's solver
+    (the sensitivity analysis needs only the claims); ``keep=True`` keeps every episode.
+    """
+    parameters = scenario.parameters(base)
+
+    def factory(**extra: float):
+        return lambda: domain_factory(**{**parameters, **extra})
+
+    result = ScenarioResult(scenario)
+    summaries: dict[str, list[dict]] = {}
+
+    def record(method: str, seed: int, domain, episode, planners=None) -> dict:
+        summary = summarize(domain, episode)
+        summaries.setdefault(method, []).append(summary)
+        result.runs.append(_run_row(scenario, method, seed, summary, planners))
+        if keep:
+            result.episodes[(method, seed)] = (domain, episode)
+        return summary
+
+    for cadence in RANDOM_CADENCES:
+        method = "random" if cadence == 5 else f"random every {cadence}"
+        for s in range(random_seeds):
+            seed = random_seeds * scenario.seeds_from + s
+            record(method, seed, *run_random(factory(), seed=seed, cadence=cadence))
+    for name, roles in STATIC_PAIRS.items():
+        record(name, 0, *run_static(factory(), roles))
+    planned: dict[str, tuple] = {}
+    plans: list[tuple[str, Any, Callable[[], Any], dict[str, float]]] = [
+        ("open-loop", "open-loop", solver_factory, {}),
+        ("closed-loop", "closed-loop", solver_factory, {}),
+    ]
+    if variants and parameters.get("cost_to_go", 0) != 0:
+        plans += [
+            ("open-loop, no cost-to-go", "open-loop", solver_factory, {"cost_to_go": 0.0}),
+            ("closed-loop, no cost-to-go", "closed-loop", solver_factory, {"cost_to_go": 0.0}),
+        ]
+    if variants and paper_solver_factory is not None:
+        plans += [
+            (f"open-loop, {PAPER_SOLVER}", "open-loop", paper_solver_factory, {}),
+            (f"closed-loop, {PAPER_SOLVER}", "closed-loop", paper_solver_factory, {}),
+        ]
+    for method, mode, solvers, extra in plans:
+        domain, episode, planners = run_planners(factory(**extra), mode, solvers, seed=scenario.seeds_from)
+        summary = record(method, scenario.seeds_from, domain, episode, planners)
+        planned[method] = (episode, planners, summary)
+    result.table = {method: aggregate(method, runs) for method, runs in summaries.items()}
+    result.claims = evaluate_runs(result.table, planned["open-loop"], planned["closed-loop"])
+    if keep:
+        result.planned = planned
+    return result
+
+
+#: What the forked suite workers run (set before the pool starts; fork shares it, nothing is pickled).
+_JOB: dict[str, Any] = {}
+
+
+def _run_job(scenario: Scenario) -> ScenarioResult:
+    job = _JOB
+    return run_scenario(
+        scenario,
+        job["domain_factory"],
+        job["base"],
+        job["solver_factory"],
+        job["paper_solver_factory"],
+        random_seeds=job["random_seeds"],
+        variants=job["variants"],
+    )
+
+
+def run_suite(
+    scenarios: Sequence[Scenario],
+    domain_factory: Callable[..., Any],
+    base: Mapping[str, float],
+    solver_factory: Callable[[], Any],
+    paper_solver_factory: Callable[[], Any] | None,
+    *,
+    random_seeds: int = 5,
+    variants: bool = True,
+    workers: int = 1,
+    log=sys.stderr,
+    describe: Callable[[ScenarioResult], str] | None = None,
+) -> list[ScenarioResult]:
+    """:func:`run_scenario` on each scenario, in ``workers`` processes, a progress line per scenario on ``log``.
+
+    Workers are forked (they inherit the factories; nothing is pickled but the scenarios
+    and their results); where fork is unsafe (a threaded process, not Linux) the suite runs
+    in this process. The results are in the order of ``scenarios`` whatever the workers do.
+    """
+    from egta_core.executors import local_pool, start_method
+
+    start = time.perf_counter()
+    _JOB.clear()
+    _JOB.update(
+        domain_factory=domain_factory,
+        base=dict(base),
+        solver_factory=solver_factory,
+        paper_solver_factory=paper_solver_factory,
+        random_seeds=random_seeds,
+        variants=variants,
+    )
+    describe = describe or _describe
+    results: dict[int, ScenarioResult] = {}
+
+    def report(result: ScenarioResult) -> None:
+        results[result.scenario.index] = result
+        print(
+            f"scenario {result.scenario.name} ({len(results)} of {len(scenarios)}): {describe(result)} "
+            f"({time.perf_counter() - start:.1f} s)",
+            file=log,
+            flush=True,
+        )
+
+    try:
+        if workers > 1 and len(scenarios) > 1 and start_method() == "fork":
+            import concurrent.futures
+
+            pool = local_pool(min(workers, len(scenarios)))
+            try:
+                futures = [pool.submit(_run_job, scenario) for scenario in scenarios]
+                for future in concurrent.futures.as_completed(futures):
+                    report(future.result())
+            finally:
+                pool.shutdown(wait=True, cancel_futures=True)
+        else:
+            for scenario in scenarios:
+                report(_run_job(scenario))
+    finally:
+        _JOB.clear()
+    order = {scenario.index: n for n, scenario in enumerate(scenarios)}
+    return sorted(results.values(), key=lambda r: order[r.scenario.index])
+
+
+def _describe(result: ScenarioResult) -> str:
+    clean = {r["method"]: r["clean"] for r in result.runs if r["method"] in ("open-loop", "closed-loop")}
+    return f"{result.scenario.humans} human(s); " + ", ".join(
+        f"{method} {'arrived, no collision' if ok else 'FAILED or collided'}" for method, ok in clean.items()
+    )
+
+
+#: The numbers :func:`method_summary` reports per method, each with a 95 % interval.
+SUMMARY_MEASURES = ("player_1_cost", "player_2_cost", "team_cost", "collisions", "time_to_goal")
+
+
+def method_summary(results: Sequence[ScenarioResult]) -> list[dict[str, Any]]:
+    """Per method: the mean over scenarios of each measure, with a 95 % Student-t interval (clipped at 0).
+
+    A scenario's value is the mean over its seeds (the scenario is the unit, so seeds of one
+    scenario are not counted as independent). ``time_to_goal`` averages the runs that
+    arrived. ``success_rate`` and ``clean_rate`` (arrived with no collision) count runs, with
+    a Wilson interval.
+    """
+    methods: dict[str, list[dict]] = {}
+    for result in results:
+        for row in result.runs:
+            methods.setdefault(row["method"], []).append(row)
+    out = []
+    for method, rows in methods.items():
+        entry: dict[str, Any] = {"method": method, "scenarios": len({r["scenario"] for r in rows}), "runs": len(rows)}
+        for measure in SUMMARY_MEASURES:
+            per_scenario: dict[str, list[float]] = {}
+            for r in rows:
+                per_scenario.setdefault(r["scenario"], []).append(float(r[measure]))
+            values = [float(np.nanmean(v)) if np.isfinite(v).any() else np.nan for v in per_scenario.values()]
+            mean, low, high = mean_interval(values)
+            low = max(low, 0.0) if np.isfinite(low) else low  # every measure is >= 0
+            entry |= {measure: mean, f"{measure}_low": low, f"{measure}_high": high}
+        for measure in ("success", "clean"):
+            rate, low, high = proportion_interval(sum(int(r[measure]) for r in rows), len(rows))
+            entry |= {f"{measure}_rate": rate, f"{measure}_rate_low": low, f"{measure}_rate_high": high}
+        planned = sum(r["switches"] for r in rows)
+        missed = sum(r["miscoordinated"] for r in rows)
+        entry |= {"switches": planned, "miscoordinated": missed}
+        out.append(entry)
+    return out
+
+
+def claim_fractions(results: Sequence[ScenarioResult]) -> list[dict[str, Any]]:
+    """For each claim: in how many scenarios it applies and in how many it holds (empty for no scenarios)."""
+    if not results:
+        return []
+    out = []
+    for index, claim in enumerate(CLAIMS):
+        applies = [r.claims[index] for r in results if r.claims[index]["applies"]]
+        holds = sum(c["holds"] for c in applies)
+        out.append({"claim": claim, "holds": holds, "applies": len(applies), "scenarios": len(results)})
+    return out

@@ -1,0 +1,76 @@
+import io
+
+import numpy as np
+import pytest
+
+from egta_core.api import default_host
+from egtakit_domains.collaborative_transport import CollaborativeTransport
+from egtakit_domains.collaborative_transport.claims import CLAIMS
+from egtakit_domains.collaborative_transport.reproduce import sensitivity_scenarios, suite_markdown
+from egtakit_domains.collaborative_transport.scenarios import suite
+from egtakit_domains.collaborative_transport.suite import (
+    RUN_COLUMNS,
+    claim_fractions,
+    method_summary,
+    paper_solver,
+    run_suite,
+)
+
+
+def solver():
+    return default_host().solver("pure-or-least-regret")
+
+
+@pytest.fixture(scope="module")
+def results():
+    base = CollaborativeTransport().parameters
+    return run_suite(suite(3), CollaborativeTransport, base, solver, paper_solver, workers=2, log=io.StringIO())
+
+
+def test_one_row_per_scenario_method_and_seed(results):
+    runs = [row for result in results for row in result.runs]
+    assert all(tuple(row) == RUN_COLUMNS for row in runs)
+    keys = {(r["scenario"], r["method"], r["seed"]) for r in runs}
+    assert len(keys) == len(runs) == 3 * (2 * 5 + 4 + 6)
+    seeds = {r["seed"] for r in runs if r["scenario"] == "suite-002" and r["method"] == "random"}
+    assert seeds == set(range(10, 15))  # random seeds differ from scenario to scenario
+    assert [r.scenario.name for r in results] == ["suite-000", "suite-001", "suite-002"]  # order kept
+
+
+def test_a_run_that_never_arrives_never_scores_below_one_that_does(results):
+    runs = [row for result in results for row in result.runs]
+    arrived = [r for r in runs if r["success"]]
+    failed = [r for r in runs if not r["success"]]
+    assert failed  # static F/F never arrives
+    for key in ("player_1_cost", "player_2_cost", "team_cost"):
+        assert min(r[key] for r in failed) > max(r[key] for r in arrived)
+
+
+def test_the_summary_gives_each_method_its_mean_and_interval_over_scenarios(results):
+    rows = {r["method"]: r for r in method_summary(results)}
+    assert len(rows) == 12 and all(r["scenarios"] == 3 for r in rows.values())
+    closed = rows["closed-loop"]
+    per_scenario = [next(r["player_1_cost"] for r in result.runs if r["method"] == "closed-loop") for result in results]
+    assert closed["player_1_cost"] == pytest.approx(np.mean(per_scenario))
+    assert closed["player_1_cost_low"] < closed["player_1_cost"] < closed["player_1_cost_high"]
+    assert rows["static F/F"]["success_rate"] == 0 and rows["static F/F"]["success_rate_high"] > 0
+    assert closed["miscoordinated"] == 0 and closed["switches"] > 0
+    assert "| closed-loop |" in suite_markdown(list(rows.values()), 3)
+
+
+def test_claims_are_counted_over_the_scenarios_where_they_apply(results):
+    fractions = claim_fractions(results)
+    assert [f["claim"] for f in fractions] == list(CLAIMS)
+    for index, f in enumerate(fractions):
+        assert f["applies"] == sum(r.claims[index]["applies"] for r in results)
+        assert f["holds"] == sum(r.claims[index]["holds"] for r in results)
+        assert 0 <= f["holds"] <= f["applies"] <= 3
+
+
+def test_sensitivity_changes_one_parameter_by_20_percent_each():
+    changes = sensitivity_scenarios(["goal_gain", "control_cost"])
+    assert [c.label for c in changes] == ["goal_gain -20%", "goal_gain +20%", "control_cost -20%", "control_cost +20%"]
+    base = CollaborativeTransport().parameters
+    lowered = changes[2].parameters(base)
+    assert lowered["robot1_control_cost"] == lowered["robot2_control_cost"] == pytest.approx(0.8 * 1.41)
+    assert all(c.seeds_from == 0 for c in changes)  # the paper's scenario's seeds
