@@ -4,7 +4,8 @@ Measures, in one process (median of repeats): one closed-loop replan (build the 
 meta-game with k=3, T_rs=5 from the initial state, solve it, select), the build alone
 with prefix sharing, the same build simulating each profile on its own (the naive
 baseline), and a whole closed-loop episode (T=100, both robots planning). Each with the
-paper's solver (replicator dynamics) and with the planner's default, pure-then-replicator.
+paper's solver (replicator dynamics), with pure-then-replicator and with the planner's default,
+pure-or-least-regret.
 
 Usage::
 
@@ -52,7 +53,7 @@ def main() -> int:
     rows.append(("build 8x8 (k=3, T_rs=5), prefix sharing", build, None))
     rows.append(("build 8x8, naive (each profile alone)", naive, naive / build))
     rows.append(("build 8x8, prefix sharing, numpy reference simulator", numpy_build, numpy_build / build))
-    for name in ("replicator-dynamics", "pure-then-replicator"):
+    for name in ("replicator-dynamics", "pure-then-replicator", "pure-or-least-regret"):
         solver = host.solver(name)
 
         def replan(solver=solver):
