@@ -18,10 +18,12 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from egta_core.contracts import SolvesRoleSymmetric, implements
 from egta_core.errors import EgtaError
-from egta_core.formats import load_game
+from egta_core.formats import AnyGame, load_game
 from egta_core.game import MetaGame
 from egta_core.plugins import PluginHost, load_plugins
+from egta_core.rsgame import RoleSymmetricGame
 from egta_core.solver import EQUILIBRIUM_TOLERANCE, Solver, SolverResult, run_solver
 
 if TYPE_CHECKING:
@@ -37,8 +39,8 @@ def default_host() -> PluginHost:
     return load_plugins()
 
 
-def _game(game: MetaGame | str | Path) -> MetaGame:
-    return game if isinstance(game, MetaGame) else load_game(game)
+def _game(game: AnyGame | str | Path) -> AnyGame:
+    return game if isinstance(game, MetaGame | RoleSymmetricGame) else load_game(game)
 
 
 def _solver(solver: str | Solver, options: dict[str, Any], host: PluginHost) -> Solver:
@@ -50,23 +52,26 @@ def _solver(solver: str | Solver, options: dict[str, Any], host: PluginHost) -> 
 
 
 def solve(
-    game: MetaGame | str | Path,
+    game: AnyGame | str | Path,
     solver: str | Solver = DEFAULT_SOLVER,
     *,
     seed: int = 0,
     time_limit: float | None = None,
     tolerance: float = EQUILIBRIUM_TOLERANCE,
     host: PluginHost | None = None,
+    full_game: RoleSymmetricGame | str | Path | None = None,
     **options: Any,
 ) -> SolverResult:
     """Solve ``game`` (a game or a file) with one solver, scored by the core.
 
     Parameters
     ----------
-    game : MetaGame or path
+    game : MetaGame, RoleSymmetricGame or path
         The game, or a ``.csv`` / ``.nfg`` / ``.json`` file.
     solver : str or Solver
         A registered name (``egta solvers``) or a solver object.
+    full_game : RoleSymmetricGame or path, optional
+        When ``game`` is a reduction of it: each answer's regret there too (``full_regret``).
     seed : int
         Seed for every random choice.
     time_limit : float, optional
@@ -85,22 +90,48 @@ def solve(
     """
     host = host or default_host()
     return run_solver(
-        _solver(solver, dict(options), host), _game(game), seed=seed, time_limit=time_limit, tolerance=tolerance
+        _solver(solver, dict(options), host),
+        _game(game),
+        seed=seed,
+        time_limit=time_limit,
+        tolerance=tolerance,
+        full_game=_full_game(full_game),
     )
 
 
-def result_columns(game: MetaGame) -> list[str]:
-    """The labelled columns of :func:`compare` and ``egta solve --format csv``."""
+def _full_game(game: RoleSymmetricGame | str | Path | None) -> RoleSymmetricGame | None:
+    if game is None:
+        return None
+    loaded = _game(game)
+    if not isinstance(loaded, RoleSymmetricGame):
+        raise EgtaError("the full game must be a role-symmetric game (a gameanalysis .json or a count-column .csv)")
+    return loaded
+
+
+def result_columns(game: AnyGame) -> list[str]:
+    """The labelled columns of :func:`compare` and ``egta solve --format csv``.
+
+    For a role-symmetric game the "players" are the roles (``probability:<role>:<strategy>`` is
+    the role's mixture, or its share of players on a count profile) and ``count:<role>:<strategy>``
+    columns give a pure answer's count profile (empty for mixtures); ``full_regret`` is the regret
+    in the full game when a reduction was solved with one.
+    """
     columns = ["solver", "equilibrium"]
     for player, labels in zip(game.players, game.strategies, strict=True):
         columns += [f"probability:{player}:{label}" for label in labels]
+    if isinstance(game, RoleSymmetricGame):
+        for role, labels in zip(game.roles, game.strategies, strict=True):
+            columns += [f"count:{role}:{label}" for label in labels]
     columns += [f"cost:{p}" for p in game.players] + [f"regret:{p}" for p in game.players]
-    return columns + ["regret", "concept", "concept_gap", "pure", "converged", "seconds", "status", "message"]
+    columns += ["regret"] + (["full_regret"] if isinstance(game, RoleSymmetricGame) else [])
+    return columns + ["concept", "concept_gap", "pure", "converged", "seconds", "status", "message"]
 
 
-def result_rows(game: MetaGame, results: Sequence[SolverResult]) -> list[list[Any]]:
+def result_rows(game: AnyGame, results: Sequence[SolverResult]) -> list[list[Any]]:
     """One row per (solver, equilibrium) in :func:`result_columns` order; a solver with none gets one empty row."""
-    width = sum(game.shape) + 2 * game.num_players
+    role_symmetric = isinstance(game, RoleSymmetricGame)
+    counts_width = sum(game.shape) if role_symmetric else 0
+    width = sum(game.shape) + counts_width + 2 * len(game.players)
     rows: list[list[Any]] = []
     for result in results:
         message = "; ".join(([result.message] if result.message else []) + list(result.notes))
@@ -108,16 +139,24 @@ def result_rows(game: MetaGame, results: Sequence[SolverResult]) -> list[list[An
             rows.append(
                 [result.solver, None]
                 + [math.nan] * width
-                + [math.nan, result.concept, math.nan, None, result.converged, result.seconds, result.status, message]
+                + [math.nan] * (2 if role_symmetric else 1)
+                + [result.concept, math.nan, None, result.converged, result.seconds, result.status, message]
             )
         for index, equilibrium in enumerate(result.equilibria):
+            counts: list[Any] = []
+            if role_symmetric:
+                counts = (
+                    [int(c) for c in equilibrium.counts] if equilibrium.counts is not None else [None] * counts_width
+                )
             rows.append(
                 [result.solver, index]
                 + [float(v) for s in equilibrium.strategies for v in s]
+                + counts
                 + [float(c) for c in equilibrium.costs]
                 + [float(r) for r in equilibrium.player_regrets]
+                + [equilibrium.regret]
+                + ([equilibrium.full_regret] if role_symmetric else [])
                 + [
-                    equilibrium.regret,
                     result.concept,
                     equilibrium.concept_gap,
                     equilibrium.is_pure,
@@ -131,19 +170,20 @@ def result_rows(game: MetaGame, results: Sequence[SolverResult]) -> list[list[An
 
 
 def run_many(
-    game: MetaGame,
+    game: AnyGame,
     solvers: Sequence[str | Solver] | None,
     *,
     seed: int = 0,
     time_limit: float | None = 60.0,
     tolerance: float = EQUILIBRIUM_TOLERANCE,
     host: PluginHost | None = None,
+    full_game: RoleSymmetricGame | None = None,
 ) -> list[SolverResult]:
     """Run each solver once (a repeated name runs once); ``None``: every installed solver that supports the game."""
     host = host or default_host()
     game.require_complete("solving")
     if solvers is None:
-        chosen: list[Solver] = [s for s in (host.solver(e.name) for e in host.solvers) if s.supports(game)]
+        chosen: list[Solver] = [s for s in (host.solver(e.name) for e in host.solvers) if _accepts(s, game)]
         if not chosen:
             raise EgtaError("no installed solver supports this game (see 'egta solvers')")
     else:
@@ -154,17 +194,26 @@ def run_many(
                 continue
             seen.add(key)
             chosen.append(_solver(item, {}, host))
-    return [run_solver(s, game, seed=seed, time_limit=time_limit, tolerance=tolerance) for s in chosen]
+    return [
+        run_solver(s, game, seed=seed, time_limit=time_limit, tolerance=tolerance, full_game=full_game) for s in chosen
+    ]
+
+
+def _accepts(solver: Solver, game: AnyGame) -> bool:
+    if isinstance(game, RoleSymmetricGame):
+        return implements(solver, SolvesRoleSymmetric)
+    return solver.supports(game)
 
 
 def compare(
-    game: MetaGame | str | Path,
+    game: AnyGame | str | Path,
     solvers: Sequence[str | Solver] | None = None,
     *,
     seed: int = 0,
     time_limit: float | None = 60.0,
     tolerance: float = EQUILIBRIUM_TOLERANCE,
     host: PluginHost | None = None,
+    full_game: RoleSymmetricGame | str | Path | None = None,
 ) -> pandas.DataFrame:
     """Run several solvers on one game; one row per solver × equilibrium, scored the same way.
 
@@ -182,6 +231,8 @@ def compare(
         As in :func:`solve`.
     host : PluginHost, optional
         As in :func:`solve`.
+    full_game : RoleSymmetricGame or path, optional
+        As in :func:`solve`.
 
     Returns
     -------
@@ -195,7 +246,12 @@ def compare(
     import pandas
 
     game = _game(game)
-    results = run_many(game, solvers, seed=seed, time_limit=time_limit, tolerance=tolerance, host=host)
+    results = run_many(
+        game, solvers, seed=seed, time_limit=time_limit, tolerance=tolerance, host=host, full_game=_full_game(full_game)
+    )
     frame = pandas.DataFrame(result_rows(game, results), columns=result_columns(game))
     frame["equilibrium"] = frame["equilibrium"].astype("Int64")
+    for column in frame.columns:
+        if column.startswith("count:"):
+            frame[column] = frame[column].astype("Int64")
     return frame

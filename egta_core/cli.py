@@ -5,8 +5,9 @@ Stable forms (scripts depend on them)::
     egta plugins [--format table|json]
     egta solvers
     egta domains [--params DOMAIN]
-    egta solve GAME [--solver NAME[:key=value,...]]... [--seed N] [--format table|csv|json]
+    egta solve GAME [--solver NAME[:key=value,...]]... [--seed N] [--format table|csv|json] [--full GAME]
     egta convert IN OUT
+    egta reduce GAME (--dpr N[,N...] | --hr N[,N...]) -o OUT [--needed]
     egta game DOMAIN [--k K] [--steps-per-role S] [--param name=value]... -o GAME
     egta plan DOMAIN [--mode open-loop|closed-loop|random] [--solver NAME[:key=value,...]] [--k K]
               [--steps-per-role S] [--horizon T] [--seed N] [--param name=value]... --out DIR
@@ -55,11 +56,11 @@ from egta_core.contracts import (
     implements,
 )
 from egta_core.errors import EgtaError, GameFormatError, PluginBugError
-from egta_core.formats import SUFFIXES, load_game, save_game
-from egta_core.game import MetaGame
+from egta_core.formats import SUFFIXES, AnyGame, load_game, save_game
 from egta_core.options import convert_options, parse_spec
 from egta_core.plugins import BLOCK_VARIABLE, STRICT_VARIABLE, PluginHost, load_plugins
 from egta_core.registry import Registry, missing_optional
+from egta_core.rsgame import RoleSymmetricGame
 from egta_core.solver import EQUILIBRIUM_TOLERANCE, Solver, SolverResult
 
 EXIT_OK = 0
@@ -163,7 +164,9 @@ def _build_parser() -> argparse.ArgumentParser:
         help="solve a meta-game with one or more solvers",
         description="Solve GAME (a .csv, .nfg or .json file) with the chosen solvers, or every solver that "
         "supports it, and print one row per (solver, equilibrium). Every profile is scored by the same "
-        "regret computation, whatever solver found it. Exits 1 when no solver produced a profile.",
+        "regret computation, whatever solver found it. A role-symmetric GAME (a gameanalysis .json, or a .csv "
+        "with count:<role>:<strategy> columns) gets one column per role: a count profile or the role's "
+        "mixture. Exits 1 when no solver produced a profile.",
         epilog="examples:\n  egta solve game.nfg\n  egta solve game.csv --solver replicator-dynamics:starts=16 "
         "--solver vertex-enumeration --format json",
         formatter_class=formatter,
@@ -190,6 +193,36 @@ def _build_parser() -> argparse.ArgumentParser:
         type=_tolerance,
         default=EQUILIBRIUM_TOLERANCE,
         help=f"regret at or below which a profile is an equilibrium (default: {EQUILIBRIUM_TOLERANCE:g})",
+    )
+    solve.add_argument(
+        "--full",
+        metavar="GAME",
+        help="when GAME is a reduced role-symmetric game (egta reduce): the full game, to report each answer's "
+        "regret there too (column 'full regret')",
+    )
+
+    reduce = commands.add_parser(
+        "reduce",
+        help="reduce a role-symmetric game's player counts (DPR or HR)",
+        description="Read a role-symmetric GAME (a gameanalysis .json or a count-column .csv) and write its "
+        "deviation-preserving (--dpr) or hierarchical (--hr) reduction to OUT: N players per role, one number "
+        "per role, comma-separated. Only exact reductions are computed: DPR of a role from N_r to n_r players "
+        "needs (N_r-1)/(n_r-1) whole (and N_r/n_r whole when there are several roles), HR needs N_r/n_r "
+        "whole; any other count is refused (exit 2). GAME needs costs only for the profiles the reduction reads; "
+        "--needed writes those profiles (to simulate) instead of reducing.",
+        epilog="examples:\n  egta reduce game.json --dpr 4 -o game.dpr4.json\n"
+        "  egta reduce market.csv --hr 2,3 -o market.hr.csv\n  egta reduce game.json --dpr 4 --needed -o needed.csv",
+        formatter_class=formatter,
+    )
+    reduce.add_argument("game", metavar="GAME", help="role-symmetric game file: .json (gameanalysis) or .csv")
+    which = reduce.add_mutually_exclusive_group(required=True)
+    which.add_argument("--dpr", metavar="N[,N...]", help="deviation-preserving reduction to N players per role")
+    which.add_argument("--hr", metavar="N[,N...]", help="hierarchical reduction to N players per role")
+    reduce.add_argument("-o", "--output", required=True, metavar="OUT", help="output file: .json or .csv")
+    reduce.add_argument(
+        "--needed",
+        action="store_true",
+        help="write the full-game count profiles the reduction reads (a .csv of count: columns), not the reduction",
     )
 
     convert = commands.add_parser(
@@ -509,6 +542,8 @@ def _result_json(result: SolverResult) -> dict[str, Any]:
                 "regret": e.regret,
                 "player_regrets": e.player_regrets.tolist(),
                 "concept_gap": e.concept_gap,
+                **({"counts": e.counts.tolist()} if e.counts is not None else {}),
+                **({"full_regret": e.full_regret} if not math.isnan(e.full_regret) else {}),
             }
             for e in result.equilibria
         ],
@@ -533,13 +568,22 @@ def _command_solve(host: PluginHost, args: argparse.Namespace) -> int:
 
     game = load_game(args.game)
     game.require_complete("solving")
+    full_game = _load_full_game(args.full, game) if args.full else None
     solvers: list[Solver] | None = None
     if args.solver:
         specs = list(dict.fromkeys(args.solver))  # a repeated --solver runs once
         solvers = [_solver_factory(host, spec)() for spec in specs]
     if args.format == "table":
         print(f"solving {args.game} ...", file=sys.stderr, flush=True)
-    results = run_many(game, solvers, seed=args.seed, time_limit=args.time_limit, tolerance=args.tolerance, host=host)
+    results = run_many(
+        game,
+        solvers,
+        seed=args.seed,
+        time_limit=args.time_limit,
+        tolerance=args.tolerance,
+        host=host,
+        full_game=full_game,
+    )
     status = EXIT_OK if any(r.equilibria for r in results) else EXIT_INCOMPLETE
     if args.format == "json":
         print(json.dumps({"game": _game_json(game), "results": [_result_json(r) for r in results]}, indent=1))
@@ -557,22 +601,54 @@ def _command_solve(host: PluginHost, args: argparse.Namespace) -> int:
     return status
 
 
-def _game_json(game: MetaGame) -> dict[str, Any]:
-    return {"players": list(game.players), "strategies": [list(s) for s in game.strategies], "shape": list(game.shape)}
+def _load_full_game(path: str, game: AnyGame) -> RoleSymmetricGame:
+    full = load_game(path)
+    if not isinstance(game, RoleSymmetricGame) or not isinstance(full, RoleSymmetricGame):
+        raise EgtaError(f"--full {path}: scoring in a full game needs a role-symmetric GAME and full game")
+    return full
 
 
-def _print_solve_table(game: MetaGame, results: Sequence[SolverResult]) -> None:
+def _game_json(game: AnyGame) -> dict[str, Any]:
+    info: dict[str, Any] = {
+        "players": list(game.players),
+        "strategies": [list(s) for s in game.strategies],
+        "shape": list(game.shape),
+    }
+    if isinstance(game, RoleSymmetricGame):
+        info["roles"] = list(game.roles)
+        info["role_players"] = list(game.role_players)
+    return info
+
+
+def _count_text(counts: np.ndarray, labels: Sequence[str]) -> str:
+    return ", ".join(f"{labels[k]} x{int(c)}" for k, c in enumerate(counts) if c)
+
+
+def _print_solve_table(game: AnyGame, results: Sequence[SolverResult]) -> None:
     players = list(game.players)
+    role_symmetric = isinstance(game, RoleSymmetricGame)
+    full = role_symmetric and any(not math.isnan(e.full_regret) for r in results for e in r.equilibria)
     rows: list[list[object]] = []
     for r in results:
         if not r.equilibria:
-            rows.append([r.solver, "-"] + ["-"] * (2 * len(players)) + ["-", r.converged, f"{r.seconds:.4f}", r.status])
+            rows.append(
+                [r.solver, "-"]
+                + ["-"] * (2 * len(players))
+                + ["-"] * (2 if full else 1)
+                + [r.converged, f"{r.seconds:.4f}", r.status]
+            )
         for k, e in enumerate(r.equilibria):
+            if e.counts is not None and isinstance(game, RoleSymmetricGame):
+                shown = [_count_text(e.counts[game.role_slice(i)], game.strategies[i]) for i in range(game.num_roles)]
+            else:
+                shown = [_support_text(s, game.strategies[i]) for i, s in enumerate(e.strategies)]
             rows.append(
                 [r.solver, k]
-                + [_support_text(s, game.strategies[i]) for i, s in enumerate(e.strategies)]
+                + shown
                 + [f"{c:.6g}" for c in e.costs]
-                + [f"{e.regret:.2e}", r.converged, f"{r.seconds:.4f}", r.status]
+                + [f"{e.regret:.2e}"]
+                + ([f"{e.full_regret:.2e}" if not math.isnan(e.full_regret) else "-"] if full else [])
+                + [r.converged, f"{r.seconds:.4f}", r.status]
             )
     print(f"{game!r}")
     sys.stdout.write(
@@ -580,7 +656,9 @@ def _print_solve_table(game: MetaGame, results: Sequence[SolverResult]) -> None:
             ["solver", "eq"]
             + players
             + [f"cost:{p}" for p in players]
-            + ["max regret", "converged", "seconds", "status"],
+            + ["max regret"]
+            + (["full regret"] if full else [])
+            + ["converged", "seconds", "status"],
             rows,
         )
     )
@@ -793,6 +871,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args.command == "convert":
             return _command_convert(args)
+        if args.command == "reduce":
+            from egta_core.reduce_command import command_reduce
+
+            return command_reduce(args)
         if args.command == "cache":
             return _command_cache(args)
         host = load_plugins()

@@ -31,6 +31,7 @@ protocol                    member                               without it
 :class:`DescribesParameters`  ``factory.parameter_info()``       ``egta domains --params`` lists no parameters
 :class:`Preparable`         ``solver.prepare()``                 nothing is set up before the timed call
 :class:`DeclaresConcept`    ``solver.concept``                   answers are judged as Nash equilibria
+:class:`SolvesRoleSymmetric`  ``solver.solve_role_symmetric(...)``  the solver does not take role-symmetric games
 ==========================  ===================================  ===========================================
 """
 
@@ -47,6 +48,7 @@ import numpy as np
 if TYPE_CHECKING:
     from egta_core.episode import Episode
     from egta_core.game import MetaGame
+    from egta_core.rsgame import RoleSymmetricGame
 
 
 @functools.cache
@@ -352,6 +354,23 @@ class DeclaresConcept(Protocol):
 
 
 @runtime_checkable
+class SolvesRoleSymmetric(Protocol):
+    """Optional on a solver: it solves :class:`~egta_core.rsgame.RoleSymmetricGame` games too.
+
+    :func:`~egta_core.solver.run_solver` calls ``solve_role_symmetric`` for a role-symmetric
+    game (``solve`` is for normal-form games only). The output's ``profiles`` are role
+    mixtures (one probability vector per role, every player of a role playing it) and its
+    ``count_profiles`` pure count profiles (one count vector over all strategies each); the
+    core scores both in the role-symmetric game. A solver without it is reported as
+    ``unsupported`` on role-symmetric games.
+    """
+
+    def solve_role_symmetric(self, game: RoleSymmetricGame, *, seed: int, deadline: float | None) -> Any:
+        """A :class:`~egta_core.solver.SolverOutput` of role mixtures and/or count profiles."""
+        ...
+
+
+@runtime_checkable
 class PlanningProvider(Protocol):
     """A role provider that plans (:class:`~egta_core.planner.RecedingHorizonPlanner`).
 
@@ -387,6 +406,7 @@ __all__ = [
     "ProfileEvaluator",
     "Simulator",
     "SolutionConcept",
+    "SolvesRoleSymmetric",
     "TerminalCost",
     "Versioned",
     "implements",

@@ -20,19 +20,36 @@ least ``t + 256``) to follow, so a start that cycles does not hold the rest to
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
 from egta_core.game import MetaGame, deviation_costs
+from egta_core.rsgame import RoleSymmetricGame
 from egta_core.solver import SolverOutput
 
 
 def batch_regrets(costs: np.ndarray, batch: list[np.ndarray]) -> np.ndarray:
     """Regret of each profile in a batch; ``batch[i]`` has shape ``(R, |S_i|)``; returns ``(R,)``."""
-    deviations = deviation_costs(costs, batch)
+    return _regrets(deviation_costs(costs, batch), batch)
+
+
+def _regrets(deviations: list[np.ndarray], batch: list[np.ndarray]) -> np.ndarray:
     regrets = [np.einsum("rs,rs->r", d, m) - d.min(axis=1) for d, m in zip(deviations, batch, strict=True)]
     return np.max(regrets, axis=0)
+
+
+def batch_deviations(game: MetaGame | RoleSymmetricGame) -> Callable[[list[np.ndarray]], list[np.ndarray]]:
+    """The batched deviation-cost function of either kind of game (entry ``i``: shape ``(R, |S_i|)``).
+
+    For a :class:`~egta_core.rsgame.RoleSymmetricGame` the entries are roles and the profiles
+    role mixtures.
+    """
+    if isinstance(game, RoleSymmetricGame):
+        return game.deviation_costs_batch
+    costs = np.ascontiguousarray(game.costs)
+    return lambda batch: deviation_costs(costs, batch)
 
 
 class IterativeSolver:
@@ -89,11 +106,11 @@ class IterativeSolver:
         return True
 
     # -- to be written by subclasses -------------------------------------------------
-    def start(self, game: MetaGame, rng: np.random.Generator) -> Any:
+    def start(self, game: MetaGame | RoleSymmetricGame, rng: np.random.Generator) -> Any:
         """The initial state for ``self.starts`` starts."""
         raise NotImplementedError
 
-    def step(self, game: MetaGame, state: Any, iteration: int) -> Any:
+    def step(self, game: MetaGame | RoleSymmetricGame, state: Any, iteration: int) -> Any:
         """One update of every start."""
         raise NotImplementedError
 
@@ -102,7 +119,7 @@ class IterativeSolver:
         raise NotImplementedError
 
     # -- the loop ---------------------------------------------------------------------
-    def initial_profiles(self, game: MetaGame, rng: np.random.Generator) -> list[np.ndarray]:
+    def initial_profiles(self, game: MetaGame | RoleSymmetricGame, rng: np.random.Generator) -> list[np.ndarray]:
         """``starts`` seeded initial profiles: Dirichlet(1) draws, the first uniform if ``uniform_start``."""
         batch = []
         for size in game.shape:
@@ -112,16 +129,16 @@ class IterativeSolver:
             batch.append(mixes)
         return batch
 
-    def solve(self, game: MetaGame, *, seed: int, deadline: float | None) -> SolverOutput:
-        """Run the dynamics; see the module docstring."""
+    def solve(self, game: MetaGame | RoleSymmetricGame, *, seed: int, deadline: float | None) -> SolverOutput:
+        """Run the dynamics; see the module docstring (a role-symmetric game: on role mixtures)."""
         game.require_complete(f"solver {self.name!r}")
         rng = np.random.default_rng(seed)
-        costs = np.ascontiguousarray(game.costs)
+        deviate = batch_deviations(game)
         target = self.tolerance * game.cost_scale  # regret target, relative to the cost range
         state = self.start(game, rng)
         # Each start's best point so far: dynamics may pass close to an equilibrium and leave it.
         profiles = [p.copy() for p in self.current(state)]
-        regrets = batch_regrets(costs, profiles)
+        regrets = _regrets(deviate(profiles), profiles)
         iteration = 0
         stopped_by_clock = stalled = False
         limit = self.max_iterations
@@ -131,7 +148,7 @@ class IterativeSolver:
                 state = self.step(game, state, iteration)
                 iteration += 1
             now = self.current(state)
-            now_regrets = batch_regrets(costs, now)
+            now_regrets = _regrets(deviate(now), now)
             better = now_regrets < regrets
             if better.any():
                 regrets = np.where(better, now_regrets, regrets)
@@ -158,5 +175,5 @@ class IterativeSolver:
             if stalled:
                 reason += f" (stopped: no 1 % improvement in the last {self.stall_iterations})"
             notes.append(f"did not converge within the {reason}; best regret {regrets.min():.3g} > {target:.3g}")
-        output = [[profiles[i][r].copy() for i in range(game.num_players)] for r in chosen]
+        output = [[profiles[i][r].copy() for i in range(len(game.shape))] for r in chosen]
         return SolverOutput(output, converged=bool(done.size), notes=notes)

@@ -25,6 +25,7 @@ so every solver is compared on the same footing.
 
 from __future__ import annotations
 
+import dataclasses
 import multiprocessing
 import time
 import traceback
@@ -35,9 +36,10 @@ from typing import Literal, Protocol, runtime_checkable
 import numpy as np
 
 from egta_core.concepts import NASH
-from egta_core.contracts import DeclaresConcept, Preparable, SolutionConcept, implements
+from egta_core.contracts import DeclaresConcept, Preparable, SolutionConcept, SolvesRoleSymmetric, implements
 from egta_core.errors import EgtaError, InvalidProfileError
 from egta_core.game import MetaGame
+from egta_core.rsgame import RoleSymmetricGame
 
 #: What :attr:`SolverResult.status` may be.
 Status = Literal["ok", "not-converged", "timeout", "unsupported", "error"]
@@ -66,6 +68,8 @@ class SolverOutput:
     profiles: list[list[np.ndarray]]
     converged: bool = True
     notes: list[str] = field(default_factory=list)
+    #: Role-symmetric games only: pure count profiles (one count vector over all strategies each).
+    count_profiles: list[np.ndarray] = field(default_factory=list)
 
 
 @runtime_checkable
@@ -103,6 +107,15 @@ class Equilibrium:
     concept_gap : float
         The gap under the solver's solution concept; for Nash, ``regret`` divided by the game's
         cost range (:attr:`MetaGame.cost_scale`), so it does not change when costs are scaled.
+    counts : numpy.ndarray or None
+        Role-symmetric games: the count profile of a pure answer (``strategies`` then hold each
+        role's shares, counts divided by the role's players); None for mixtures.
+    full_regret : float
+        Regret in the full game when the game solved is a reduction of it
+        (``run_solver(..., full_game=...)``); NaN otherwise.
+
+    In a role-symmetric game the "players" are the roles: one entry of ``strategies``,
+    ``costs`` (per player of the role) and ``player_regrets`` per role.
     """
 
     strategies: tuple[np.ndarray, ...]
@@ -110,10 +123,14 @@ class Equilibrium:
     player_regrets: np.ndarray
     regret: float
     concept_gap: float = float("nan")
+    counts: np.ndarray | None = None
+    full_regret: float = float("nan")
 
     @property
     def is_pure(self) -> bool:
-        """Whether every player puts all its weight on one strategy."""
+        """Whether every player puts all its weight on one strategy (a count profile is pure)."""
+        if self.counts is not None:
+            return True
         return all(np.isclose(s.max(), 1.0, atol=1e-9) for s in self.strategies)
 
     def pure_profile(self) -> tuple[int, ...]:
@@ -147,6 +164,35 @@ def solution_concept(solver: object) -> SolutionConcept:
     if not implements(solver.concept, SolutionConcept):
         raise EgtaError(f"solver's concept {solver.concept!r} is not a SolutionConcept (name and gap(game, profile))")
     return solver.concept
+
+
+def score_counts(game: RoleSymmetricGame, counts: np.ndarray) -> Equilibrium:
+    """Score a pure count profile of a role-symmetric game: each role's mean cost and regret."""
+    vector = np.asarray(counts)
+    regrets = game.count_regrets(vector)
+    costs = game.count_costs(vector)
+    shares = tuple(vector[game.role_slice(r)] / game.role_players[r] for r in range(game.num_roles))
+    frozen = vector.astype(np.int64).copy()
+    for array in (*shares, costs, regrets, frozen):
+        array.flags.writeable = False
+    regret = float(regrets.max())
+    return Equilibrium(shares, costs, regrets, regret, regret / game.cost_scale, counts=frozen)
+
+
+def score_in_full_game(equilibrium: Equilibrium, full_game: RoleSymmetricGame) -> Equilibrium:
+    """``equilibrium`` (of a reduction of ``full_game``) with its regret in the full game.
+
+    A mixture is scored as it is; a count profile as the full profile it stands for (counts
+    times ``N_r / n_r``), NaN when that is not whole.
+    """
+    from egta_core.reductions import expand_counts
+
+    if equilibrium.counts is None:
+        full = full_game.regret(list(equilibrium.strategies))
+    else:
+        expanded = expand_counts(full_game, equilibrium.counts)
+        full = float("nan") if expanded is None else float(full_game.count_regrets(expanded).max())
+    return dataclasses.replace(equilibrium, full_regret=float(full))
 
 
 def score_profile(game: MetaGame, profile: Sequence[np.ndarray], concept: SolutionConcept = NASH) -> Equilibrium:
@@ -214,9 +260,37 @@ def _score_and_merge(
     return deduplicate(scored, deadline=deadline)
 
 
-def _child(solver: Solver, game: MetaGame, seed: int, connection) -> None:
+def _score_output(
+    game: MetaGame | RoleSymmetricGame, output: SolverOutput, concept: SolutionConcept, deadline: float | None
+) -> list[Equilibrium]:
+    """Score a solver's mixtures and (role-symmetric games) count profiles."""
+    if not isinstance(game, RoleSymmetricGame):
+        if output.count_profiles:
+            raise InvalidProfileError("count profiles are for role-symmetric games only")
+        return _score_and_merge(game, output.profiles, concept, deadline)
+    scored = [score_counts(game, c) for c in _unique_counts(output.count_profiles)]
+    return scored + _score_and_merge(game, output.profiles, concept, deadline)  # type: ignore[arg-type]
+
+
+def _unique_counts(counts: Sequence[np.ndarray]) -> list[np.ndarray]:
+    seen: dict[bytes, np.ndarray] = {}
+    for vector in counts:
+        array = np.asarray(vector)
+        if array.size and (array != np.round(array)).any():
+            raise InvalidProfileError(f"a count profile must hold whole numbers; got {array.tolist()}")
+        seen.setdefault(array.astype(np.int64).tobytes(), array.astype(np.int64))
+    return list(seen.values())
+
+
+def _call(solver: Solver, game: MetaGame | RoleSymmetricGame, seed: int, deadline: float | None) -> SolverOutput:
+    if isinstance(game, RoleSymmetricGame):
+        return solver.solve_role_symmetric(game, seed=seed, deadline=deadline)  # type: ignore[attr-defined]
+    return solver.solve(game, seed=seed, deadline=deadline)
+
+
+def _child(solver: Solver, game: MetaGame | RoleSymmetricGame, seed: int, connection) -> None:
     try:
-        output = solver.solve(game, seed=seed, deadline=None)
+        output = _call(solver, game, seed, None)
         connection.send(("ok", output))
     except EgtaError as error:
         connection.send(("egta-error", str(error)))
@@ -226,7 +300,9 @@ def _child(solver: Solver, game: MetaGame, seed: int, connection) -> None:
         connection.close()
 
 
-def _solve_in_child(solver: Solver, game: MetaGame, seed: int, time_limit: float) -> SolverOutput | None:
+def _solve_in_child(
+    solver: Solver, game: MetaGame | RoleSymmetricGame, seed: int, time_limit: float
+) -> SolverOutput | None:
     """Run ``solver`` in a forked process; None if it did not finish in ``time_limit``."""
     context = multiprocessing.get_context("fork")
     receive, send = context.Pipe(duplex=False)
@@ -254,11 +330,12 @@ def _solve_in_child(solver: Solver, game: MetaGame, seed: int, time_limit: float
 
 def run_solver(
     solver: Solver,
-    game: MetaGame,
+    game: MetaGame | RoleSymmetricGame,
     *,
     seed: int = 0,
     time_limit: float | None = None,
     tolerance: float = EQUILIBRIUM_TOLERANCE,
+    full_game: RoleSymmetricGame | None = None,
 ) -> SolverResult:
     """Run one solver on one game under a time limit and judge its answer.
 
@@ -266,8 +343,10 @@ def run_solver(
     ----------
     solver : Solver
         Any object following the :class:`Solver` protocol.
-    game : MetaGame
-        Must be complete.
+    game : MetaGame or RoleSymmetricGame
+        Must be complete. A role-symmetric game goes to the solver's ``solve_role_symmetric``
+        (:class:`~egta_core.contracts.SolvesRoleSymmetric`); a solver without it is
+        ``"unsupported"``.
     seed : int
         Seed for every random choice the solver makes.
     time_limit : float, optional
@@ -279,6 +358,9 @@ def run_solver(
         to the game's cost range (scaling every cost changes no verdict); a solver that
         claims convergence but returns a profile with a larger gap is reported as not
         converged.
+    full_game : RoleSymmetricGame, optional
+        When ``game`` is a reduction of it: every answer also gets its regret there
+        (:attr:`Equilibrium.full_regret`).
 
     Returns
     -------
@@ -290,7 +372,14 @@ def run_solver(
     def failed(status: Status, seconds: float, message: str) -> SolverResult:
         return SolverResult(solver.name, [], False, seconds, status=status, concept=concept.name, message=message)
 
-    if not solver.supports(game):
+    role_symmetric = isinstance(game, RoleSymmetricGame)
+    if role_symmetric and not implements(solver, SolvesRoleSymmetric):
+        return failed("unsupported", 0.0, f"{solver.name} does not take role-symmetric games")
+    if role_symmetric and concept.name != "nash":
+        return failed("unsupported", 0.0, f"{solver.name}: only Nash answers are judged on role-symmetric games")
+    if full_game is not None:
+        _check_full_game(game, full_game)
+    if not role_symmetric and not solver.supports(game):  # type: ignore[arg-type]
         return failed("unsupported", 0.0, f"{solver.name} does not support this game ({solver.requirement})")
     if implements(solver, Preparable):
         solver.prepare()  # imports and set-up, outside the timed call and before any fork
@@ -306,7 +395,7 @@ def run_solver(
                 )
         else:
             deadline = None if time_limit is None else time.monotonic() + time_limit
-            output = solver.solve(game, seed=seed, deadline=deadline)
+            output = _call(solver, game, seed, deadline)
     except EgtaError as error:
         return failed("error", time.perf_counter() - start, str(error))
     except Exception as error:  # a plugin's bug must not take the other solvers down
@@ -316,7 +405,9 @@ def run_solver(
     # quarter of it (a solver that stops at its deadline still gets its answer scored)
     deadline = None if time_limit is None else time.monotonic() + max(time_limit - seconds, 0.25 * time_limit)
     try:
-        equilibria = _score_and_merge(game, output.profiles, concept, deadline)
+        equilibria = _score_output(game, output, concept, deadline)
+        if full_game is not None:
+            equilibria = [score_in_full_game(e, full_game) for e in equilibria]
     except TimeoutError:
         return failed(
             "timeout",
@@ -340,6 +431,19 @@ def run_solver(
     if not equilibria:
         notes.append("found no equilibrium")
     return SolverResult(solver.name, equilibria, converged, seconds, status=status, notes=notes, concept=concept.name)
+
+
+def _check_full_game(game: MetaGame | RoleSymmetricGame, full_game: RoleSymmetricGame) -> None:
+    if not isinstance(game, RoleSymmetricGame) or not isinstance(full_game, RoleSymmetricGame):
+        raise EgtaError("a full game is for scoring a reduced role-symmetric game: both must be role-symmetric")
+    if game.roles != full_game.roles or game.strategies != full_game.strategies:
+        raise EgtaError("the full game must have the reduced game's roles and strategies")
+    if any(n > full for n, full in zip(game.role_players, full_game.role_players, strict=True)):
+        raise EgtaError(
+            f"the full game has {list(full_game.role_players)} players per role, fewer than the reduced game's "
+            f"{list(game.role_players)}"
+        )
+    full_game.require_complete("scoring in the full game")
 
 
 def run_solvers(

@@ -19,6 +19,7 @@ import numpy as np
 
 from egta_core.game import MetaGame, deviation_costs
 from egta_core.iterative import IterativeSolver, batch_regrets
+from egta_core.rsgame import RoleSymmetricGame
 
 
 def _one_hot_argmin(values: np.ndarray) -> np.ndarray:
@@ -38,13 +39,13 @@ class FictitiousPlay(IterativeSolver):
     name = "fictitious-play"
     summary = "simultaneous fictitious play from seeded random starts (N players)"
 
-    def start(self, game: MetaGame, rng: np.random.Generator):
+    def start(self, game: MetaGame | RoleSymmetricGame, rng: np.random.Generator):
         """Beliefs start at the seeded initial mixes, with weight one."""
         costs = np.ascontiguousarray(game.costs)
         beliefs = self.initial_profiles(game, rng)
         return costs, beliefs, beliefs, 1
 
-    def step(self, game: MetaGame, state, iteration: int):
+    def step(self, game: MetaGame | RoleSymmetricGame, state, iteration: int):
         """Each player best-responds to the others' empirical mix; the mix absorbs the play."""
         costs, beliefs, _, count = state
         play = [_one_hot_argmin(d) for d in deviation_costs(costs, beliefs)]
@@ -65,14 +66,14 @@ class RegretMatching(IterativeSolver):
     summary = "regret matching, average play from seeded random starts (N players)"
     default_stall_iterations = 10**9  # its average improves like 1/sqrt(t): slow but steady, never "stalled"
 
-    def start(self, game: MetaGame, rng: np.random.Generator):
+    def start(self, game: MetaGame | RoleSymmetricGame, rng: np.random.Generator):
         """Cumulative regrets start at zero; the first play is the seeded initial mix."""
         costs = np.ascontiguousarray(game.costs)
         play = self.initial_profiles(game, rng)
         cumulative = [np.zeros_like(p) for p in play]
         return costs, cumulative, [p.copy() for p in play], play, 1
 
-    def step(self, game: MetaGame, state, iteration: int):
+    def step(self, game: MetaGame | RoleSymmetricGame, state, iteration: int):
         """Accumulate regrets against the current play and play proportionally to them."""
         costs, cumulative, average, play, count = state
         deviations = deviation_costs(costs, play)

@@ -3,6 +3,9 @@
 Checks every pure profile at once: a profile is an equilibrium when each player's
 cost there is within ``tolerance`` of the lowest cost along that player's axis
 (its best deviation). Vectorised over the whole cost tensor; no loop over profiles.
+
+On a role-symmetric game it checks every count profile: no player of any role gains by
+switching strategy (each answer is a count profile, as gameanalysis reports them).
 """
 
 from __future__ import annotations
@@ -10,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from egta_core.game import DEFAULT_TOLERANCE, MetaGame, pure_equilibrium_indices
+from egta_core.rsgame import RoleSymmetricGame
 from egta_core.solver import SolverOutput
 
 
@@ -36,3 +40,11 @@ class PureEquilibria:
         profiles = [[eyes[i][k] for i, k in enumerate(p)] for p in zip(*found, strict=True)]
         notes = [] if len(found[0]) else ["the game has no pure-strategy equilibrium"]
         return SolverOutput(profiles, converged=True, notes=notes)
+
+    def solve_role_symmetric(
+        self, game: RoleSymmetricGame, *, seed: int = 0, deadline: float | None = None
+    ) -> SolverOutput:
+        """Every pure equilibrium of a role-symmetric game, as count profiles (``seed`` is unused)."""
+        found = game.pure_equilibria(self.tolerance)
+        notes = [] if found else ["the game has no pure-strategy equilibrium"]
+        return SolverOutput([], converged=True, notes=notes, count_profiles=found)

@@ -11,6 +11,12 @@ when fed negated costs). One step, for every player ``i`` at once:
 (Taylor & Jonker's discrete replicator equation), applied simultaneously to all
 players and to all ``starts`` random starts as one batch. Starts: the uniform
 profile and seeded Dirichlet draws.
+
+On a role-symmetric game (:class:`~egta_core.rsgame.RoleSymmetricGame`) the same update runs
+on role mixtures: ``u_r(s, x)`` is the rescaled payoff of one player of role ``r`` deviating
+to ``s`` while everyone else plays ``x`` (each role's costs rescaled to ``[margin, 1 +
+margin]``, so the update sees exactly what it sees on the game's full normal form restricted
+to symmetric profiles).
 """
 
 from __future__ import annotations
@@ -20,6 +26,8 @@ import numpy as np
 from egta_core.convention import positive_payoffs
 from egta_core.game import MetaGame, deviation_costs
 from egta_core.iterative import IterativeSolver
+from egta_core.rsgame import RoleSymmetricGame
+from egta_core.solver import SolverOutput
 
 
 class ReplicatorDynamics(IterativeSolver):
@@ -46,8 +54,19 @@ class ReplicatorDynamics(IterativeSolver):
         self.margin = margin
         self.floor = floor
 
-    def start(self, game: MetaGame, rng: np.random.Generator):
+    def solve_role_symmetric(self, game: RoleSymmetricGame, *, seed: int, deadline: float | None) -> SolverOutput:
+        """Replicator dynamics on role mixtures (every player of a role plays the role's mixture)."""
+        return self.solve(game, seed=seed, deadline=deadline)
+
+    def start(self, game: MetaGame | RoleSymmetricGame, rng: np.random.Generator):
         """Scaled positive payoffs (as negative 'costs' for the shared kernel) and initial mixes."""
+        if isinstance(game, RoleSymmetricGame):
+            bounds = []
+            for r in range(game.num_roles):
+                costs = game.costs[:, game.role_slice(r)]
+                high, low = float(np.nanmax(costs)), float(np.nanmin(costs))
+                bounds.append((high, high - low if high > low else 1.0))
+            return (game, bounds), self.initial_profiles(game, rng)
         payoffs = positive_payoffs(game.costs, margin=0.0)
         spans = payoffs.max(axis=tuple(range(game.num_players)), keepdims=True)
         spans[spans == 0] = 1.0
@@ -55,10 +74,15 @@ class ReplicatorDynamics(IterativeSolver):
         # deviation_costs contracts any tensor; feed it payoffs, read "costs" as payoffs.
         return np.ascontiguousarray(scaled), self.initial_profiles(game, rng)
 
-    def step(self, game: MetaGame, state, iteration: int):
+    def step(self, game: MetaGame | RoleSymmetricGame, state, iteration: int):
         """One simultaneous replicator update of every player and start."""
         payoffs, mixes = state
-        fitness = deviation_costs(payoffs, mixes)
+        if isinstance(payoffs, tuple):  # a role-symmetric game and each role's (highest cost, cost range)
+            rs_game, bounds = payoffs
+            deviations = rs_game.deviation_costs_batch(mixes)
+            fitness = [(high - d) / span + self.margin for d, (high, span) in zip(deviations, bounds, strict=True)]
+        else:
+            fitness = deviation_costs(payoffs, mixes)
         updated = []
         for mix, fit in zip(mixes, fitness, strict=True):
             weights = mix * fit

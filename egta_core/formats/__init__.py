@@ -5,19 +5,29 @@
 
 from __future__ import annotations
 
+import csv
+import io
+import json
 from pathlib import Path
 
 from egta_core.atomic import write_text_atomic
 from egta_core.errors import GameFormatError
-from egta_core.formats.json_file import dumps_json, loads_json, read_json
+from egta_core.formats.gameanalysis_json import dumps_gameanalysis, game_from_gameanalysis, is_gameanalysis
+from egta_core.formats.json_file import dumps_json, game_from_dict, read_json
 from egta_core.formats.nfg import dumps_nfg, loads_nfg, read_nfg
+from egta_core.formats.rs_table import dumps_rs_csv, is_role_symmetric_header, loads_rs_csv
 from egta_core.formats.table import dumps_csv, from_dataframe, loads_csv, read_csv, to_dataframe
 from egta_core.game import MetaGame
+from egta_core.rsgame import RoleSymmetricGame
+
+#: Either kind of game a file can hold.
+AnyGame = MetaGame | RoleSymmetricGame
 
 SUFFIXES = (".csv", ".nfg", ".json")
 
 __all__ = [
     "SUFFIXES",
+    "AnyGame",
     "dumps_csv",
     "dumps_json",
     "dumps_nfg",
@@ -26,6 +36,7 @@ __all__ = [
     "loads_csv",
     "loads_json",
     "loads_nfg",
+    "loads_rs_csv",
     "read_csv",
     "read_json",
     "read_nfg",
@@ -44,23 +55,62 @@ def _suffix(path: Path) -> str:
     return suffix
 
 
-def load_game(path: str | Path) -> MetaGame:
-    """Read a game from a ``.csv``, ``.nfg`` or ``.json`` file, by suffix."""
+def _read_text(path: Path) -> str:
+    try:
+        return path.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise GameFormatError("not a UTF-8 text file", source=str(path)) from None
+    except OSError as error:
+        raise GameFormatError(f"cannot read: {error.strerror}", source=str(path)) from None
+
+
+def loads_json(text: str, *, source: str = "<json>") -> AnyGame:
+    """Parse JSON text: an egtakit game, or a gameanalysis role-symmetric game."""
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as error:
+        raise GameFormatError(f"not valid JSON: {error.msg}", source=source, row=error.lineno) from None
+    except RecursionError:
+        raise GameFormatError("nested too deeply to be a game", source=source) from None
+    if is_gameanalysis(data):
+        return game_from_gameanalysis(data, source=source)
+    return game_from_dict(data, source=source)
+
+
+def load_game(path: str | Path) -> AnyGame:
+    """Read a game from a ``.csv``, ``.nfg`` or ``.json`` file, by suffix (and layout, see the module)."""
     path = Path(path)
     suffix = _suffix(path)
     if not path.exists():
         raise GameFormatError("no such file", source=str(path))
-    if suffix == ".csv":
-        return read_csv(path)
     if suffix == ".nfg":
         return read_nfg(path)
-    return read_json(path)
+    text = _read_text(path)
+    if suffix == ".csv":
+        first = next(csv.reader(io.StringIO(text)), [])
+        if is_role_symmetric_header(first):
+            return loads_rs_csv(text, source=str(path))
+        return read_csv(path)
+    return loads_json(text, source=str(path))
 
 
-def save_game(game: MetaGame, path: str | Path) -> None:
-    """Write ``game`` to ``path`` (format by suffix), atomically."""
+def save_game(game: AnyGame, path: str | Path) -> None:
+    """Write ``game`` to ``path`` (format by suffix), atomically.
+
+    A role-symmetric game goes to ``.json`` in gameanalysis's format, to ``.csv`` in the
+    count-column layout, and to ``.nfg`` as its full normal form (when that is small enough).
+    """
     path = Path(path)
     suffix = _suffix(path)
+    if isinstance(game, RoleSymmetricGame):
+        if suffix == ".csv":
+            text = dumps_rs_csv(game)
+        elif suffix == ".json":
+            text = dumps_gameanalysis(game)
+        else:
+            text = dumps_nfg(game.to_metagame(), comment=game.title)
+        write_text_atomic(path, text)
+        return
     if suffix == ".csv":
         text = dumps_csv(game)
     elif suffix == ".nfg":

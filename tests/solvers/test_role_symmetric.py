@@ -1,0 +1,95 @@
+"""Solvers on role-symmetric games, through the one solver contract: answers scored by the core."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from egta_core.api import compare, default_host, solve
+from egta_core.contracts import SolvesRoleSymmetric, implements
+from egta_core.formats import load_game
+from egta_core.reductions import reduce_game
+from egta_core.solver import run_solver
+
+DATA = Path(__file__).parents[1] / "data" / "gameanalysis"
+GAMES = ["sym_6p_3s", "sym_10p_4s", "rs_4p3s_3p2s", "rs_5p2s_5p3s"]
+
+
+def flat(game, mapping):
+    return np.concatenate([[mapping[role][s] for s in game.strategies[r]] for r, role in enumerate(game.roles)])
+
+
+@pytest.mark.parametrize("name", GAMES)
+def test_pure_equilibria_through_run_solver_are_gameanalysis_count_profiles(name):
+    game = load_game(DATA / f"{name}.json")
+    answers = json.loads((DATA / f"{name}.answers.json").read_text())
+    result = solve(game, "pure-equilibria")
+    assert result.status == "ok" and all(e.is_pure and e.regret == 0 for e in result.equilibria)
+    got = sorted(json.dumps(game.count_dict(e.counts), sort_keys=True) for e in result.equilibria)
+    assert got == sorted(json.dumps(p, sort_keys=True) for p in answers["pure_equilibria"])
+
+
+@pytest.mark.parametrize("name", GAMES)
+def test_replicator_dynamics_returns_symmetric_equilibria_of_the_full_normal_form(name):
+    game = load_game(DATA / f"{name}.json")
+    result = solve(game, "replicator-dynamics", seed=3)
+    assert result.status == "ok" and result.equilibria
+    normal = game.to_metagame() if game.total_players <= 7 else None
+    for equilibrium in result.equilibria:
+        assert equilibrium.counts is None
+        assert equilibrium.regret <= 1e-6 * game.cost_scale
+        assert equilibrium.regret == pytest.approx(game.regret(list(equilibrium.strategies)), abs=1e-15)
+        if normal is not None:  # the same profile, every player of a role on the role's mixture
+            seats = [equilibrium.strategies[r] for r, n in enumerate(game.role_players) for _ in range(n)]
+            assert normal.regret(seats) == pytest.approx(equilibrium.regret, abs=1e-12)
+
+
+@pytest.mark.parametrize("name", ["sym_10p_4s", "rs_4p3s_3p2s"])
+def test_replicator_dynamics_finds_gameanalysis_mixed_equilibrium(name):
+    game = load_game(DATA / f"{name}.json")
+    answers = json.loads((DATA / f"{name}.answers.json").read_text())
+    result = solve(game, "replicator-dynamics", starts=16)
+    for reference in answers["mixed_equilibria"]:
+        target = flat(game, reference["mixture"])
+        assert min(np.abs(np.concatenate(e.strategies) - target).max() for e in result.equilibria) < 1e-3
+
+
+def test_replicator_dynamics_is_seeded():
+    game = load_game(DATA / "rs_5p2s_5p3s.json")
+    first = solve(game, "replicator-dynamics", seed=11, starts=4)
+    again = solve(game, "replicator-dynamics", seed=11, starts=4)
+    assert [np.concatenate(e.strategies).tolist() for e in first.equilibria] == [
+        np.concatenate(e.strategies).tolist() for e in again.equilibria
+    ]
+
+
+def test_solvers_without_the_contract_are_reported_unsupported():
+    game = load_game(DATA / "sym_6p_3s.json")
+    host = default_host()
+    takers = sorted(entry.name for entry in host.solvers if implements(host.solver(entry.name), SolvesRoleSymmetric))
+    assert takers == ["pure-equilibria", "replicator-dynamics"]
+    result = solve(game, "vertex-enumeration")
+    assert result.status == "unsupported" and "role-symmetric" in result.message
+
+
+def test_a_reduced_games_answers_are_scored_in_the_full_game():
+    full = load_game(DATA / "sym_10p_4s.json")
+    reduced = reduce_game(full, "dpr", [4])
+    result = run_solver(default_host().solver("replicator-dynamics"), reduced, full_game=full)
+    for equilibrium in result.equilibria:
+        assert equilibrium.full_regret == pytest.approx(full.regret(list(equilibrium.strategies)))
+    pure = run_solver(default_host().solver("pure-equilibria"), reduced, full_game=full)
+    by_counts = {tuple(e.counts): e.full_regret for e in pure.equilibria}
+    assert np.isnan(by_counts[(3, 0, 1, 0)])  # 7.5 of 10 players: no full profile stands for it
+    assert by_counts[(0, 0, 2, 2)] == pytest.approx(full.count_regrets([0, 0, 5, 5]).max())
+
+
+def test_compare_gives_count_columns_and_full_regret():
+    full = load_game(DATA / "sym_10p_4s.json")
+    reduced = reduce_game(full, "hr", [2])
+    frame = compare(reduced, ["pure-equilibria", "replicator-dynamics"], full_game=full)
+    assert {"count:r0:s0", "full_regret", "probability:r0:s3"} <= set(frame.columns)
+    pure = frame[frame["solver"] == "pure-equilibria"]
+    assert (pure[[f"count:r0:s{k}" for k in range(4)]].sum(axis=1) == 2).all()
+    assert frame["full_regret"].notna().all()  # HR: every reduced profile stands for a full one
