@@ -16,7 +16,10 @@ collaborative_transport = LazyDomains(
         LazyEntry(
             "collaborative-transport",
             f"{_PACKAGE}.collaborative_transport.domain:CollaborativeTransport",
-            "two robots carry a rod past humans; roles leader and follower (the paper's case study)",
+            (
+                "two robots (or a team, robots=N) carry a rod past humans; roles leader and follower "
+                "(the paper's case study)"
+            ),
             {
                 "experiment": True,
                 "optional": {

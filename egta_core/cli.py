@@ -10,8 +10,9 @@ Stable forms (scripts depend on them)::
     egta reduce GAME (--dpr N[,N...] | --hr N[,N...]) -o OUT [--needed]
     egta game DOMAIN [--k K] [--steps-per-role S] [--param name=value]... -o GAME
     egta plan DOMAIN [--mode open-loop|closed-loop|random] [--solver NAME[:key=value,...]] [--k K]
-              [--steps-per-role S] [--horizon T] [--seed N] [--param name=value]... --out DIR
-    egta reproduce [DOMAIN] [--out DIR] [--seeds N] [--scenarios M] [--workers N] [--no-gif]
+              [--steps-per-role S] [--horizon T] [--seed N] [--search auto|full|best-response]
+              [--param name=value]... --out DIR
+    egta reproduce [DOMAIN] [--out DIR] [--seeds N] [--scenarios M] [--workers N] [--no-gif] [--robots N,...]
     egta cache info|clear [PATH]
 
 Exit status: 0 success; 1 the command ran but its result is incomplete (profiles failed
@@ -53,6 +54,7 @@ from egta_core.contracts import (
     HasPlanningDefaults,
     PlanningDefaults,
     ScenarioSuite,
+    TeamExperiment,
     implements,
 )
 from egta_core.errors import EgtaError, GameFormatError, PluginBugError
@@ -326,6 +328,13 @@ def _build_parser() -> argparse.ArgumentParser:
     )
     plan.add_argument("--horizon", type=_count(1), metavar="T", help="episode length in steps (default: the domain's)")
     plan.add_argument(
+        "--search",
+        choices=["auto", "full", "best-response"],
+        default="auto",
+        help="full: build and solve the whole meta-game; best-response: explore pure profiles, each confirmed "
+        "against every unilateral deviation (for teams); auto (default): full up to 4096 profiles",
+    )
+    plan.add_argument(
         "--seed", type=_count(0), default=0, help="seed of the solver and the random baseline (default: 0)"
     )
     plan.add_argument("--no-gif", action="store_true", help="skip the animation (faster)")
@@ -355,7 +364,8 @@ def _build_parser() -> argparse.ArgumentParser:
         "survive a ±20 % change of each parameter (DIR/sensitivity.png).",
         epilog="examples:\n  egta reproduce --out results\n  egta reproduce --scenarios 200 --workers 4 --no-gif\n"
         "  egta reproduce --scenarios 0 --seeds 8   (the paper's scenario only)\n"
-        "  egta reproduce DOMAIN --param NAME=VALUE --out results-2",
+        "  egta reproduce DOMAIN --param NAME=VALUE --out results-2\n"
+        "  egta reproduce --robots 2,4,6,8,10 --out teams   (N-robot teams against assignment baselines)",
         formatter_class=formatter,
     )
     reproduce.add_argument(
@@ -396,6 +406,12 @@ def _build_parser() -> argparse.ArgumentParser:
         help="processes for the suite (default: the CPUs this process may use, at most 4)",
     )
     reproduce.add_argument("--no-gif", action="store_true", help="skip the animations (faster)")
+    reproduce.add_argument(
+        "--robots",
+        metavar="N[,N...]",
+        help="run the team experiment instead: every method on --scenarios M scenarios (default: the domain's, 20 "
+        "for the case study) for each team size N (DIR/teams.md, teams.csv, team_cost.png, replan_time.png)",
+    )
     return parser
 
 
@@ -790,6 +806,7 @@ def _command_plan(host: PluginHost, args: argparse.Namespace) -> int:
             mode=args.mode,
             seed=args.seed,
             cache=_open_cache(args),  # each robot its own connection (and, on real robots, its own file)
+            search=args.search,
         )
         for i in range(len(world.roles))
     ]
@@ -837,8 +854,12 @@ def _default_workers() -> int:
 def _command_reproduce(host: PluginHost, args: argparse.Namespace) -> int:
     name = args.domain or _experiment_domain(host)
     domain = host.domain(name, **_parameters(args.param))
+    if args.robots is not None and not implements(domain, TeamExperiment):
+        raise EgtaError(f"domain {name!r} runs no team experiment: --robots does not apply")
     if not implements(domain, Experiment):
         raise EgtaError(f"domain {name!r} provides no experiment (it has no reproduce method)")
+    if args.robots is not None:
+        return _reproduce_teams(host, domain, name, args)
     experiment: Experiment = domain
     suite: dict[str, int] = {}
     if implements(domain, ScenarioSuite):
@@ -851,6 +872,21 @@ def _command_reproduce(host: PluginHost, args: argparse.Namespace) -> int:
     _notes_for_domain(host, name)
     experiment.reproduce(make_solver, out, seeds=args.seeds, gif=not args.no_gif, **suite)
     table = out / "costs.md"
+    if table.exists():
+        print(table.read_text(encoding="utf-8"))
+    return EXIT_OK
+
+
+def _reproduce_teams(host: PluginHost, domain: object, name: str, args: argparse.Namespace) -> int:
+    from egta_core.reduce_command import parse_player_counts
+
+    if not implements(domain, TeamExperiment):
+        raise EgtaError(f"domain {name!r} runs no team experiment: --robots does not apply")
+    robots = parse_player_counts(args.robots, "--robots")
+    out = _prepare_output_folder(args.out)
+    _notes_for_domain(host, name)
+    domain.reproduce_teams(out, robots=robots, scenarios=args.scenarios, workers=args.workers or _default_workers())
+    table = out / "teams.md"
     if table.exists():
         print(table.read_text(encoding="utf-8"))
     return EXIT_OK

@@ -27,6 +27,7 @@ protocol                    member                               without it
 :class:`EpisodeWriter`      ``domain.write_episode(...)``        the core's generic episode files
 :class:`Experiment`         ``domain.reproduce(...)``            ``egta reproduce DOMAIN`` refuses the domain
 :class:`ScenarioSuite`      ``domain.default_scenarios``         ``egta reproduce --scenarios/--workers`` refused
+:class:`TeamExperiment`     ``domain.reproduce_teams(...)``      ``egta reproduce --robots`` refused
 :class:`PlanningDefaults`   ``domain.planning_defaults``         :data:`GENERIC_DEFAULTS`
 :class:`DescribesParameters`  ``factory.parameter_info()``       ``egta domains --params`` lists no parameters
 :class:`Preparable`         ``solver.prepare()``                 nothing is set up before the timed call
@@ -250,6 +251,17 @@ class ScenarioSuite(Protocol):
     default_scenarios: int
 
 
+@runtime_checkable
+class TeamExperiment(Protocol):
+    """Optional on a :class:`Domain`: an experiment over team sizes, run by ``egta reproduce --robots``."""
+
+    def reproduce_teams(
+        self, out: Path, *, robots: Sequence[int], scenarios: int | None = None, workers: int = 1
+    ) -> list[dict[str, Any]]:
+        """Run every method on ``scenarios`` scenarios for each team size in ``robots``; write into ``out``."""
+        ...
+
+
 @dataclass(frozen=True)
 class PlanningDefaults:
     """A domain's defaults for ``egta game`` and ``egta plan``.
@@ -407,6 +419,7 @@ __all__ = [
     "Simulator",
     "SolutionConcept",
     "SolvesRoleSymmetric",
+    "TeamExperiment",
     "TerminalCost",
     "Versioned",
     "implements",

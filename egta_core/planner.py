@@ -30,6 +30,12 @@ enters. A solver whose answer depends on its random start (replicator dynamics f
 seeded start, the paper's) lets two robots select different equilibria.
 :func:`miscoordinated_switches` counts the switches at which that happened.
 
+**Search.** ``search="full"`` (default) builds the whole meta-game (``(R^k)^N`` profiles) and
+solves it; ``search="best-response"`` explores pure profiles only, confirming each candidate
+against every unilateral deviation (:mod:`egta_core.exploration`) — linear in the team size, for
+teams whose full game is too large; ``search="auto"`` is ``full`` up to :data:`AUTO_FULL_LIMIT`
+profiles and ``best-response`` beyond. None of them takes a seed, so robots agree either way.
+
 Modes: ``closed-loop`` replans at every switch (every ``steps_per_role`` steps) and
 takes the first role of its sequence; ``open-loop`` plans once at step 0 and follows
 its whole sequence (holding the last role to the horizon); ``random`` takes a uniform
@@ -40,6 +46,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
 
@@ -47,8 +54,15 @@ from egta_core.builder import build_domain_metagame
 from egta_core.cache import MemoryCache
 from egta_core.contracts import MODES, Domain, Mode
 from egta_core.errors import EgtaError
+from egta_core.exploration import ProfileOracle, explore
 from egta_core.game import MetaGame
 from egta_core.solver import EQUILIBRIUM_TOLERANCE, Equilibrium, Solver, SolverResult, run_solver
+
+#: How a planner finds its equilibrium: the whole meta-game, or best-response exploration.
+Search = Literal["full", "best-response", "auto"]
+SEARCHES: tuple[Search, ...] = ("full", "best-response", "auto")
+#: ``search="auto"`` builds the full game up to this many profiles (8^4: four robots, two roles, k = 3).
+AUTO_FULL_LIMIT = 4096
 
 
 def select_equilibrium(result: SolverResult, tolerance: float = EQUILIBRIUM_TOLERANCE) -> Equilibrium:
@@ -98,14 +112,19 @@ def miscoordinated_switches(planners: list[RecedingHorizonPlanner]) -> tuple[int
 
 @dataclass
 class PlanRecord:
-    """What one replan produced (kept for inspection and the summary)."""
+    """What one replan produced (kept for inspection and the summary).
+
+    ``game`` and ``result`` are the full meta-game and the solver's answer (``search="full"``);
+    ``None`` for best-response exploration, which records how many profiles it simulated.
+    """
 
     step: int
-    game: MetaGame
-    result: SolverResult
+    game: MetaGame | None
+    result: SolverResult | None
     selected: Equilibrium
     strategy: int
     seconds: float
+    profiles_simulated: int = 0
 
 
 @dataclass
@@ -131,6 +150,9 @@ class RecedingHorizonPlanner:
         Per-solve time limit in seconds.
     cache : MemoryCache, optional
         This robot's own profile cache (a new one by default).
+    search : {"full", "best-response"}
+        Build and solve the whole meta-game, or explore pure profiles (see the module docstring;
+        ``solver`` is then unused).
     """
 
     domain: Domain
@@ -142,12 +164,20 @@ class RecedingHorizonPlanner:
     seed: int = 0
     time_limit: float | None = None
     cache: MemoryCache | None = None
+    search: Search = "full"
     history: list[PlanRecord] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         if self.mode not in MODES:
             raise EgtaError(f"unknown mode {self.mode!r}; use one of {', '.join(MODES)}")
-        if self.mode != "random" and self.solver is None:
+        if self.search not in SEARCHES:
+            raise EgtaError(f"unknown search {self.search!r}; use one of {', '.join(SEARCHES)}")
+        if self.search == "auto":
+            profiles = 1
+            for role_set in self.domain.roles:
+                profiles *= len(role_set) ** self.k
+            self.search = "full" if profiles <= AUTO_FULL_LIMIT else "best-response"
+        if self.mode != "random" and self.solver is None and self.search == "full":
             raise EgtaError(f"mode {self.mode!r} needs a solver")
         if not 0 <= self.player < len(self.domain.roles):
             raise EgtaError(f"player {self.player} does not exist (the domain has {len(self.domain.roles)})")
@@ -163,8 +193,25 @@ class RecedingHorizonPlanner:
         """This robot's role names."""
         return tuple(self.domain.roles[self.player])
 
+    def _explore(self, state: np.ndarray, step: int, start: float) -> list[int]:
+        oracle = ProfileOracle(self.domain, state, k=self.k, steps_per_role=self.steps_per_role, cache=self.cache)
+        found = explore(oracle)
+        sizes = [len(r) ** self.k for r in self.domain.roles]
+        strategies = tuple(_frozen(np.eye(size)[s]) for size, s in zip(sizes, found.profile, strict=True))
+        scale = max(1e-300, float(np.abs(found.costs).max()))
+        selected = Equilibrium(
+            strategies, _frozen(found.costs), _frozen(found.player_regrets), found.regret, found.regret / scale
+        )
+        strategy = found.profile[self.player]
+        seconds = time.perf_counter() - start
+        self.history.append(PlanRecord(step, None, None, selected, strategy, seconds, found.profiles_simulated))
+        size = len(self.roles)
+        return [(strategy // size ** (self.k - 1 - d)) % size for d in range(self.k)]
+
     def _plan(self, state: np.ndarray, step: int) -> list[int]:
         start = time.perf_counter()
+        if self.search == "best-response":
+            return self._explore(state, step, start)
         game = build_domain_metagame(self.domain, state, k=self.k, steps_per_role=self.steps_per_role, cache=self.cache)
         assert self.solver is not None  # checked in __post_init__ for the planning modes
         result = run_solver(self.solver, game, seed=self.seed, time_limit=self.time_limit)
@@ -176,7 +223,7 @@ class RecedingHorizonPlanner:
             draw = np.random.default_rng([self.seed, step, self.player])
             strategy = int(draw.choice(len(mixed), p=mixed))
         seconds = time.perf_counter() - start
-        self.history.append(PlanRecord(step, game, result, selected, strategy, seconds))
+        self.history.append(PlanRecord(step, game, result, selected, strategy, seconds, game.num_profiles))
         size = len(self.roles)
         # strategy index -> role per segment, first segment most significant
         return [(strategy // size ** (self.k - 1 - d)) % size for d in range(self.k)]
@@ -200,3 +247,9 @@ class RecedingHorizonPlanner:
     def replanned_at(self, step: int) -> bool:
         """Whether this planner ran a plan at ``step`` (:class:`~egta_core.contracts.PlanningProvider`)."""
         return self.mode != "random" and bool(self.history) and self.history[-1].step == step
+
+
+def _frozen(array: np.ndarray) -> np.ndarray:
+    array = np.array(array, dtype=float)
+    array.flags.writeable = False
+    return array

@@ -32,6 +32,8 @@ def _costs(row: Mapping[str, Any]) -> tuple[float, float, float]:
 
 def selection_margin(record: PlanRecord, tolerance: float = 1e-6) -> tuple[float | None, int]:
     """Social cost of the runner-up candidate minus the selected one's, and how many candidates there were."""
+    if record.result is None:  # best-response exploration keeps no full answer
+        return None, 0
     candidates = [e for e in record.result.equilibria if e.concept_gap <= tolerance]
     pure = [e for e in candidates if e.is_pure] or candidates
     costs = sorted(float(e.costs.sum()) for e in pure)

@@ -1,8 +1,8 @@
-"""The paper's case study: two robots carry a rod past two humans (roles: leader, follower)."""
+"""The paper's case study: two robots carry a rod past two humans (roles: leader, follower); teams of up to ten."""
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -10,6 +10,7 @@ import numpy as np
 
 from egta_core.contracts import ParameterInfo, PlanningDefaults
 from egta_core.episode import Episode
+from egta_core.errors import EgtaError
 from egta_core.simulator import RoleSet
 from egta_core.solver import Solver
 
@@ -26,14 +27,19 @@ class CollaborativeTransport:
         Any :class:`TransportParameters` field, as a number or a string.
     """
 
-    summary = "two robots carry a rod past humans; roles leader and follower (the paper's case study)"
+    summary = (
+        "two robots (or a team, robots=N) carry a rod past humans; roles leader and follower (the paper's case study)"
+    )
     name = "collaborative-transport"
-    players = ("robot 1", "robot 2")
-    roles = RoleSet([ROLES, ROLES])
 
     def __init__(self, **overrides: Any) -> None:
         self.params = TransportParameters().with_overrides(overrides)
         self.simulator = TransportSimulator(self.params)
+        count = self.simulator.num_players
+        #: ``("robot 1", ..., "robot N")``
+        self.players: tuple[str, ...] = tuple(f"robot {i + 1}" for i in range(count))
+        #: leader and follower for every robot (a team needs no other role: see docs/teams.md)
+        self.roles = RoleSet([ROLES] * count)
 
     @property
     def parameters(self) -> Mapping[str, float]:
@@ -89,6 +95,29 @@ class CollaborativeTransport:
             workers=workers,
             gif=gif,
         )
+
+    def reproduce_teams(
+        self, out: Path, *, robots: Sequence[int], scenarios: int | None = None, workers: int = 1
+    ) -> list[dict[str, Any]]:
+        """Teams of each size in ``robots`` on the suite's first ``scenarios`` scenarios (default 20): :mod:`.teams`.
+
+        Writes ``teams.csv`` (one row per scenario, N and method), ``teams.md``, ``team_cost.png`` and
+        ``replan_time.png``; returns the rows.
+        """
+        from .parameters import MAX_ROBOTS
+        from .team_report import run_team_experiment, write_team_experiment
+        from .teams import DEFAULT_TEAM_SCENARIOS
+
+        bad = [n for n in robots if not 2 <= n <= MAX_ROBOTS]
+        if bad:
+            raise EgtaError(f"--robots: team sizes must be from 2 to {MAX_ROBOTS}, not {bad[0]}")
+        base = {k: v for k, v in self.parameters.items() if k != "robots"}
+        count = DEFAULT_TEAM_SCENARIOS if scenarios is None else scenarios
+        if count < 1:
+            raise EgtaError("the team experiment needs at least one scenario (--scenarios M, M >= 1)")
+        rows = run_team_experiment(CollaborativeTransport, base, list(dict.fromkeys(robots)), count, workers=workers)
+        write_team_experiment(rows, out)
+        return rows
 
     def is_done(self, state: np.ndarray) -> bool:
         """Whether the rod has reached its goal (the episode ends)."""

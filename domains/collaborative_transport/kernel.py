@@ -62,7 +62,7 @@ PARAMETER_ORDER = (
     "min_distance",
 )
 #: Per-robot parameters, robot 1's then robot 2's, after :data:`PARAMETER_ORDER`.
-PER_ROBOT = ("max_force", "time_cost", "proximity_cost", "control_cost")
+PER_ROBOT = ("max_force", "time_cost", "proximity_cost", "control_cost")  # robots 1 and 2 (the two-robot kernel)
 
 
 def parameter_array(parameters) -> np.ndarray:
@@ -202,6 +202,161 @@ def advance_kernel(states, roles, steps, p):  # pragma: no cover - compiled
                 accx = attract * tx / d2
                 accy = attract * ty / d2
                 for i in range(2):
+                    ax = hx[h] - px[i]
+                    ay = hy[h] - py[i]
+                    r2 = max(ax * ax + ay * ay, 0.09)
+                    accx += repel * ax / r2
+                    accy += repel * ay / r2
+                accx -= hdamp * s[base + 2]
+                accy -= hdamp * s[base + 3]
+                nvx = s[base + 2] + accx * dt
+                nvy = s[base + 3] + accy * dt
+                speed = math.sqrt(nvx * nvx + nvy * nvy)
+                k = min(1.0, hmax / max(speed, 1e-12))
+                nvx *= k
+                nvy *= k
+                s[base + 2] = nvx
+                s[base + 3] = nvy
+                s[base] = hx[h] + nvx * dt
+                s[base + 1] = hy[h] + nvy * dt
+            if math.hypot(s[0] - goal_x, s[1] - goal_y) < goal_radius:
+                s[18] = 1.0
+    return out, total
+
+
+@njit(cache=True, fastmath=False)
+def advance_team_kernel(states, roles, steps, p, offsets, shares, fmax, weights):  # pragma: no cover - compiled
+    """:func:`advance_kernel` for ``N`` robots at ``offsets`` along the rod (the numpy reference's team step).
+
+    ``shares`` is each robot's share of the levelling force in units of torque / half,
+    ``fmax`` each robot's force limit and ``weights (3, N)`` each robot's cost weights.
+    """
+    dt = p[0]
+    length = p[1]
+    mass = p[2]
+    drag = p[3]
+    angular_drag = p[4]
+    goal_x = p[5]
+    goal_y = p[6]
+    goal_radius = p[7]
+    hgx = np.array([p[8], p[10], p[12]])
+    hgy = np.array([p[9], p[11], p[13]])
+    nh = int(p[14])
+    attract = p[15]
+    repel = p[16]
+    hdamp = p[17]
+    hmax = p[18]
+    goal_gain = p[19]
+    vdamp = p[20]
+    ogain = p[21]
+    odamp = p[22]
+    again = p[23]
+    aradius = p[24]
+    wdist = p[25]
+    beta = p[26]
+    dmin = p[27]
+    n = offsets.shape[0]
+    half = length / 2.0
+    inertia = mass * length * length / 12.0
+    out = states.copy()
+    total = np.zeros((states.shape[0], n))
+    px = np.empty(n)
+    py = np.empty(n)
+    ux = np.empty(n)
+    uy = np.empty(n)
+    hx = np.empty(3)
+    hy = np.empty(3)
+    for b in range(states.shape[0]):
+        s = out[b]
+        for _ in range(steps):
+            if s[18] > 0.5:
+                break
+            c = math.cos(s[4])
+            sn = math.sin(s[4])
+            omega = s[5]
+            angle = math.atan2(sn, c)
+            torque_o = -ogain * angle - odamp * omega
+            for h in range(nh):
+                hx[h] = s[6 + 4 * h]
+                hy[h] = s[7 + 4 * h]
+            for i in range(n):
+                ox = offsets[i] * c
+                oy = offsets[i] * sn
+                px[i] = s[0] + ox
+                py[i] = s[1] + oy
+                vx = s[2] + omega * offsets[i] * (-sn)
+                vy = s[3] + omega * offsets[i] * c
+                tgx = goal_x + offsets[i] - px[i]
+                tgy = goal_y - py[i]
+                dist = math.sqrt(tgx * tgx + tgy * tgy)
+                scale = goal_gain / max(dist, 0.5)
+                ugx = scale * tgx - vdamp * vx
+                ugy = scale * tgy - vdamp * vy
+                uox = (torque_o / half) * shares[i] * (-sn)
+                uoy = (torque_o / half) * shares[i] * c
+                uax = 0.0
+                uay = 0.0
+                for h in range(nh):
+                    ax = px[i] - hx[h]
+                    ay = py[i] - hy[h]
+                    gap = max(math.sqrt(ax * ax + ay * ay), 1e-6)
+                    push = max(1.0 / gap - 1.0 / aradius, 0.0) / gap
+                    uax += push * ax
+                    uay += push * ay
+                uax *= again
+                uay *= again
+                w = min(max(1.0 - dist / wdist, 0.0), 1.0)
+                lx = (1 - w) * ugx + w * uox + uax
+                ly = (1 - w) * ugy + w * uoy + uay
+                if roles[b, i] == 0:
+                    fx, fy = lx, ly
+                else:
+                    fx = w * beta * lx + (1 - w) * uox + uax
+                    fy = w * beta * ly + (1 - w) * uoy + uay
+                norm = math.sqrt(fx * fx + fy * fy)
+                k = min(1.0, fmax[i] / max(norm, 1e-12))
+                ux[i] = fx * k
+                uy[i] = fy * k
+            # least distance from the rod segment (robot 1 to robot N) to a human
+            abx = px[n - 1] - px[0]
+            aby = py[n - 1] - py[0]
+            dh = 1e300
+            for h in range(nh):
+                rx = hx[h] - px[0]
+                ry = hy[h] - py[0]
+                t = min(max((rx * abx + ry * aby) / (length * length), 0.0), 1.0)
+                qx = hx[h] - (px[0] + t * abx)
+                qy = hy[h] - (py[0] + t * aby)
+                dh = min(dh, math.sqrt(qx * qx + qy * qy))
+            dh = max(dh, dmin)
+            for i in range(n):
+                total[b, i] += (
+                    weights[0, i] + weights[1, i] / dh + weights[2, i] * math.sqrt(ux[i] * ux[i] + uy[i] * uy[i])
+                )
+            torque = 0.0
+            fx_total = 0.0
+            fy_total = 0.0
+            for i in range(n):
+                torque += (offsets[i] * c) * uy[i] - (offsets[i] * sn) * ux[i]
+                fx_total += ux[i]
+                fy_total += uy[i]
+            old_vx = s[2]
+            old_vy = s[3]
+            old_omega = s[5]
+            s[2] += (fx_total - drag * old_vx) / mass * dt
+            s[3] += (fy_total - drag * old_vy) / mass * dt
+            s[0] += s[2] * dt
+            s[1] += s[3] * dt
+            s[5] += (torque - angular_drag * old_omega) / inertia * dt
+            s[4] += s[5] * dt
+            for h in range(nh):
+                base = 6 + 4 * h
+                tx = hgx[h] - hx[h]
+                ty = hgy[h] - hy[h]
+                d2 = max(tx * tx + ty * ty, 1.0)
+                accx = attract * tx / d2
+                accy = attract * ty / d2
+                for i in range(n):
                     ax = hx[h] - px[i]
                     ay = hy[h] - py[i]
                     r2 = max(ax * ax + ay * ay, 0.09)

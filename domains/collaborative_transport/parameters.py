@@ -26,6 +26,8 @@ class TransportParameters:
 
     # time
     dt: float = 0.1  #: integration step (s)
+    # the team
+    robots: float = 2  #: robots carrying the rod, 2 to 10, spaced evenly along it (the paper has 2)
     # the rod (paper: a massless 1-D rod; we give it mass and inertia)
     rod_length: float = 1.0  #: m
     rod_mass: float = 2.0  #: kg; the rod's inertia is rod_mass * rod_length**2 / 12
@@ -122,6 +124,8 @@ class TransportParameters:
         for name in non_negative:
             if getattr(self, name) < 0:
                 raise EgtaError(f"parameter {name!r} must be >= 0, got {getattr(self, name)!r}")
+        if self.robots not in range(2, MAX_ROBOTS + 1):
+            raise EgtaError(f"parameter 'robots' must be a whole number from 2 to {MAX_ROBOTS}, got {self.robots!r}")
         if self.humans not in (1, 2, 3):
             raise EgtaError(f"parameter 'humans' must be 1, 2 or 3, got {self.humans!r}")
         if not 0 < self.beta < 1:
@@ -157,6 +161,11 @@ class TransportParameters:
         first, second = BOTH_ROBOTS[name]
         return getattr(self, first), getattr(self, second)
 
+    def team(self, name: str) -> tuple[float, ...]:
+        """Every robot's value of a per-robot parameter: odd-numbered robots take robot 1's, even ones robot 2's."""
+        first, second = self.robot(name)
+        return tuple(first if i % 2 == 0 else second for i in range(int(self.robots)))
+
     @property
     def time_cost(self) -> float:
         """p1 averaged over the robots (the team cost's weight; equal to each robot's by default)."""
@@ -188,6 +197,9 @@ class TransportParameters:
         return [ParameterInfo(name, getattr(defaults, name), *DESCRIPTIONS[name]) for name in cls.names()]
 
 
+#: The largest team the domain simulates.
+MAX_ROBOTS = 10
+
 #: Shorthands that set a per-robot parameter for both robots at once.
 BOTH_ROBOTS: dict[str, tuple[str, str]] = {
     name: (f"robot1_{name}", f"robot2_{name}") for name in ("time_cost", "proximity_cost", "control_cost", "max_force")
@@ -197,6 +209,7 @@ BOTH_ROBOTS: dict[str, tuple[str, str]] = {
 #: Unit and meaning of every parameter (a test checks that each field has an entry).
 DESCRIPTIONS: dict[str, tuple[str, str]] = {
     "dt": ("s", "integration time step"),
+    "robots": ("", "robots on the rod (2 to 10), spaced evenly end to end; robot i > 2 copies robot 1 or 2 by parity"),
     "rod_length": ("m", "length of the carried rod"),
     "rod_mass": ("kg", "rod mass; its inertia is rod_mass * rod_length**2 / 12 (the paper's rod is massless)"),
     "rod_drag": ("N s/m", "friction on the carried rod (not in the paper)"),

@@ -23,7 +23,7 @@ EVALUATION_HORIZON = 100
 
 
 def failure_penalty(domain, final_state, horizon: int = EVALUATION_HORIZON) -> tuple[list[float], float]:
-    """What a run that has not reached the goal is charged on top of its costs: ``([robot 1, robot 2], team)``.
+    """What a run that has not reached the goal is charged on top of its costs: ``([robot 1, ..., robot N], team)``.
 
     Two parts, documented in docs/collaborative_transport.md, each with robot ``i``'s own
     weights ``p^i`` (the team's: their mean):
@@ -39,7 +39,7 @@ def failure_penalty(domain, final_state, horizon: int = EVALUATION_HORIZON) -> t
     per_robot = [
         p1 * steps_left + horizon * p2 / p.min_distance + horizon * p3 * force
         for p1, p2, p3, force in zip(
-            p.robot("time_cost"), p.robot("proximity_cost"), p.robot("control_cost"), p.robot("max_force"), strict=True
+            p.team("time_cost"), p.team("proximity_cost"), p.team("control_cost"), p.team("max_force"), strict=True
         )
     ]
     return per_robot, p.time_cost * steps_left + horizon * p.proximity_cost / p.min_distance
@@ -63,7 +63,7 @@ def summarize(domain, episode: Episode, horizon: int = EVALUATION_HORIZON) -> di
     entries = int(inside[0]) + int(np.sum(inside[1:] & ~inside[:-1]))
     success = bool(episode.states[-1, DONE] > 0.5)
     player_penalty, team_penalty = (
-        failure_penalty(domain, episode.states[-1], horizon) if not success else ([0.0, 0.0], 0.0)
+        failure_penalty(domain, episode.states[-1], horizon) if not success else ([0.0] * len(domain.players), 0.0)
     )
     time_to_goal = float(episode.steps * p.dt) if success else float("nan")
     return {
@@ -94,10 +94,7 @@ def trajectory_csv(domain, episode: Episode) -> str:
         "rod_x",
         "rod_y",
         "rod_angle",
-        "robot1_x",
-        "robot1_y",
-        "robot2_x",
-        "robot2_y",
+        *(f"robot{i + 1}_{axis}" for i in range(len(players)) for axis in "xy"),
         *(f"human{h + 1}_{axis}" for h in range(domain.simulator.humans) for axis in "xy"),
         "human_distance",
     ]
@@ -167,16 +164,17 @@ def _draw(ax, domain, episode: Episode, upto: int, title: str) -> None:
             ax.plot(*path[t], "o", color=colour, ms=4 if t != upto else 9, alpha=fade[t])
         ax.add_patch(_circle(path[-1], p.collision_distance, colour))
         ax.plot(*sim.human_goals[i], "x", color=colour, ms=9, mew=2)
-    for i in range(2):
+    team = len(domain.players)
+    for i in range(team):
         ax.plot(robots[:, i, 0], robots[:, i, 1], color="#8c564b", lw=0.8, alpha=0.4)
     ax.plot(*sim.goal, "*", color=GOAL_COLOUR, ms=14, mec="black", mew=0.5)
-    for i in range(2):
+    for i in range(team):
         ax.plot(*sim.robot_goals[i], "x", color=GOAL_COLOUR, ms=9, mew=2)
     for t in snapshots:
         ax.plot(robots[t, :, 0], robots[t, :, 1], color=ROD_COLOUR, lw=2, alpha=fade[t])
         row = min(t, episode.steps - 1)
         if episode.steps:
-            for i in range(2):
+            for i in range(team):
                 role = domain.roles[i][episode.roles[row, i]]
                 ax.plot(*robots[t, i], "o", color=ROLE_COLOURS[role], ms=5 if t != upto else 8, alpha=fade[t])
     handles = [
@@ -199,13 +197,14 @@ def _draw_roles(ax, domain, episode: Episode, steps_per_role: int | None = None)
     """Each robot's role at each step, period boundaries marked."""
     from matplotlib.patches import Patch
 
-    for i in range(2):
+    team = len(domain.players)
+    for i in range(team):
         for t in range(episode.steps):
             role = domain.roles[i][episode.roles[t, i]]
             ax.barh(i, 1, left=t, color=ROLE_COLOURS[role], edgecolor="none")
     for switch in episode.switches:
         ax.axvline(switch["step"], color="black", lw=0.5, alpha=0.5)
-    ax.set_yticks([0, 1], list(domain.players))
+    ax.set_yticks(list(range(team)), list(domain.players), fontsize=8 if team > 4 else None)
     ax.set_xlim(0, max(episode.steps, 1))
     ax.set_xlabel(f"step (dt = {domain.params.dt:g} s; thin lines: role switches)")
     ax.legend(
@@ -230,8 +229,14 @@ def plot_trajectory(domain, episode: Episode, path: Path, title: str = "") -> No
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    extra = max(0, len(domain.players) - 2)  # a taller timeline for a team
     fig, (ax, roles) = plt.subplots(
-        2, 1, figsize=(8.4, 7.4), dpi=120, gridspec_kw={"height_ratios": [6, 1]}, constrained_layout=True
+        2,
+        1,
+        figsize=(8.4, 7.4 + 0.2 * extra),
+        dpi=120,
+        gridspec_kw={"height_ratios": [6, 1 + 0.3 * extra]},
+        constrained_layout=True,
     )
     summary = summarize(domain, episode)
     caption = (

@@ -12,8 +12,11 @@ State vector (length 19)::
 Only the first ``humans`` (parameter: 1, 2 or 3) human slots take part; an absent human
 stays where it is and is seen by nobody.
 
-Robot 1 holds the rod's left end (``x_r - L/2 (cos a, sin a)``), robot 2 its right end.
-Roles: 0 = ``leader``, 1 = ``follower``.
+Robot 1 holds the rod's left end (``x_r - L/2 (cos a, sin a)``), robot 2 its right end. With
+``robots = N > 2`` (parameter; egtakit's extension to teams) the ``N`` robots hold the rod at
+points spaced evenly from its left end (robot 1) to its right end (robot ``N``): offsets
+``r_i = -L/2 + (i - 1) L / (N - 1)`` along it. Odd-numbered robots take robot 1's costs and
+force limit, even-numbered robots robot 2's. Roles: 0 = ``leader``, 1 = ``follower``.
 
 Dynamics per step ``dt`` (semi-implicit Euler), with each robot's force ``u^i``:
 
@@ -35,7 +38,10 @@ Controllers (the roles), per robot, as the paper writes them:
   is defined when both robots follow);
 - ``u^g`` pulls the robot's end toward its own goal (the rod's goal, level), with
   velocity damping; ``u^o`` pushes the end perpendicular to the rod to level it;
-  ``u^ca`` pushes away from humans within ``avoidance_radius``; ``w = clip(1 - d_goal /
+  ``u^ca`` pushes away from humans within ``avoidance_radius``; with ``N`` robots robot ``i``'s
+  share of the levelling torque ``tau`` is ``u^o_i = tau * 2 r_i / sum_j r_j^2`` along the rod's
+  normal (for two robots ``tau / (L/2)`` each, the total torque ``2 tau`` whatever ``N``);
+  ``w = clip(1 - d_goal /
   weight_distance, 0, 1)`` goes to one near the goal; the force is saturated to
   ``max_force``.
 
@@ -63,8 +69,15 @@ LEADER, FOLLOWER = 0, 1
 _SIGNS = np.array([-1.0, 1.0])  # robot 1: left end, robot 2: right end
 
 
+def attachment_offsets(robots: int, half: float) -> np.ndarray:
+    """Where each robot holds the rod: signed distances from the midpoint, ``(robots,)``, left to right."""
+    if robots == 2:
+        return _SIGNS * half
+    return -half + np.arange(robots) * (2 * half / (robots - 1))
+
+
 class TransportSimulator:
-    """Batch-first simulator of two robots carrying a rod past one to three humans.
+    """Batch-first simulator of two (or up to ten) robots carrying a rod past one to three humans.
 
     Parameters
     ----------
@@ -75,7 +88,6 @@ class TransportSimulator:
         reference and gives the same numbers to about 1e-13.
     """
 
-    num_players = 2
     state_size = STATE_SIZE
 
     def __init__(self, parameters: TransportParameters | None = None, *, compiled: bool | None = None) -> None:
@@ -84,17 +96,21 @@ class TransportSimulator:
         self.compiled = kernel.AVAILABLE if compiled is None else (compiled and kernel.AVAILABLE)
         # the two implementations differ in the last bits: keep their cache entries apart
         self.version = "collaborative-transport/2+" + ("numba" if self.compiled else "numpy")
+        self.num_players = int(p.robots)
         self._kernel_parameters = kernel.parameter_array(p)
         self.half = p.rod_length / 2
+        self.offsets = attachment_offsets(self.num_players, self.half)
+        # each robot's share of the levelling force, in units of torque / half (exactly -1 and 1 for two robots)
+        self.torque_shares = (self.offsets / self.half) * (2 * self.half * self.half / float(np.sum(self.offsets**2)))
         self.inertia = p.rod_mass * p.rod_length**2 / 12
         self.goal = np.array([p.goal_x, p.goal_y])
-        self.robot_goals = np.array([[p.goal_x - self.half, p.goal_y], [p.goal_x + self.half, p.goal_y]])
+        self.robot_goals = np.stack([p.goal_x + self.offsets, np.full(self.num_players, p.goal_y)], axis=1)
         self.humans = int(p.humans)
         self.human_goals = np.array(
             [[getattr(p, f"human{h + 1}_goal_x"), getattr(p, f"human{h + 1}_goal_y")] for h in range(self.humans)]
         )
-        self.max_force = np.array(p.robot("max_force"))
-        self.weights = np.array([p.robot("time_cost"), p.robot("proximity_cost"), p.robot("control_cost")])  # (3, 2)
+        self.max_force = np.array(p.team("max_force"))
+        self.weights = np.array([p.team("time_cost"), p.team("proximity_cost"), p.team("control_cost")])  # (3, N)
 
     # ------------------------------------------------------------------ states
     def initial_state(self) -> np.ndarray:
@@ -108,9 +124,9 @@ class TransportSimulator:
         return state
 
     def robot_positions(self, states: np.ndarray) -> np.ndarray:
-        """Positions of both robots, ``(B, 2, 2)``: ``[:, i]`` is robot ``i``'s (x, y)."""
+        """Positions of the robots, ``(B, N, 2)``: ``[:, i]`` is robot ``i``'s (x, y)."""
         direction = np.stack([np.cos(states[:, 4]), np.sin(states[:, 4])], axis=-1)
-        return states[:, None, 0:2] + _SIGNS[None, :, None] * self.half * direction[:, None, :]
+        return states[:, None, 0:2] + self.offsets[None, :, None] * direction[:, None, :]
 
     def human_positions(self, states: np.ndarray) -> np.ndarray:
         """Positions of the humans taking part, ``(B, humans, 2)``."""
@@ -124,27 +140,25 @@ class TransportSimulator:
         """Least distance from the rod (a segment) to any human, ``(B,)``."""
         robots = self.robot_positions(states)
         humans = self.human_positions(states)
-        return _segment_distance(robots[:, 0], robots[:, 1], humans, self.parameters.rod_length)
+        return _segment_distance(robots[:, 0], robots[:, -1], humans, self.parameters.rod_length)
 
     # -------------------------------------------------------------- dynamics
     def controls(self, states: np.ndarray, roles: np.ndarray) -> np.ndarray:
-        """Each robot's force under ``roles``, ``(B, 2, 2)``, saturated at ``max_force``."""
+        """Each robot's force under ``roles``, ``(B, N, 2)``, saturated at its ``max_force``."""
         p = self.parameters
         cos, sin = np.cos(states[:, 4]), np.sin(states[:, 4])
         direction = np.stack([cos, sin], axis=-1)  # (B, 2)
         normal = np.stack([-sin, cos], axis=-1)
-        offsets = _SIGNS[None, :, None] * self.half * direction[:, None, :]  # (B, robot, 2)
+        offsets = self.offsets[None, :, None] * direction[:, None, :]  # (B, robot, 2)
         positions = states[:, None, 0:2] + offsets
         omega = states[:, 5]
-        velocities = (
-            states[:, None, 2:4] + omega[:, None, None] * _SIGNS[None, :, None] * self.half * normal[:, None, :]
-        )
+        velocities = states[:, None, 2:4] + omega[:, None, None] * self.offsets[None, :, None] * normal[:, None, :]
         to_goal = self.robot_goals[None] - positions
         distance = np.sqrt(np.einsum("brk,brk->br", to_goal, to_goal))
         u_goal = p.goal_gain * to_goal / np.maximum(distance, 0.5)[..., None] - p.velocity_damping * velocities
         angle = np.arctan2(sin, cos)  # wrapped
         torque = -p.orientation_gain * angle - p.orientation_damping * omega
-        u_orient = (torque / self.half)[:, None, None] * _SIGNS[None, :, None] * normal[:, None, :]
+        u_orient = (torque / self.half)[:, None, None] * self.torque_shares[None, :, None] * normal[:, None, :]
         humans = self.human_positions(states)  # (B, human, 2)
         away = positions[:, :, None, :] - humans[:, None, :, :]  # (B, robot, human, 2)
         gap = np.maximum(np.sqrt(np.einsum("brhk,brhk->brh", away, away)), 1e-6)
@@ -158,7 +172,7 @@ class TransportSimulator:
         return forces * np.minimum(1.0, self.max_force[None] / np.maximum(norm, 1e-12))[..., None]
 
     def step(self, states: np.ndarray, roles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """One step of every state: ``(new states (B, 19), stage costs (B, 2))``."""
+        """One step of every state: ``(new states (B, 19), stage costs (B, N))``."""
         p = self.parameters
         forces = self.controls(states, roles)
         effort = np.sqrt(np.einsum("brk,brk->br", forces, forces))
@@ -169,7 +183,7 @@ class TransportSimulator:
         cos, sin = np.cos(states[:, 4]), np.sin(states[:, 4])
         # rod: translation and rotation
         acceleration = (forces.sum(axis=1) - p.rod_drag * states[:, 2:4]) / p.rod_mass
-        offsets_x, offsets_y = _SIGNS * self.half * cos[:, None], _SIGNS * self.half * sin[:, None]
+        offsets_x, offsets_y = self.offsets * cos[:, None], self.offsets * sin[:, None]
         torque = (offsets_x * forces[:, :, 1] - offsets_y * forces[:, :, 0]).sum(axis=1)
         new[:, 2:4] += acceleration * p.dt
         new[:, 0:2] += new[:, 2:4] * p.dt
@@ -200,30 +214,42 @@ class TransportSimulator:
         return new, costs
 
     def advance(self, states: np.ndarray, roles: np.ndarray, steps: int) -> tuple[np.ndarray, np.ndarray]:
-        """Advance ``states (B, 19)`` by ``steps`` with ``roles (B, 2)`` held; costs summed, ``(B, 2)``."""
+        """Advance ``states (B, 19)`` by ``steps`` with ``roles (B, N)`` held; costs summed, ``(B, N)``."""
         states = np.asarray(states, dtype=float)
         roles = np.asarray(roles)
         if states.ndim != 2 or states.shape[1] != STATE_SIZE:
             raise EgtaError(f"states must have shape (B, {STATE_SIZE}), got {states.shape}")
-        if roles.shape != (len(states), 2):
-            raise EgtaError(f"roles must have shape ({len(states)}, 2), got {roles.shape}")
+        n = self.num_players
+        if roles.shape != (len(states), n):
+            raise EgtaError(f"roles must have shape ({len(states)}, {n}), got {roles.shape}")
         if ((roles < 0) | (roles > 1)).any():
             raise EgtaError("roles must be 0 (leader) or 1 (follower)")
-        if self.compiled:
+        if self.compiled and n == 2:
             return kernel.advance_kernel(
                 np.ascontiguousarray(states),
                 np.ascontiguousarray(roles, dtype=np.int64),
                 int(steps),
                 self._kernel_parameters,
             )
-        total = np.zeros((len(states), 2))
+        if self.compiled:
+            return kernel.advance_team_kernel(
+                np.ascontiguousarray(states),
+                np.ascontiguousarray(roles, dtype=np.int64),
+                int(steps),
+                self._kernel_parameters,
+                self.offsets,
+                self.torque_shares,
+                self.max_force,
+                np.ascontiguousarray(self.weights),
+            )
+        total = np.zeros((len(states), n))
         for _ in range(int(steps)):
             states, costs = self.step(states, roles)
             total += costs
         return states, total
 
     def terminal_cost(self, states: np.ndarray) -> np.ndarray:
-        """Cost-to-go at the end of a look-ahead: time cost of the way left at a nominal speed, ``(B, 2)``."""
+        """Cost-to-go at the end of a look-ahead: time cost of the way left at a nominal speed, ``(B, N)``."""
         p = self.parameters
         left = np.hypot(states[:, 0] - self.goal[0], states[:, 1] - self.goal[1]) * (states[:, DONE] < 0.5)
         steps_left = left / (p.terminal_speed * p.dt)

@@ -93,3 +93,46 @@ def test_compare_gives_count_columns_and_full_regret():
     pure = frame[frame["solver"] == "pure-equilibria"]
     assert (pure[[f"count:r0:s{k}" for k in range(4)]].sum(axis=1) == 2).all()
     assert frame["full_regret"].notna().all()  # HR: every reduced profile stands for a full one
+
+
+class EveryoneOnOne:
+    """A third-party solver written from docs/reference_hooks.md: all players of a role on one strategy."""
+
+    name = "everyone-on-one"
+    summary = "every player of each role on the same strategy (a test plugin)"
+    requirement = "any game"
+    checks_deadline = True
+
+    def __init__(self, counts=None):
+        self.counts = counts
+
+    def supports(self, game):
+        return True
+
+    def solve(self, game, *, seed, deadline):
+        raise AssertionError("a role-symmetric game must go to solve_role_symmetric")
+
+    def solve_role_symmetric(self, game, *, seed, deadline):
+        from egta_core.solver import SolverOutput
+
+        counts = self.counts
+        if counts is None:
+            counts = np.concatenate([[n] + [0] * (s - 1) for n, s in zip(game.role_players, game.shape, strict=True)])
+        mixture = [np.eye(s)[0] for s in game.shape]
+        return SolverOutput([mixture], converged=True, count_profiles=[counts])
+
+
+def test_a_plugin_solver_gets_its_counts_and_mixtures_scored_by_the_core():
+    game = load_game(DATA / "rs_4p3s_3p2s.json")
+    result = run_solver(EveryoneOnOne(), game)
+    counts, mixture = result.equilibria
+    assert counts.counts.tolist() == [4, 0, 0, 3, 0] and mixture.counts is None
+    assert counts.regret == pytest.approx(float(game.count_regrets([4, 0, 0, 3, 0]).max()))
+    assert mixture.regret == pytest.approx(game.regret([np.eye(3)[0], np.eye(2)[0]]))
+    assert result.status == ("ok" if counts.regret <= 1e-6 * game.cost_scale else "not-converged")
+
+
+def test_a_plugin_returning_a_vector_that_is_no_count_profile_is_an_error_naming_it():
+    game = load_game(DATA / "rs_4p3s_3p2s.json")
+    result = run_solver(EveryoneOnOne(counts=np.array([5, 0, 0, 3, 0])), game)
+    assert result.status == "error" and "is not a count profile" in result.message

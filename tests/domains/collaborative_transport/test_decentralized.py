@@ -19,7 +19,7 @@ from egtakit_domains.collaborative_transport import CollaborativeTransport
 SETTINGS = {"open-loop": (3, 33), "closed-loop": (3, 5)}
 
 
-def _robot(player: int, seed: int, mode: str, solver: str, parameters: dict, connection) -> None:
+def _robot(player: int, seed: int, mode: str, solver: str, parameters: dict, search: str, connection) -> None:
     """One robot: its own domain model, planner and seed; talks to the world over a pipe only."""
     from egta_core.planner import RecedingHorizonPlanner
     from egta_core.plugins import load_plugins
@@ -33,6 +33,7 @@ def _robot(player: int, seed: int, mode: str, solver: str, parameters: dict, con
         steps_per_role=steps,
         mode=mode,
         seed=seed,
+        search=search,
     )
     while True:
         message = connection.recv()
@@ -60,12 +61,12 @@ class RemoteRobot:
         return role
 
 
-def _run(mode: str, solver: str, seeds: tuple[int, int], parameters: dict | None = None):
+def _run(mode: str, solver: str, seeds: tuple[int, ...], parameters: dict | None = None, search: str = "full"):
     parameters = parameters or {}
     context = multiprocessing.get_context("spawn")  # nothing shared with the world, not even memory
     pipes = [context.Pipe() for _ in seeds]
     processes = [
-        context.Process(target=_robot, args=(i, seed, mode, solver, parameters, child), daemon=True)
+        context.Process(target=_robot, args=(i, seed, mode, solver, parameters, search, child), daemon=True)
         for i, (seed, (_, child)) in enumerate(zip(seeds, pipes, strict=True))
     ]
     for process in processes:
@@ -120,6 +121,30 @@ def test_robots_in_separate_processes_with_their_own_seeds_form_the_selected_pro
         segment = 0 if mode == "closed-loop" else min(step // steps, k - 1)
         expected = [(strategy // size ** (k - 1 - segment)) % size for strategy in profile]
         assert roles == expected, f"step {step}: roles {roles} are not the selected profile's {expected}"
+
+
+def _assert_one_profile_at_every_switch(mode, episode, robots):
+    k = SETTINGS[mode][0]
+    for switch in episode.switches:
+        step = switch["step"]
+        roles = [robot.log[step][0] for robot in robots]
+        selections = [robot.log[step][1] for robot in robots]
+        assert all(s is not None and s[0] for s in selections), f"step {step}: a robot selected no pure profile"
+        profiles = {s[1] for s in selections}
+        assert len(profiles) == 1, f"step {step}: the robots selected different profiles {profiles}"
+        (profile,) = profiles
+        expected = [strategy // 2 ** (k - 1) for strategy in profile]
+        assert roles == expected, f"step {step}: roles {roles} are not the selected profile's {expected}"
+
+
+@pytest.mark.parametrize(("scenario", "seeds"), [(None, (0, 1000, 2000, 3000)), (3, (11, 5, 77, 123456))])
+def test_a_team_of_four_exploring_in_separate_processes_forms_the_selected_profile(scenario, seeds):
+    parameters = {"robots": 4.0} if scenario is None else {**_suite_parameters(scenario), "robots": 4.0}
+    episode, robots = _run("closed-loop", "pure-or-least-regret", seeds, parameters, search="best-response")
+    assert len(episode.switches) >= 10 and all(len(s["roles"]) == 4 for s in episode.switches)
+    _assert_one_profile_at_every_switch("closed-loop", episode, robots)
+    taken = {tuple(s["roles"]) for s in episode.switches}
+    assert len(taken) > 1 or len(set(next(iter(taken)))) > 1, "the team never differentiated its roles"
 
 
 def test_the_same_check_catches_the_papers_replicator_dynamics_with_independent_seeds():

@@ -1,0 +1,257 @@
+"""``egta reproduce --robots 2,4,...``: the team experiment's table, figures and CSV (see :mod:`.teams`)."""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from egta_core.atomic import write_bytes_atomic, write_text_atomic
+from egta_core.statistics import mean_interval, proportion_interval
+
+from .scenarios import Scenario
+from .teams import METHODS, TEAM_COLUMNS, run_team_scenario, team_jobs
+
+_JOB: dict[str, Any] = {}
+
+
+def _run(job: tuple[Scenario, int]) -> tuple[Scenario, int, list[dict[str, Any]]]:
+    scenario, robots = job
+    return scenario, robots, run_team_scenario(scenario, robots, _JOB["base"], _JOB["domain_class"])
+
+
+def run_team_experiment(
+    domain_class: Callable[..., Any],
+    base: Mapping[str, float],
+    robots: Sequence[int],
+    scenarios: int,
+    *,
+    workers: int = 1,
+    log=sys.stderr,
+) -> list[dict[str, Any]]:
+    """Every (scenario, N) job, in ``workers`` forked processes; one progress line per job; rows in job order."""
+    from egta_core.executors import local_pool, start_method
+
+    jobs = team_jobs(robots, scenarios)
+    _JOB.clear()
+    _JOB.update(base=dict(base), domain_class=domain_class)
+    start = time.perf_counter()
+    done: dict[tuple[int, int], list[dict[str, Any]]] = {}
+
+    def report(scenario: Scenario, n: int, rows: list[dict[str, Any]]) -> None:
+        done[(scenario.index, n)] = rows
+        egta = next(r for r in rows if r["method"] == "egta best-response")
+        print(
+            f"team of {n}, scenario {scenario.name} ({len(done)} of {len(jobs)}): egta best-response "
+            f"{'arrived' if egta['success'] else 'did not arrive'}, team cost {egta['team_cost']:.1f} "
+            f"({time.perf_counter() - start:.1f} s)",
+            file=log,
+            flush=True,
+        )
+
+    try:
+        if workers > 1 and len(jobs) > 1 and start_method() == "fork":
+            import concurrent.futures
+
+            pool = local_pool(min(workers, len(jobs)))
+            try:
+                futures = [pool.submit(_run, job) for job in jobs]
+                for future in concurrent.futures.as_completed(futures):
+                    report(*future.result())
+            finally:
+                pool.shutdown(wait=True, cancel_futures=True)
+        else:
+            for job in jobs:
+                report(*_run(job))
+    finally:
+        _JOB.clear()
+    ordered = sorted(done.items(), key=lambda item: (item[0][1], item[0][0]))
+    return [row for _, rows in ordered for row in rows]
+
+
+def summarize_teams(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """Per (N, method): mean team cost with a 95 % t interval, success and clean rates (Wilson), replan time."""
+    groups: dict[tuple[int, str], list[Mapping[str, Any]]] = {}
+    for row in rows:
+        groups.setdefault((int(row["robots"]), str(row["method"])), []).append(row)
+    out = []
+    for (n, method), group in sorted(groups.items(), key=lambda item: (item[0][0], METHODS.index(item[0][1]))):
+        mean, low, high = mean_interval([float(r["team_cost"]) for r in group])
+        own, own_low, own_high = mean_interval([float(r["robots_cost"]) for r in group])
+        success, s_low, s_high = proportion_interval(sum(int(r["success"]) for r in group), len(group))
+        clean, c_low, c_high = proportion_interval(sum(int(r["clean"]) for r in group), len(group))
+        replan = [float(r["median_replan_ms"]) for r in group if math.isfinite(float(r["median_replan_ms"]))]
+        profiles = [float(r["profiles_per_replan"]) for r in group if math.isfinite(float(r["profiles_per_replan"]))]
+        compared = sum(int(r["compared_switches"]) for r in group)
+        agree = (
+            sum(float(r["agree_profile"]) * int(r["compared_switches"]) for r in group) / compared
+            if compared
+            else math.nan
+        )
+        agree_first = (
+            sum(float(r["agree_first_roles"]) * int(r["compared_switches"]) for r in group) / compared
+            if compared
+            else math.nan
+        )
+        misses = [r["miscoordinated"] for r in group if isinstance(r["miscoordinated"], int)]
+        out.append(
+            {
+                "robots": n,
+                "method": method,
+                "scenarios": len(group),
+                "team_cost": mean,
+                "team_cost_low": max(low, 0.0) if math.isfinite(low) else low,
+                "team_cost_high": high,
+                "robots_cost": own,
+                "robots_cost_low": max(own_low, 0.0) if math.isfinite(own_low) else own_low,
+                "robots_cost_high": own_high,
+                "success_rate": success,
+                "success_low": s_low,
+                "success_high": s_high,
+                "clean_rate": clean,
+                "clean_low": c_low,
+                "clean_high": c_high,
+                "collisions": float(np.mean([r["collisions"] for r in group])),
+                "median_replan_ms": float(np.median(replan)) if replan else math.nan,
+                "profiles_per_replan": float(np.median(profiles)) if profiles else math.nan,
+                "miscoordinated": int(sum(misses)) if misses else None,
+                "agree_profile": agree,
+                "agree_first_roles": agree_first,
+                "compared_switches": compared,
+            }
+        )
+    return out
+
+
+def _csv(rows: Sequence[Mapping[str, Any]]) -> str:
+    import csv
+    import io
+
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(TEAM_COLUMNS)
+    for row in rows:
+        writer.writerow(["" if isinstance(row[c], float) and math.isnan(row[c]) else row[c] for c in TEAM_COLUMNS])
+    return buffer.getvalue()
+
+
+def _cell(value: float, digits: int = 1) -> str:
+    return "-" if value is None or (isinstance(value, float) and math.isnan(value)) else f"{value:.{digits}f}"
+
+
+def markdown(summary: Sequence[Mapping[str, Any]]) -> str:
+    """The table of ``teams.md``."""
+    lines = [
+        "| robots | method | team cost [95 % CI] | robots' own costs, summed [95 % CI] | success | clean "
+        "| collisions | replan ms (median) "
+        "| profiles / replan | miscoordinated | agrees with full game |",
+        "|---:|---|---|---|---:|---:|---:|---:|---:|---:|---|",
+    ]
+    for s in summary:
+        agree = (
+            f"{100 * s['agree_profile']:.0f} % profiles, {100 * s['agree_first_roles']:.0f} % roles "
+            f"({s['compared_switches']} switches)"
+            if s["compared_switches"]
+            else ""
+        )
+        lines.append(
+            f"| {s['robots']} | {s['method']} | {s['team_cost']:.1f} [{s['team_cost_low']:.1f}, "
+            f"{s['team_cost_high']:.1f}] | {s['robots_cost']:.1f} [{s['robots_cost_low']:.1f}, "
+            f"{s['robots_cost_high']:.1f}] | {100 * s['success_rate']:.0f} % | {100 * s['clean_rate']:.0f} % "
+            f"| {s['collisions']:.2f} | {_cell(s['median_replan_ms'], 2)} | {_cell(s['profiles_per_replan'], 0)} "
+            f"| {'' if s['miscoordinated'] is None else s['miscoordinated']} | {agree} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def plot(summary: Sequence[Mapping[str, Any]], out: Path) -> list[str]:
+    """``team_cost.png`` (team cost vs N, 95 % intervals) and ``replan_time.png`` (log axes); names written."""
+    import io
+
+    import matplotlib
+    import matplotlib.ticker
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    palette = ("#d62728", "#9467bd", "#ff7f0e", "#8c564b", "#2ca02c", "#7f7f7f", "#1f77b4", "#17becf")
+    colours = dict(zip(METHODS, palette, strict=True))
+    written = []
+    fig, ax = plt.subplots(figsize=(7.2, 4.4), dpi=120, constrained_layout=True)
+    for k, method in enumerate(METHODS):
+        rows = [s for s in summary if s["method"] == method]
+        if not rows:
+            continue
+        x = np.array([s["robots"] for s in rows], dtype=float) + (k - 3.5) * 0.07
+        y = np.array([s["team_cost"] for s in rows])
+        error = np.array(
+            [[s["team_cost"] - s["team_cost_low"] for s in rows], [s["team_cost_high"] - s["team_cost"] for s in rows]]
+        )
+        ax.errorbar(x, y, yerr=error, marker="o", ms=4, capsize=3, color=colours[method], label=method)
+    ax.set_xlabel("robots N")
+    ax.set_yscale("log")  # a team that fails to arrive costs ten times one that does
+    ax.set_ylabel("team cost (mean over scenarios, 95 % CI; log)")
+    ax.set_xticks(sorted({s["robots"] for s in summary}))
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), frameon=False)
+    ax.set_title("Team cost by team size (scored: a run that does not arrive pays the failure penalty)", fontsize=9)
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png")
+    plt.close(fig)
+    write_bytes_atomic(out / "team_cost.png", buffer.getvalue())
+    written.append("team_cost.png")
+    fig, ax = plt.subplots(figsize=(7.2, 4.4), dpi=120, constrained_layout=True)
+    for method in METHODS[:5]:
+        rows = [s for s in summary if s["method"] == method and math.isfinite(s["median_replan_ms"])]
+        if rows:
+            ax.plot(
+                [s["robots"] for s in rows],
+                [s["median_replan_ms"] for s in rows],
+                "o-",
+                color=colours[method],
+                label=method,
+            )
+    ax.axhline(50, color="black", lw=0.8, ls="--", label="50 ms (goal at N = 10)")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ticks = sorted({s["robots"] for s in summary})
+    ax.set_xticks(ticks, [str(t) for t in ticks])
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    ax.set_xlabel("robots N (log)")
+    ax.set_ylabel("median replan time of the slowest robot, ms (log)")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    ax.set_title(
+        "Replan time by team size (from the experiment's runs; benchmarks/teams.py times it alone)", fontsize=9
+    )
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png")
+    plt.close(fig)
+    write_bytes_atomic(out / "replan_time.png", buffer.getvalue())
+    written.append("replan_time.png")
+    return written
+
+
+def write_team_experiment(rows: Sequence[Mapping[str, Any]], out: Path) -> list[str]:
+    """Write ``teams.csv``, ``teams.md`` and the figures to ``out``; the names written."""
+    from egta_core.episode_files import matplotlib_available
+
+    out.mkdir(parents=True, exist_ok=True)
+    summary = summarize_teams(rows)
+    write_text_atomic(out / "teams.csv", _csv(rows))
+    write_text_atomic(
+        out / "teams.md",
+        "# Teams: EGTA planners against the baselines\n\n"
+        "Closed loop (k = 3, a switch every 5 steps), the evaluation suite's scenarios with `robots = N`; "
+        "`assignment (oracle)` is a central solver that sees every robot's cost (no robot has that alone).\n\n"
+        + markdown(summary),
+    )
+    written = ["teams.csv", "teams.md"]
+    if matplotlib_available():
+        written += plot(summary, out)
+    return written

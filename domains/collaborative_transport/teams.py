@@ -1,0 +1,298 @@
+"""Teams of N robots: the EGTA planners against the baselines a roboticist would try first.
+
+Methods, each on the same scenarios (the evaluation suite's, with ``robots = N``), closed loop
+(a switch every 5 steps, look-ahead k = 3 segments):
+
+- ``egta best-response`` — each robot its own planner exploring pure profiles by best responses,
+  every candidate confirmed against all unilateral deviations (:mod:`egta_core.exploration`);
+- ``egta full game`` — each robot builds and solves the whole ``8^N``-profile game (only where it
+  has at most :data:`FULL_GAME_LIMIT` profiles: N <= 4); for N = 5, 6 the comparison runs at
+  k = 2 instead (``egta full game, k = 2`` against ``egta best-response, k = 2``, 4^N profiles);
+- ``assignment (oracle)`` — a **central oracle**: at each switch it predicts every robot's
+  look-ahead cost in each role (that robot holding the role for the whole look-ahead, the others
+  keeping their current roles: ``N + 1`` simulated profiles) and solves the assignment with
+  :func:`scipy.optimize.linear_sum_assignment` under role capacities (at most ``ceil(N/2)``
+  leaders and ``ceil(N/2)`` followers). No robot alone has this: it sees every robot's cost and
+  tells every robot its role;
+- ``random`` — each robot a uniform role at every switch (its own seed);
+- ``static leaders`` / ``static alternating`` — every robot leads / robots 1, 3, ... lead and
+  2, 4, ... follow, for the whole run.
+
+One row per (scenario, N, method): team cost (the paper's team objective, time and proximity to
+the humans; scored: a run that does not arrive pays the documented failure penalty), the robots'
+own costs summed (what each EGTA planner minimises for its robot: time, proximity *and* control
+effort, also scored), success, collisions, time to goal, the median replan time of the
+slowest robot, and profiles simulated per replan. For N <= 4 the best-response planner is also
+run at every state where the full-game planner replanned (same k), and the two selections compared.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from egta_core.episode import run_episode
+from egta_core.exploration import ProfileOracle, explore
+from egta_core.planner import RecedingHorizonPlanner, miscoordinated_switches
+
+from .report import summarize
+from .scenarios import Scenario, suite
+
+K = 3
+STEPS_PER_ROLE = 5
+HORIZON = 100
+#: The full game is built only up to this many profiles (8^4).
+FULL_GAME_LIMIT = 4096
+#: Team sizes ``egta reproduce --robots`` uses by default.
+DEFAULT_ROBOTS = (2, 4, 6, 8, 10)
+#: Scenarios per team size by default (the suite's first ones).
+DEFAULT_TEAM_SCENARIOS = 20
+
+METHODS = (
+    "egta best-response",
+    "egta full game",
+    "egta best-response, k = 2",
+    "egta full game, k = 2",
+    "assignment (oracle)",
+    "random",
+    "static leaders",
+    "static alternating",
+)
+
+#: Columns of ``teams.csv``.
+TEAM_COLUMNS = (
+    "scenario",
+    "robots",
+    "method",
+    "team_cost",
+    "raw_team_cost",
+    "robots_cost",
+    "success",
+    "collisions",
+    "clean",
+    "time_to_goal",
+    "replans",
+    "median_replan_ms",
+    "profiles_per_replan",
+    "miscoordinated",
+    "agree_profile",
+    "agree_first_roles",
+    "compared_switches",
+)
+
+
+def constant_strategy(role: int, roles: int, k: int) -> int:
+    """The strategy index of holding ``role`` in every one of ``k`` segments."""
+    return sum(role * roles ** (k - 1 - d) for d in range(k))
+
+
+class CentralAssignment:
+    """The oracle baseline: one central solver tells every robot its role (see the module docstring)."""
+
+    def __init__(self, domain_factory: Callable[[], Any], *, k: int = K, steps_per_role: int = STEPS_PER_ROLE) -> None:
+        self.domain = domain_factory()
+        self.k = k
+        self.steps_per_role = steps_per_role
+        self.robots = len(self.domain.roles)
+        self.current = np.zeros(self.robots, dtype=np.int64)  # everyone leads at first
+        self.step = -1
+        self.seconds: list[float] = []
+        self.profiles: list[int] = []
+
+    def capacities(self) -> tuple[int, int]:
+        """Leaders and followers the assignment may use."""
+        half = math.ceil(self.robots / 2)
+        return half, half
+
+    def assign(self, state: np.ndarray, step: int) -> np.ndarray:
+        """Every robot's role for the next segment (computed once per switch)."""
+        from scipy.optimize import linear_sum_assignment
+
+        if step == self.step:
+            return self.current
+        start = time.perf_counter()
+        oracle = ProfileOracle(self.domain, state, k=self.k, steps_per_role=self.steps_per_role)
+        base = tuple(constant_strategy(int(r), 2, self.k) for r in self.current)
+        profiles = []
+        for i in range(self.robots):
+            for role in (0, 1):
+                profiles.append(base[:i] + (constant_strategy(role, 2, self.k),) + base[i + 1 :])
+        costs = oracle.costs(profiles)  # (2N, N)
+        predicted = np.array([[costs[2 * i + role, i] for role in (0, 1)] for i in range(self.robots)])
+        leaders, followers = self.capacities()
+        slots = [0] * leaders + [1] * followers
+        matrix = predicted[:, slots]  # robots x slots
+        rows, columns = linear_sum_assignment(matrix)
+        assigned = np.empty(self.robots, dtype=np.int64)
+        assigned[rows] = [slots[c] for c in columns]
+        self.current = assigned
+        self.step = step
+        self.seconds.append(time.perf_counter() - start)
+        self.profiles.append(oracle.simulated)
+        return self.current
+
+    def provider(self, robot: int) -> Callable[[np.ndarray, int], int]:
+        """The role provider of one robot (the oracle answers for all)."""
+        return lambda state, step: int(self.assign(state, step)[robot])
+
+
+def _planners(domain_factory, search: str, seed: int, k: int = K) -> list[RecedingHorizonPlanner]:
+    from egta_core.api import default_host
+
+    robots = len(domain_factory().roles)
+    solver = default_host().solver("pure-or-least-regret") if search == "full" else None
+    return [
+        RecedingHorizonPlanner(
+            domain_factory(),
+            i,
+            solver=solver,
+            k=k,
+            steps_per_role=STEPS_PER_ROLE,
+            mode="closed-loop",
+            seed=seed + 1000 * i,  # each robot its own seed (neither search draws from it)
+            search=search,  # type: ignore[arg-type]
+        )
+        for i in range(robots)
+    ]
+
+
+def _row(scenario: Scenario, robots: int, method: str, summary: Mapping[str, Any], **extra: Any) -> dict[str, Any]:
+    row = {
+        "scenario": scenario.name,
+        "robots": robots,
+        "method": method,
+        "team_cost": summary["scored_team_cost"],
+        "raw_team_cost": summary["team_cost"],
+        "robots_cost": float(sum(summary["scored_player_costs"])),
+        "success": int(summary["success"]),
+        "collisions": summary["collisions"],
+        "clean": int(summary["success"] and summary["collisions"] == 0),
+        "time_to_goal": summary["time_to_goal"],
+        "replans": 0,
+        "median_replan_ms": math.nan,
+        "profiles_per_replan": math.nan,
+        "miscoordinated": math.nan,
+        "agree_profile": math.nan,
+        "agree_first_roles": math.nan,
+        "compared_switches": 0,
+    }
+    row.update(extra)
+    return row
+
+
+def _median(values: Sequence[float]) -> float:
+    return float(np.median(values)) if len(values) else math.nan
+
+
+def _planned_row(scenario, robots, method, domain, episode, planners) -> dict[str, Any]:
+    _, missed = miscoordinated_switches(planners)
+    replan = [max(p.history[j].seconds for p in planners) for j in range(len(planners[0].history))]
+    return _row(
+        scenario,
+        robots,
+        method,
+        summarize(domain, episode),
+        replans=len(replan),
+        median_replan_ms=1e3 * _median(replan),
+        profiles_per_replan=_median([r.profiles_simulated for r in planners[0].history]),
+        miscoordinated=missed,
+    )
+
+
+def compare_with_full(domain_factory, episode, planners, k: int = K) -> tuple[int, int, int]:
+    """At each state where the full-game planners replanned: ``(switches, same profile, same first roles)``."""
+    domain = domain_factory()
+    same = first = 0
+    records = planners[0].history
+    for record in records:
+        state = episode.states[record.step]
+        found = explore(ProfileOracle(domain, state, k=k, steps_per_role=STEPS_PER_ROLE))
+        full = record.selected.pure_profile()
+        same += found.profile == full
+        first += all((a // 2 ** (k - 1)) == (b // 2 ** (k - 1)) for a, b in zip(found.profile, full, strict=True))
+    return len(records), same, first
+
+
+def run_team_scenario(
+    scenario: Scenario, robots: int, base: Mapping[str, float], domain_class: Callable[..., Any], *, seed: int = 0
+) -> list[dict[str, Any]]:
+    """Every method of the module docstring on one scenario with ``robots`` robots."""
+    parameters = {**scenario.parameters(base), "robots": float(robots)}
+
+    def factory():
+        return domain_class(**parameters)
+
+    rows = []
+    domain = factory()
+    planners = _planners(factory, "best-response", seed)
+    episode = run_episode(domain, planners, horizon=HORIZON, steps_per_role=STEPS_PER_ROLE)
+    rows.append(_planned_row(scenario, robots, "egta best-response", domain, episode, planners))
+    k = K if (2**K) ** robots <= FULL_GAME_LIMIT else 2 if 4**robots <= FULL_GAME_LIMIT else None
+    if k is not None:
+        suffix = "" if k == K else f", k = {k}"
+        if k != K:
+            domain = factory()
+            planners = _planners(factory, "best-response", seed, k)
+            episode = run_episode(domain, planners, horizon=HORIZON, steps_per_role=STEPS_PER_ROLE)
+            rows.append(_planned_row(scenario, robots, f"egta best-response{suffix}", domain, episode, planners))
+        domain = factory()
+        planners = _planners(factory, "full", seed, k)
+        episode = run_episode(domain, planners, horizon=HORIZON, steps_per_role=STEPS_PER_ROLE)
+        row = _planned_row(scenario, robots, f"egta full game{suffix}", domain, episode, planners)
+        compared, same, first = compare_with_full(factory, episode, planners, k)
+        row.update(agree_profile=same / compared, agree_first_roles=first / compared, compared_switches=compared)
+        rows.append(row)
+    central = CentralAssignment(factory)
+    domain = factory()
+    episode = run_episode(
+        domain, [central.provider(i) for i in range(robots)], horizon=HORIZON, steps_per_role=STEPS_PER_ROLE
+    )
+    rows.append(
+        _row(
+            scenario,
+            robots,
+            "assignment (oracle)",
+            summarize(domain, episode),
+            replans=len(central.seconds),
+            median_replan_ms=1e3 * _median(central.seconds),
+            profiles_per_replan=_median(central.profiles),
+        )
+    )
+    generator = np.random.default_rng([seed, robots, scenario.index])
+    draws = generator.integers(0, 2, size=(HORIZON // STEPS_PER_ROLE + 1, robots))
+    domain = factory()
+    episode = run_episode(
+        domain,
+        [_random_provider(draws, i) for i in range(robots)],
+        horizon=HORIZON,
+        steps_per_role=STEPS_PER_ROLE,
+    )
+    rows.append(_row(scenario, robots, "random", summarize(domain, episode)))
+    for method, roles in (("static leaders", [0] * robots), ("static alternating", [i % 2 for i in range(robots)])):
+        domain = factory()
+        episode = run_episode(
+            domain,
+            [_static_provider(r) for r in roles],
+            horizon=HORIZON,
+            steps_per_role=STEPS_PER_ROLE,
+        )
+        rows.append(_row(scenario, robots, method, summarize(domain, episode)))
+    return rows
+
+
+def _random_provider(draws: np.ndarray, robot: int) -> Callable[[np.ndarray, int], int]:
+    return lambda state, step: int(draws[step // STEPS_PER_ROLE, robot])
+
+
+def _static_provider(role: int) -> Callable[[np.ndarray, int], int]:
+    return lambda state, step: role
+
+
+def team_jobs(robots: Sequence[int], scenarios: int) -> list[tuple[Scenario, int]]:
+    """Every (scenario, team size) pair of the experiment, largest teams first (they take longest)."""
+    chosen = suite(scenarios)
+    return [(scenario, n) for n in sorted(robots, reverse=True) for scenario in chosen]
