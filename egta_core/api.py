@@ -60,6 +60,7 @@ def solve(
     tolerance: float = EQUILIBRIUM_TOLERANCE,
     host: PluginHost | None = None,
     full_game: RoleSymmetricGame | str | Path | None = None,
+    bootstrap: int | None = None,
     **options: Any,
 ) -> SolverResult:
     """Solve ``game`` (a game or a file) with one solver, scored by the core.
@@ -72,6 +73,8 @@ def solve(
         A registered name (``egta solvers``) or a solver object.
     full_game : RoleSymmetricGame or path, optional
         When ``game`` is a reduction of it: each answer's regret there too (``full_regret``).
+    bootstrap : int, optional
+        A sampled game: bootstrap resamples per answer (default 200; 0: the certified bound only).
     seed : int
         Seed for every random choice.
     time_limit : float, optional
@@ -96,6 +99,7 @@ def solve(
         time_limit=time_limit,
         tolerance=tolerance,
         full_game=_full_game(full_game),
+        bootstrap=bootstrap,
     )
 
 
@@ -124,12 +128,19 @@ def result_columns(game: AnyGame) -> list[str]:
             columns += [f"count:{role}:{label}" for label in labels]
     columns += [f"cost:{p}" for p in game.players] + [f"regret:{p}" for p in game.players]
     columns += ["regret"] + (["full_regret"] if isinstance(game, RoleSymmetricGame) else [])
+    if _sampled(game):
+        columns += ["regret_low", "regret_high", "regret_bound"]
     return columns + ["concept", "concept_gap", "pure", "converged", "seconds", "status", "message"]
+
+
+def _sampled(game: AnyGame) -> bool:
+    return isinstance(game, MetaGame) and game.samples is not None
 
 
 def result_rows(game: AnyGame, results: Sequence[SolverResult]) -> list[list[Any]]:
     """One row per (solver, equilibrium) in :func:`result_columns` order; a solver with none gets one empty row."""
     role_symmetric = isinstance(game, RoleSymmetricGame)
+    sampled = _sampled(game)
     counts_width = sum(game.shape) if role_symmetric else 0
     width = sum(game.shape) + counts_width + 2 * len(game.players)
     rows: list[list[Any]] = []
@@ -140,6 +151,7 @@ def result_rows(game: AnyGame, results: Sequence[SolverResult]) -> list[list[Any
                 [result.solver, None]
                 + [math.nan] * width
                 + [math.nan] * (2 if role_symmetric else 1)
+                + ([math.nan] * 3 if sampled else [])
                 + [result.concept, math.nan, None, result.converged, result.seconds, result.status, message]
             )
         for index, equilibrium in enumerate(result.equilibria):
@@ -156,6 +168,11 @@ def result_rows(game: AnyGame, results: Sequence[SolverResult]) -> list[list[Any
                 + [float(r) for r in equilibrium.player_regrets]
                 + [equilibrium.regret]
                 + ([equilibrium.full_regret] if role_symmetric else [])
+                + (
+                    [*(equilibrium.regret_interval or (math.nan, math.nan)), equilibrium.regret_bound]
+                    if sampled
+                    else []
+                )
                 + [
                     result.concept,
                     equilibrium.concept_gap,
@@ -178,6 +195,7 @@ def run_many(
     tolerance: float = EQUILIBRIUM_TOLERANCE,
     host: PluginHost | None = None,
     full_game: RoleSymmetricGame | None = None,
+    bootstrap: int | None = None,
 ) -> list[SolverResult]:
     """Run each solver once (a repeated name runs once); ``None``: every installed solver that supports the game."""
     host = host or default_host()
@@ -195,7 +213,10 @@ def run_many(
             seen.add(key)
             chosen.append(_solver(item, {}, host))
     return [
-        run_solver(s, game, seed=seed, time_limit=time_limit, tolerance=tolerance, full_game=full_game) for s in chosen
+        run_solver(
+            s, game, seed=seed, time_limit=time_limit, tolerance=tolerance, full_game=full_game, bootstrap=bootstrap
+        )
+        for s in chosen
     ]
 
 
@@ -214,6 +235,7 @@ def compare(
     tolerance: float = EQUILIBRIUM_TOLERANCE,
     host: PluginHost | None = None,
     full_game: RoleSymmetricGame | str | Path | None = None,
+    bootstrap: int | None = None,
 ) -> pandas.DataFrame:
     """Run several solvers on one game; one row per solver × equilibrium, scored the same way.
 
@@ -233,6 +255,8 @@ def compare(
         As in :func:`solve`.
     full_game : RoleSymmetricGame or path, optional
         As in :func:`solve`.
+    bootstrap : int, optional
+        As in :func:`solve`.
 
     Returns
     -------
@@ -247,7 +271,14 @@ def compare(
 
     game = _game(game)
     results = run_many(
-        game, solvers, seed=seed, time_limit=time_limit, tolerance=tolerance, host=host, full_game=_full_game(full_game)
+        game,
+        solvers,
+        seed=seed,
+        time_limit=time_limit,
+        tolerance=tolerance,
+        host=host,
+        full_game=_full_game(full_game),
+        bootstrap=bootstrap,
     )
     frame = pandas.DataFrame(result_rows(game, results), columns=result_columns(game))
     frame["equilibrium"] = frame["equilibrium"].astype("Int64")

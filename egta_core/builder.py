@@ -48,6 +48,7 @@ from egta_core.contracts import (
     ProfileCache,
     ProfileEvaluator,
     Simulator,
+    Stochastic,
     Versioned,
     implements,
 )
@@ -492,6 +493,11 @@ def build_context(domain: Domain, state: np.ndarray, steps_per_role: int) -> str
     return context_key(domain.name, domain.parameters, version, state, steps_per_role)
 
 
+def sample_seed(seed: int, sample: int) -> int:
+    """The noise seed of sample ``sample`` of a build seeded ``seed`` (:class:`~egta_core.contracts.Stochastic`)."""
+    return int(np.random.SeedSequence([int(seed), int(sample)]).generate_state(1, dtype=np.uint32)[0])
+
+
 def build_domain_game(
     domain: Domain,
     state: np.ndarray | None = None,
@@ -505,9 +511,35 @@ def build_domain_game(
     retries: int = 2,
     progress: ProgressCallback | None = None,
     force: bool = False,
+    samples: int = 1,
+    seed: int = 0,
 ) -> tuple[MetaGame, BuildReport]:
-    """:func:`build_game` for a registered domain, with its source and cache key worked out."""
+    """:func:`build_game` for a registered domain, with its source and cache key worked out.
+
+    ``samples > 1`` (a :class:`~egta_core.contracts.Stochastic` simulator): build once per noise
+    realization ``sample(sample_seed(seed, s))``, ``s = 0 .. samples - 1``, and return the game of
+    their means with every sample kept (:attr:`MetaGame.samples`). Each sample has its own cache key
+    (the build's and ``(seed, s)``), so a rebuild with more samples simulates only the new ones.
+    """
     state = domain.initial_state() if state is None else np.asarray(state, dtype=float)
+    if samples < 1:
+        raise EgtaError(f"samples must be at least 1, got {samples}")
+    if samples > 1:
+        return _build_samples(
+            domain,
+            state,
+            k=k,
+            steps_per_role=steps_per_role,
+            cache=cache,
+            executor=executor,
+            parallelism=parallelism,
+            unit_size=unit_size,
+            retries=retries,
+            progress=progress,
+            force=force,
+            samples=samples,
+            seed=seed,
+        )
     return build_game(
         domain_source(domain),
         domain.roles,
@@ -525,6 +557,65 @@ def build_domain_game(
         title=f"{domain.name} role sequences, k={k}, steps per role={steps_per_role}",
         force=force,
     )
+
+
+def _build_samples(
+    domain: Domain, state: np.ndarray, *, samples: int, seed: int, progress, **options
+) -> tuple[MetaGame, BuildReport]:
+    import hashlib
+
+    source = domain_source(domain)
+    if not implements(source, Stochastic):
+        raise EgtaError(
+            f"domain {domain.name!r} is deterministic (its simulator has no sample(seed)): one sample per profile "
+            "is exact, so --samples must be 1"
+        )
+    if not source.is_stochastic:
+        raise EgtaError(
+            f"domain {domain.name!r} is deterministic with these parameters (no noise): every sample would be the "
+            "same, so --samples must be 1"
+        )
+    base = build_context(domain, state, options["steps_per_role"]) if options["cache"] is not None else None
+    games: list[MetaGame] = []
+    total = BuildReport(total=0)
+    for s in range(samples):
+        context = None if base is None else hashlib.sha256(f"{base}|sample|{seed}|{s}".encode()).hexdigest()
+
+        def step_progress(done: int, count: int, s: int = s) -> None:
+            if progress is not None:
+                progress(s * count + done, samples * count)
+
+        game, report = build_game(
+            source.sample(sample_seed(seed, s)),
+            domain.roles,
+            state,
+            players=domain.players,
+            cache_context=context,
+            progress=step_progress,
+            title=f"{domain.name} role sequences, k={options['k']}, steps per role={options['steps_per_role']}, "
+            f"{samples} samples (seed {seed})",
+            **options,
+        )
+        games.append(game)
+        total.total += report.total
+        total.from_cache += report.from_cache
+        total.simulated += report.simulated
+        total.retried += report.retried
+        total.units += report.units
+        total.seconds += report.seconds
+        total.failed.update({f"sample {s}: {label}": message for label, message in report.failed.items()})
+    shape = games[0].shape
+    profiles = np.array(list(np.ndindex(*shape)), dtype=np.int64).reshape(-1, len(shape))
+    rows, values = [], []
+    for game in games:
+        flat = game.costs.reshape(-1, len(shape))
+        known = np.isfinite(flat).all(axis=1)  # a failed profile contributes no sample
+        rows.append(profiles[known])
+        values.append(flat[known])
+    sampled = MetaGame.from_samples(
+        shape, np.concatenate(rows), np.concatenate(values), games[0].strategies, games[0].players, games[0].title
+    )
+    return sampled, total
 
 
 def build_domain_metagame(

@@ -59,6 +59,7 @@ from egta_core.contracts import (
 )
 from egta_core.errors import EgtaError, GameFormatError, PluginBugError
 from egta_core.formats import SUFFIXES, AnyGame, load_game, save_game
+from egta_core.game import MetaGame
 from egta_core.options import convert_options, parse_spec
 from egta_core.plugins import BLOCK_VARIABLE, STRICT_VARIABLE, PluginHost, load_plugins
 from egta_core.registry import Registry, missing_optional
@@ -197,6 +198,19 @@ def _build_parser() -> argparse.ArgumentParser:
         help=f"regret at or below which a profile is an equilibrium (default: {EQUILIBRIUM_TOLERANCE:g})",
     )
     solve.add_argument(
+        "--strict",
+        action="store_true",
+        help="refuse a CSV profile given on more than one row (by default repeated rows are samples)",
+    )
+    solve.add_argument(
+        "--bootstrap",
+        type=_count(0),
+        default=None,
+        metavar="B",
+        help="a game with several samples per profile (repeated CSV rows): bootstrap resamples for each answer's "
+        "95 %% regret interval, seeded by --seed (default: 200; 0: only the certified bound regret + 2 epsilon)",
+    )
+    solve.add_argument(
         "--full",
         metavar="GAME",
         help="when GAME is a reduced role-symmetric game (egta reduce): the full game, to report each answer's "
@@ -278,6 +292,15 @@ def _build_parser() -> argparse.ArgumentParser:
     )
     domain_options(game)
     game.add_argument("-o", "--output", required=True, metavar="GAME", help="output file: " + ", ".join(SUFFIXES))
+    game.add_argument(
+        "--samples",
+        type=_count(1),
+        default=1,
+        metavar="N",
+        help="a noisy domain: simulate every profile N times, each sample one seeded noise realization shared by "
+        "all profiles (common random numbers); the game holds the means and every sample (default: 1)",
+    )
+    game.add_argument("--seed", type=_count(0), default=0, help="seed of the samples' noise (default: 0)")
     cache_options(game)
     scale = game.add_argument_group("scale and faults")
     scale.add_argument("--workers", type=_count(1), metavar="N", help="run work units in a local pool of N processes")
@@ -560,6 +583,8 @@ def _result_json(result: SolverResult) -> dict[str, Any]:
                 "concept_gap": e.concept_gap,
                 **({"counts": e.counts.tolist()} if e.counts is not None else {}),
                 **({"full_regret": e.full_regret} if not math.isnan(e.full_regret) else {}),
+                **({"regret_interval": list(e.regret_interval)} if e.regret_interval is not None else {}),
+                **({"regret_bound": e.regret_bound} if not math.isnan(e.regret_bound) else {}),
             }
             for e in result.equilibria
         ],
@@ -568,6 +593,7 @@ def _result_json(result: SolverResult) -> dict[str, Any]:
         "status": result.status,
         "message": result.message,
         "notes": result.notes,
+        **({"epsilon": result.epsilon, "confidence": result.confidence} if not math.isnan(result.epsilon) else {}),
     }
 
 
@@ -582,7 +608,7 @@ def _csv_cell(value: object) -> str:
 def _command_solve(host: PluginHost, args: argparse.Namespace) -> int:
     from egta_core.api import result_columns, result_rows, run_many
 
-    game = load_game(args.game)
+    game = load_game(args.game, strict=args.strict)
     game.require_complete("solving")
     full_game = _load_full_game(args.full, game) if args.full else None
     solvers: list[Solver] | None = None
@@ -599,6 +625,7 @@ def _command_solve(host: PluginHost, args: argparse.Namespace) -> int:
         tolerance=args.tolerance,
         host=host,
         full_game=full_game,
+        bootstrap=args.bootstrap,
     )
     status = EXIT_OK if any(r.equilibria for r in results) else EXIT_INCOMPLETE
     if args.format == "json":
@@ -636,6 +663,10 @@ def _game_json(game: AnyGame) -> dict[str, Any]:
     return info
 
 
+def _interval_text(interval: tuple[float, float] | None) -> str:
+    return "-" if interval is None else f"[{interval[0]:.2e}, {interval[1]:.2e}]"
+
+
 def _count_text(counts: np.ndarray, labels: Sequence[str]) -> str:
     return ", ".join(f"{labels[k]} x{int(c)}" for k, c in enumerate(counts) if c)
 
@@ -644,6 +675,7 @@ def _print_solve_table(game: AnyGame, results: Sequence[SolverResult]) -> None:
     players = list(game.players)
     role_symmetric = isinstance(game, RoleSymmetricGame)
     full = role_symmetric and any(not math.isnan(e.full_regret) for r in results for e in r.equilibria)
+    sampled = isinstance(game, MetaGame) and game.samples is not None
     rows: list[list[object]] = []
     for r in results:
         if not r.equilibria:
@@ -651,6 +683,7 @@ def _print_solve_table(game: AnyGame, results: Sequence[SolverResult]) -> None:
                 [r.solver, "-"]
                 + ["-"] * (2 * len(players))
                 + ["-"] * (2 if full else 1)
+                + (["-", "-"] if sampled else [])
                 + [r.converged, f"{r.seconds:.4f}", r.status]
             )
         for k, e in enumerate(r.equilibria):
@@ -664,6 +697,7 @@ def _print_solve_table(game: AnyGame, results: Sequence[SolverResult]) -> None:
                 + [f"{c:.6g}" for c in e.costs]
                 + [f"{e.regret:.2e}"]
                 + ([f"{e.full_regret:.2e}" if not math.isnan(e.full_regret) else "-"] if full else [])
+                + ([_interval_text(e.regret_interval), f"{e.regret_bound:.2e}"] if sampled else [])
                 + [r.converged, f"{r.seconds:.4f}", r.status]
             )
     print(f"{game!r}")
@@ -674,6 +708,7 @@ def _print_solve_table(game: AnyGame, results: Sequence[SolverResult]) -> None:
             + [f"cost:{p}" for p in players]
             + ["max regret"]
             + (["full regret"] if full else [])
+            + (["regret 95% CI", "certified <="] if sampled else [])
             + ["converged", "seconds", "status"],
             rows,
         )
@@ -687,6 +722,8 @@ def _command_convert(args: argparse.Namespace) -> int:
     output = _check_output_file(args.output)  # fail before reading a large input
     game = load_game(args.input)
     save_game(game, output)
+    if isinstance(game, MetaGame) and game.samples is not None and output.suffix.lower() == ".nfg":
+        print(f"note: {output} holds the means of {len(game.samples)} samples (.nfg keeps no samples)", file=sys.stderr)
     print(f"wrote {output} ({game!r})", file=sys.stderr)
     return EXIT_OK
 
@@ -738,6 +775,8 @@ def _command_game(host: PluginHost, args: argparse.Namespace) -> int:
                 retries=args.retries,
                 progress=_progress_printer(args.domain, always=chosen.executor is not None),
                 force=args.force,
+                samples=args.samples,
+                seed=args.seed,
             )
         finally:
             if implements(domain, HasEvaluator) and implements(domain.evaluator, Closeable):

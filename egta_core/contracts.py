@@ -20,6 +20,7 @@ Optional members, each its own protocol:
 protocol                    member                               without it
 ==========================  ===================================  ===========================================
 :class:`TerminalCost`       ``simulator.terminal_cost(states)``  no cost-to-go is added at the look-ahead end
+:class:`Stochastic`         ``simulator.sample(seed)``           ``egta game --samples N`` (N > 1) refused
 :class:`ProfileEvaluator`   ``domain.evaluator``                 the domain's ``simulator`` evaluates profiles
 :class:`Closeable`          ``evaluator.close()``                nothing is closed after a build
 :class:`Versioned`          ``domain.version``                   ``simulator.version`` keys the cache
@@ -113,6 +114,25 @@ class TerminalCost(Protocol):
 
     def terminal_cost(self, states: np.ndarray) -> np.ndarray:
         """Each player's cost-to-go from ``states (B, n)``, shape ``(B, N)``."""
+        ...
+
+
+@runtime_checkable
+class Stochastic(Protocol):
+    """Optional on a :class:`Simulator`: its numbers depend on noise, and ``sample(seed)`` fixes one realization.
+
+    ``sample(seed)`` returns a deterministic :class:`Simulator` for one realization of the noise,
+    drawn from ``seed`` alone; every profile simulated with it sees the same noise at the same
+    time (common random numbers across profiles), so prefix sharing stays exact within a sample.
+    The builder draws sample ``s`` of a build seeded ``seed`` from ``sample(sample_seed(seed, s))``.
+    ``is_stochastic`` says whether samples differ at all (a noise level of 0 makes them equal, and
+    the builder then refuses more than one).
+    """
+
+    is_stochastic: bool
+
+    def sample(self, seed: int) -> Simulator:
+        """A deterministic simulator of one noise realization."""
         ...
 
 
@@ -419,6 +439,7 @@ __all__ = [
     "Simulator",
     "SolutionConcept",
     "SolvesRoleSymmetric",
+    "Stochastic",
     "TeamExperiment",
     "TerminalCost",
     "Versioned",

@@ -23,6 +23,7 @@ import numpy as np
 
 from egta_core.convention import payoffs_from_costs
 from egta_core.errors import IncompleteGameError, InvalidProfileError
+from egta_core.samples import Samples
 
 MixedProfile = Sequence[np.ndarray]
 PureProfile = tuple[int, ...]
@@ -52,6 +53,10 @@ class MetaGame:
         Player names; defaults to ``"P1"``, ``"P2"``, ...
     title : str
         A free-text title (written to ``.nfg`` and JSON files).
+    samples : Samples, optional
+        Every cost sample behind ``costs`` (:mod:`egta_core.samples`); ``costs`` must then be their
+        means (build such a game with :meth:`from_samples`). Without it the game is one
+        deterministic value per profile.
 
     Examples
     --------
@@ -68,6 +73,7 @@ class MetaGame:
         strategies: Sequence[Sequence[str]] | None = None,
         players: Sequence[str] | None = None,
         title: str = "",
+        samples: Samples | None = None,
     ) -> None:
         costs = np.asarray(costs, dtype=float)
         if costs.ndim < 2:
@@ -117,6 +123,56 @@ class MetaGame:
         self.title = str(title)
         #: Free-text comment (a Gambit file's comment line; not part of equality).
         self.comment = ""
+        self.samples: Samples | None = None
+        if samples is not None:
+            size = int(np.prod(shape))
+            if samples.costs.shape[1] != num_players:
+                raise InvalidProfileError(
+                    f"samples have {samples.costs.shape[1]} costs each; the game has {num_players} players"
+                )
+            if len(samples) and (samples.profiles.min() < 0 or samples.profiles.max() >= size):
+                raise InvalidProfileError(f"a sample's profile index is outside 0..{size - 1}")
+            means = samples.means(size).reshape(costs.shape)
+            if not np.allclose(means, self._costs, rtol=1e-12, atol=0.0, equal_nan=True):
+                raise InvalidProfileError("costs must be the means of the samples (use MetaGame.from_samples)")
+            self.samples = samples
+
+    @classmethod
+    def from_samples(
+        cls,
+        shape: Sequence[int],
+        profiles: np.ndarray | Sequence[Sequence[int]],
+        costs: np.ndarray | Sequence[Sequence[float]],
+        strategies: Sequence[Sequence[str]] | None = None,
+        players: Sequence[str] | None = None,
+        title: str = "",
+    ) -> MetaGame:
+        """A game whose costs are the means of samples: ``profiles (K, N)`` pure profiles, ``costs (K, N)``.
+
+        A profile may appear any number of times (each row one sample); a profile with none is missing.
+        """
+        shape = tuple(int(n) for n in shape)
+        rows = np.asarray(profiles, dtype=np.int64).reshape(-1, len(shape))
+        if len(rows) and ((rows < 0) | (rows >= np.array(shape))).any():
+            raise InvalidProfileError(f"a sampled profile is outside the game's shape {shape}")
+        flat = np.asarray(np.ravel_multi_index(tuple(rows.T), shape) if len(rows) else [], dtype=np.int64)
+        samples = Samples(flat, np.asarray(costs, dtype=float).reshape(len(rows), len(shape)))
+        means = samples.means(int(np.prod(shape))).reshape(*shape, len(shape))
+        return cls(means, strategies, players, title, samples=samples)
+
+    @property
+    def sample_counts(self) -> np.ndarray | None:
+        """Samples per profile, shape ``(|S1|, ..., |SN|)``; None for a game without samples."""
+        if self.samples is None:
+            return None
+        return self.samples.counts(self.num_profiles).reshape(self.shape)
+
+    @property
+    def sample_spread(self) -> np.ndarray | None:
+        """Sample standard deviation per (profile, player), shape of :attr:`costs`; None without samples."""
+        if self.samples is None:
+            return None
+        return self.samples.spread(self.num_profiles).reshape(self._costs.shape)
 
     # ------------------------------------------------------------------ basics
     @property
@@ -183,6 +239,18 @@ class MetaGame:
             and self.strategies == other.strategies
             and self.title == other.title
             and np.array_equal(self._costs, other._costs, equal_nan=True)
+            and (self.samples is None) == (other.samples is None)
+            and (
+                self.samples is None
+                or other.samples is None
+                or (
+                    np.array_equal(np.sort(self.samples.profiles), np.sort(other.samples.profiles))
+                    and np.allclose(
+                        self.samples.costs[np.lexsort((*self.samples.costs.T[::-1], self.samples.profiles))],
+                        other.samples.costs[np.lexsort((*other.samples.costs.T[::-1], other.samples.profiles))],
+                    )
+                )
+            )
         )
 
     __hash__ = None  # type: ignore[assignment]  # mutable-looking value object
@@ -336,7 +404,14 @@ class MetaGame:
             indices.append(chosen)
         costs = self._costs[np.ix_(*indices, range(self.num_players))]
         strategies = [[self.strategies[i][k] for k in chosen] for i, chosen in enumerate(indices)]
-        return MetaGame(costs, strategies, self.players, self.title)
+        samples = None
+        if self.samples is not None:  # keep the samples of the profiles inside the restriction
+            keep = np.zeros(self.shape, dtype=bool)
+            keep[np.ix_(*indices)] = True
+            remap = np.full(self.shape, -1, dtype=np.int64)
+            remap[np.ix_(*indices)] = np.arange(int(np.prod(costs.shape[:-1]))).reshape(costs.shape[:-1])
+            samples = self.samples.subset(keep.reshape(-1), remap.reshape(-1))
+        return MetaGame(costs, strategies, self.players, self.title, samples=samples)
 
     def profiles(self) -> itertools.product:
         """Iterator over every pure profile, in row-major order (last player fastest)."""

@@ -113,6 +113,12 @@ class Equilibrium:
     full_regret : float
         Regret in the full game when the game solved is a reduction of it
         (``run_solver(..., full_game=...)``); NaN otherwise.
+    regret_interval : tuple of float or None
+        A sampled game (:attr:`MetaGame.samples`): the bootstrap percentile interval of the regret
+        in the true game (:func:`egta_core.samples.bootstrap_regret`); None otherwise.
+    regret_bound : float
+        A sampled game: ``regret + 2 epsilon``, a bound on the true regret that holds with the
+        result's confidence (:attr:`SolverResult.epsilon`, Hoeffding); NaN otherwise.
 
     In a role-symmetric game the "players" are the roles: one entry of ``strategies``,
     ``costs`` (per player of the role) and ``player_regrets`` per role.
@@ -125,6 +131,8 @@ class Equilibrium:
     concept_gap: float = float("nan")
     counts: np.ndarray | None = None
     full_regret: float = float("nan")
+    regret_interval: tuple[float, float] | None = None
+    regret_bound: float = float("nan")
 
     @property
     def is_pure(self) -> bool:
@@ -155,6 +163,10 @@ class SolverResult:
     message: str = ""
     notes: list[str] = field(default_factory=list)
     concept: str = "nash"
+    #: A sampled game: the bound on every mean cost's error (Hoeffding) at ``confidence``; NaN otherwise.
+    epsilon: float = float("nan")
+    #: The confidence of ``epsilon`` and of each equilibrium's ``regret_interval``.
+    confidence: float = float("nan")
 
 
 def solution_concept(solver: object) -> SolutionConcept:
@@ -336,6 +348,8 @@ def run_solver(
     time_limit: float | None = None,
     tolerance: float = EQUILIBRIUM_TOLERANCE,
     full_game: RoleSymmetricGame | None = None,
+    bootstrap: int | None = None,
+    confidence: float = 0.95,
 ) -> SolverResult:
     """Run one solver on one game under a time limit and judge its answer.
 
@@ -361,6 +375,12 @@ def run_solver(
     full_game : RoleSymmetricGame, optional
         When ``game`` is a reduction of it: every answer also gets its regret there
         (:attr:`Equilibrium.full_regret`).
+    bootstrap : int, optional
+        A sampled game: bootstrap resamples for each answer's regret interval, seeded by ``seed``
+        (default :data:`egta_core.samples.DEFAULT_BOOTSTRAP`; 0 skips the intervals but keeps the
+        Hoeffding bound). Ignored for a game without samples.
+    confidence : float
+        Level of the intervals and of the certified bound (default 0.95).
 
     Returns
     -------
@@ -430,7 +450,37 @@ def run_solver(
     status: Status = "ok" if converged else "not-converged"
     if not equilibria:
         notes.append("found no equilibrium")
-    return SolverResult(solver.name, equilibria, converged, seconds, status=status, notes=notes, concept=concept.name)
+    result = SolverResult(solver.name, equilibria, converged, seconds, status=status, notes=notes, concept=concept.name)
+    if isinstance(game, MetaGame) and game.samples is not None:
+        _add_confidence(result, game, seed=seed, bootstrap=bootstrap, confidence=confidence)
+    return result
+
+
+def _add_confidence(
+    result: SolverResult, game: MetaGame, *, seed: int, bootstrap: int | None, confidence: float
+) -> None:
+    """Each answer's bootstrap regret interval and certified bound (:mod:`egta_core.samples`)."""
+    from egta_core.samples import DEFAULT_BOOTSTRAP, bootstrap_regret, hoeffding_epsilon
+
+    if not 0 < confidence < 1:
+        raise EgtaError(f"confidence must be strictly between 0 and 1, got {confidence!r}")
+    draws = DEFAULT_BOOTSTRAP if bootstrap is None else int(bootstrap)
+    epsilon = hoeffding_epsilon(game, confidence=confidence)
+    scored = []
+    for e in result.equilibria:
+        interval = (
+            bootstrap_regret(game, e.strategies, draws=draws, seed=seed, confidence=confidence) if draws else None
+        )
+        scored.append(dataclasses.replace(e, regret_interval=interval, regret_bound=e.regret + 2 * epsilon))
+    result.equilibria = scored
+    assert game.samples is not None  # checked by the caller
+    single = int((game.samples.counts(game.num_profiles) == 1).sum())
+    if single and draws:
+        result.notes.append(
+            f"{single} of {game.num_profiles} profiles have a single sample: the bootstrap sees no noise there"
+        )
+    result.epsilon = epsilon
+    result.confidence = confidence
 
 
 def _check_full_game(game: MetaGame | RoleSymmetricGame, full_game: RoleSymmetricGame) -> None:

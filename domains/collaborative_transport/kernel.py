@@ -74,7 +74,11 @@ def parameter_array(parameters) -> np.ndarray:
 
 
 @njit(cache=True, fastmath=False)
-def advance_kernel(states, roles, steps, p):  # pragma: no cover - compiled
+def advance_kernel(states, roles, steps, p, noise, noise_scale):  # pragma: no cover - compiled
+    """Two robots: ``steps`` steps of every state; ``noise (H, 3, 2)`` is the humans' acceleration noise by clock.
+
+    ``noise_scale`` 0 skips it (the noise-free numbers, bit for bit).
+    """
     dt = p[0]
     length = p[1]
     mass = p[2]
@@ -209,6 +213,10 @@ def advance_kernel(states, roles, steps, p):  # pragma: no cover - compiled
                     accy += repel * ay / r2
                 accx -= hdamp * s[base + 2]
                 accy -= hdamp * s[base + 3]
+                if noise_scale > 0.0:  # the noise of this step (the clock before it), the same for every profile
+                    tau = int(s[19]) % noise.shape[0]
+                    accx += noise_scale * noise[tau, h, 0]
+                    accy += noise_scale * noise[tau, h, 1]
                 nvx = s[base + 2] + accx * dt
                 nvy = s[base + 3] + accy * dt
                 speed = math.sqrt(nvx * nvx + nvy * nvy)
@@ -221,15 +229,19 @@ def advance_kernel(states, roles, steps, p):  # pragma: no cover - compiled
                 s[base + 1] = hy[h] + nvy * dt
             if math.hypot(s[0] - goal_x, s[1] - goal_y) < goal_radius:
                 s[18] = 1.0
+            s[19] += 1.0
     return out, total
 
 
 @njit(cache=True, fastmath=False)
-def advance_team_kernel(states, roles, steps, p, offsets, shares, fmax, weights):  # pragma: no cover - compiled
+def advance_team_kernel(
+    states, roles, steps, p, offsets, shares, fmax, weights, noise, noise_scale
+):  # pragma: no cover
     """:func:`advance_kernel` for ``N`` robots at ``offsets`` along the rod (the numpy reference's team step).
 
     ``shares`` is each robot's share of the levelling force in units of torque / half,
-    ``fmax`` each robot's force limit and ``weights (3, N)`` each robot's cost weights.
+    ``fmax`` each robot's force limit and ``weights (3, N)`` each robot's cost weights; ``noise``
+    and ``noise_scale`` as in :func:`advance_kernel`.
     """
     dt = p[0]
     length = p[1]
@@ -364,6 +376,10 @@ def advance_team_kernel(states, roles, steps, p, offsets, shares, fmax, weights)
                     accy += repel * ay / r2
                 accx -= hdamp * s[base + 2]
                 accy -= hdamp * s[base + 3]
+                if noise_scale > 0.0:  # the noise of this step (the clock before it), the same for every profile
+                    tau = int(s[19]) % noise.shape[0]
+                    accx += noise_scale * noise[tau, h, 0]
+                    accy += noise_scale * noise[tau, h, 1]
                 nvx = s[base + 2] + accx * dt
                 nvy = s[base + 3] + accy * dt
                 speed = math.sqrt(nvx * nvx + nvy * nvy)
@@ -376,4 +392,5 @@ def advance_team_kernel(states, roles, steps, p, offsets, shares, fmax, weights)
                 s[base + 1] = hy[h] + nvy * dt
             if math.hypot(s[0] - goal_x, s[1] - goal_y) < goal_radius:
                 s[18] = 1.0
+            s[19] += 1.0
     return out, total

@@ -57,6 +57,7 @@ class TransportParameters:
     human_repulsion: float = 0.3  #: p^h_2 of the paper (repulsion from each robot)
     human_damping: float = 1.0  #: 1/s; velocity damping, not in the paper
     human_max_speed: float = 1.0  #: m/s
+    human_noise: float = 0.0  #: m/s^2; sd of the noise on each human's acceleration per step (0: deterministic)
     # controllers (roles)
     goal_gain: float = 4.8  #: N; magnitude of u^g toward the robot's own goal
     velocity_damping: float = 2.46  #: N s/m; damping of the robot end's velocity in u^g
@@ -120,6 +121,7 @@ class TransportParameters:
             "robot2_control_cost",
             "collision_distance",
             "cost_to_go",
+            "human_noise",
         ]
         for name in non_negative:
             if getattr(self, name) < 0:
@@ -237,6 +239,7 @@ DESCRIPTIONS: dict[str, tuple[str, str]] = {
     "human_repulsion": ("N m", "p^h_2 of the paper: repulsion of each human from each robot"),
     "human_damping": ("1/s", "velocity damping of the humans (not in the paper)"),
     "human_max_speed": ("m/s", "speed cap of the humans"),
+    "human_noise": ("m/s^2", "sd of a normal noise on each human's acceleration, per step (ours; 0: deterministic)"),
     "goal_gain": ("N", "magnitude of u^g, the push toward the robot's own goal"),
     "velocity_damping": ("N s/m", "damping of the robot end's velocity in u^g"),
     "orientation_gain": ("N m/rad", "gain of u^o, which levels the rod"),

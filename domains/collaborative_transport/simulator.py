@@ -1,6 +1,6 @@
 """The collaborative-transport simulator (the paper's Section V), batch-first.
 
-State vector (length 19)::
+State vector (length 20)::
 
     0 x_r   1 y_r   2 vx    3 vy      rod midpoint and its velocity
     4 alpha 5 omega                   rod angle to the horizontal and its rate
@@ -8,6 +8,7 @@ State vector (length 19)::
     10 h2x  11 h2y  12 h2vx 13 h2vy   human 2 position, velocity
     14 h3x  15 h3y  16 h3vx 17 h3vy   human 3 position, velocity (unused unless humans = 3)
     18 done                           1.0 once the rod reached its goal (absorbing)
+    19 clock                          steps since the episode began (the noise's time index)
 
 Only the first ``humans`` (parameter: 1, 2 or 3) human slots take part; an absent human
 stays where it is and is seen by nobody.
@@ -50,6 +51,13 @@ preference vector ``p^i``) with ``d_h`` the least distance from the rod (a segme
 human; each robot's force is saturated at its own limit. A look-ahead's cost-to-go
 (``terminal_cost``, ours) is ``p^i_1 * d / (terminal_speed * dt)``: the time cost of the way ``d`` left at a nominal
 speed. Without it a short look-ahead sees no reason to make progress.
+
+Noise (parameter ``human_noise``, default 0, ours): each human's acceleration gets
+``human_noise * xi`` with ``xi`` a standard normal 2-vector, one per human and step. A simulator
+holds one *realization* of that noise — a table indexed by the clock, drawn from its
+``noise_seed`` — so every profile simulated with it sees the same noise at the same time (common
+random numbers); :meth:`TransportSimulator.sample` gives another realization. With
+``human_noise = 0`` nothing is drawn and the numbers are the noise-free ones, bit for bit.
 """
 
 from __future__ import annotations
@@ -61,8 +69,11 @@ from egta_core.errors import EgtaError
 from . import kernel
 from .parameters import TransportParameters
 
-STATE_SIZE = 19
+STATE_SIZE = 20
 DONE = 18  #: index of the done flag
+CLOCK = 19  #: index of the clock (steps since the episode began)
+#: Steps of noise a realization holds (the clock wraps around past it).
+NOISE_STEPS = 4096
 HUMAN_SLOTS = 3
 ROLES = ("leader", "follower")
 LEADER, FOLLOWER = 0, 1
@@ -90,12 +101,21 @@ class TransportSimulator:
 
     state_size = STATE_SIZE
 
-    def __init__(self, parameters: TransportParameters | None = None, *, compiled: bool | None = None) -> None:
+    def __init__(
+        self, parameters: TransportParameters | None = None, *, compiled: bool | None = None, noise_seed: int = 0
+    ) -> None:
         p = parameters or TransportParameters()
         self.parameters = p
         self.compiled = kernel.AVAILABLE if compiled is None else (compiled and kernel.AVAILABLE)
         # the two implementations differ in the last bits: keep their cache entries apart
-        self.version = "collaborative-transport/2+" + ("numba" if self.compiled else "numpy")
+        self.version = "collaborative-transport/3+" + ("numba" if self.compiled else "numpy")
+        self.noise_seed = int(noise_seed)
+        self.noise_scale = float(p.human_noise)
+        if self.noise_scale > 0:
+            self.noise = np.random.default_rng([self.noise_seed]).standard_normal((NOISE_STEPS, HUMAN_SLOTS, 2))
+            self.version += f"+noise{self.noise_seed}"
+        else:
+            self.noise = np.zeros((1, HUMAN_SLOTS, 2))
         self.num_players = int(p.robots)
         self._kernel_parameters = kernel.parameter_array(p)
         self.half = p.rod_length / 2
@@ -111,6 +131,15 @@ class TransportSimulator:
         )
         self.max_force = np.array(p.team("max_force"))
         self.weights = np.array([p.team("time_cost"), p.team("proximity_cost"), p.team("control_cost")])  # (3, N)
+
+    def sample(self, seed: int) -> TransportSimulator:
+        """Another realization of the humans' noise, drawn from ``seed`` (:class:`~egta_core.contracts.Stochastic`)."""
+        return TransportSimulator(self.parameters, compiled=self.compiled, noise_seed=seed)
+
+    @property
+    def is_stochastic(self) -> bool:
+        """Whether samples differ (``human_noise > 0``)."""
+        return self.noise_scale > 0
 
     # ------------------------------------------------------------------ states
     def initial_state(self) -> np.ndarray:
@@ -198,6 +227,9 @@ class TransportSimulator:
         away = humans[:, :, None, :] - robots[:, None, :, :]  # (B, human, robot, 2)
         repulsion = (away / np.maximum(np.einsum("bhrk,bhrk->bhr", away, away), 0.09)[..., None]).sum(axis=2)
         accel_h = p.human_attraction * attraction + p.human_repulsion * repulsion - p.human_damping * velocities
+        if self.noise_scale > 0:  # this step's noise (the clock before it), the same for every profile
+            tau = states[:, CLOCK].astype(np.int64) % len(self.noise)
+            accel_h = accel_h + self.noise_scale * self.noise[tau][:, : self.humans]
         velocities = velocities + accel_h * p.dt
         speed = np.sqrt(np.einsum("bhk,bhk->bh", velocities, velocities))
         velocities = velocities * np.minimum(1.0, p.human_max_speed / np.maximum(speed, 1e-12))[..., None]
@@ -207,6 +239,7 @@ class TransportSimulator:
             new[:, 8 + 4 * h : 10 + 4 * h] = velocities[:, h]
         reached = np.hypot(new[:, 0] - self.goal[0], new[:, 1] - self.goal[1]) < p.goal_radius
         new[:, DONE] = np.maximum(states[:, DONE], reached)
+        new[:, CLOCK] = states[:, CLOCK] + 1
         finished = states[:, DONE] > 0.5  # absorbing: no motion, no cost
         if finished.any():
             new[finished] = states[finished]
@@ -230,6 +263,8 @@ class TransportSimulator:
                 np.ascontiguousarray(roles, dtype=np.int64),
                 int(steps),
                 self._kernel_parameters,
+                self.noise,
+                self.noise_scale,
             )
         if self.compiled:
             return kernel.advance_team_kernel(
@@ -241,6 +276,8 @@ class TransportSimulator:
                 self.torque_shares,
                 self.max_force,
                 np.ascontiguousarray(self.weights),
+                self.noise,
+                self.noise_scale,
             )
         total = np.zeros((len(states), n))
         for _ in range(int(steps)):

@@ -77,8 +77,11 @@ def loads_json(text: str, *, source: str = "<json>") -> AnyGame:
     return game_from_dict(data, source=source)
 
 
-def load_game(path: str | Path) -> AnyGame:
-    """Read a game from a ``.csv``, ``.nfg`` or ``.json`` file, by suffix (and layout, see the module)."""
+def load_game(path: str | Path, *, strict: bool = False) -> AnyGame:
+    """Read a game from a ``.csv``, ``.nfg`` or ``.json`` file, by suffix (and layout, see the module).
+
+    ``strict``: refuse a CSV profile given on more than one row (by default such rows are samples).
+    """
     path = Path(path)
     suffix = _suffix(path)
     if not path.exists():
@@ -90,7 +93,7 @@ def load_game(path: str | Path) -> AnyGame:
         first = next(csv.reader(io.StringIO(text)), [])
         if is_role_symmetric_header(first):
             return loads_rs_csv(text, source=str(path))
-        return read_csv(path)
+        return read_csv(path, strict=strict)
     return loads_json(text, source=str(path))
 
 
@@ -114,7 +117,15 @@ def save_game(game: AnyGame, path: str | Path) -> None:
     if suffix == ".csv":
         text = dumps_csv(game)
     elif suffix == ".nfg":
-        text = dumps_nfg(game, comment=game.comment)
+        text = dumps_nfg(game, comment=nfg_comment(game))
     else:
         text = dumps_json(game)
     write_text_atomic(path, text)
+
+
+def nfg_comment(game: MetaGame) -> str:
+    """The comment a ``.nfg`` file of ``game`` carries; for a sampled game it says the payoffs are means."""
+    if game.samples is None:
+        return game.comment
+    note = f"payoffs are the means of {len(game.samples)} samples; .nfg keeps no samples"
+    return f"{game.comment} ({note})" if game.comment else note

@@ -15,6 +15,10 @@
 ``costs[s1]...[sN][i]`` is player ``i``'s cost (lower is better). A missing profile
 is ``null``. Floats are written with Python's shortest round-trip repr, so a game
 reads back bit for bit.
+
+A sampled game (:attr:`MetaGame.samples`) adds ``"samples": {"profiles": [[s1, ..., sN], ...],
+"costs": [[c1, ..., cN], ...]}`` — one entry per sample, profiles as strategy indices — and its
+``costs`` are their means.
 """
 
 from __future__ import annotations
@@ -49,6 +53,16 @@ def game_to_dict(game: MetaGame) -> dict[str, Any]:
         "players": list(game.players),
         "strategies": [list(s) for s in game.strategies],
         "costs": nullify(costs) if not game.is_complete else costs,
+        **(
+            {}
+            if game.samples is None
+            else {
+                "samples": {
+                    "profiles": [[int(i) for i in np.unravel_index(int(k), game.shape)] for k in game.samples.profiles],
+                    "costs": game.samples.costs.tolist(),
+                }
+            }
+        ),
     }
 
 
@@ -66,7 +80,7 @@ def game_from_dict(data: Any, *, source: str = "<json>") -> MetaGame:
     for key in ("players", "strategies", "costs"):
         if key not in data:
             raise GameFormatError(f"missing key {key!r}", source=source)
-    unknown = set(data) - {"format", "version", "title", "players", "strategies", "costs"}
+    unknown = set(data) - {"format", "version", "title", "players", "strategies", "costs", "samples"}
     if unknown:
         raise GameFormatError(f"unknown keys {sorted(unknown)}", source=source)
 
@@ -99,8 +113,27 @@ def game_from_dict(data: Any, *, source: str = "<json>") -> MetaGame:
             f"'costs' has shape {costs.shape}; the players and strategies need {expected}", source=source
         )
     try:
+        if "samples" in data:
+            sampled = data["samples"]
+            if not isinstance(sampled, dict) or set(sampled) != {"profiles", "costs"}:
+                raise GameFormatError("'samples' must hold 'profiles' and 'costs'", source=source)
+            try:
+                rows = np.array(sampled["profiles"], dtype=np.int64).reshape(-1, len(players))
+                values = np.array(sampled["costs"], dtype=float).reshape(-1, len(players))
+            except (ValueError, TypeError):
+                raise GameFormatError(
+                    "'samples' must be lists of N strategy indices and N costs", source=source
+                ) from None
+            game = MetaGame.from_samples(
+                costs.shape[:-1], rows, values, strategies, players, str(data.get("title", ""))
+            )
+            if not np.allclose(game.costs, costs, rtol=1e-12, atol=0.0, equal_nan=True):
+                raise GameFormatError("'costs' are not the means of 'samples'", source=source)
+            return game
         return MetaGame(costs, strategies, players, str(data.get("title", "")))
     except EgtaError as error:
+        if isinstance(error, GameFormatError):
+            raise
         raise GameFormatError(str(error), source=source) from None
 
 

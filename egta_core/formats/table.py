@@ -11,10 +11,16 @@ The order of the ``strategy:`` columns gives the player order; each player's
 strategy labels are ordered by first appearance, so a table written by
 :func:`to_dataframe` (rows in row-major order, last player fastest) reads back
 exactly. A row whose cost cells are all empty is a *missing* profile (as a build with
-failed profiles writes it). The reader is otherwise strict: a profile with no row (unless
-``allow_missing``), a duplicate profile, a cost that is not a finite number, some but not
-all cost cells empty, an unknown column or an empty table is an error naming the row and
-column at fault.
+failed profiles writes it).
+
+**Repeated rows are samples.** Several rows of one profile are that profile's cost samples (the
+normal shape of sampled data: ``pd.concat`` of two runs); the game's costs are their means and it
+keeps every sample (:attr:`MetaGame.samples`). A game with samples is written one row per sample,
+so it reads back with them. ``strict=True`` refuses a repeated profile instead, naming both rows.
+
+The reader is otherwise strict: a profile with no row (unless ``allow_missing``), a cost that is
+not a finite number, some but not all cost cells empty, an unknown column or an empty table is an
+error naming the row and column at fault.
 """
 
 from __future__ import annotations
@@ -43,9 +49,20 @@ def format_number(value: float) -> str:
 
 
 def table_rows(game: MetaGame) -> tuple[list[str], list[list[object]]]:
-    """Header and rows of ``game``'s long-format table (costs as floats)."""
+    """Header and rows of ``game``'s long-format table (costs as floats); one row per sample if it has samples."""
     header = [STRATEGY_PREFIX + p for p in game.players] + [COST_PREFIX + p for p in game.players]
-    rows = []
+    rows: list[list[object]] = []
+    if game.samples is not None:
+        counts = game.samples.counts(game.num_profiles)
+        order = np.argsort(game.samples.profiles, kind="stable")
+        for k in order:
+            profile = np.unravel_index(int(game.samples.profiles[k]), game.shape)
+            labels = [game.strategies[i][int(s)] for i, s in enumerate(profile)]
+            rows.append(labels + [float(c) for c in game.samples.costs[k]])
+        for flat in np.flatnonzero(counts == 0):  # profiles without a sample: missing
+            profile = np.unravel_index(int(flat), game.shape)
+            rows.append([game.strategies[i][int(s)] for i, s in enumerate(profile)] + [math.nan] * game.num_players)
+        return header, rows
     for profile in game.profiles():
         labels = [game.strategies[i][s] for i, s in enumerate(profile)]
         rows.append(labels + [float(c) for c in game.costs[profile]])
@@ -59,6 +76,7 @@ def game_from_rows(
     source: str,
     title: str = "",
     allow_missing: bool = False,
+    strict: bool = False,
 ) -> MetaGame:
     """Build a game from a header and ``(row_id, values)`` pairs, validating strictly.
 
@@ -74,6 +92,8 @@ def game_from_rows(
         The game's title.
     allow_missing : bool
         Accept tables that lack some profiles (they become NaN) instead of refusing them.
+    strict : bool
+        Refuse a profile given on more than one row (by default such rows are its samples).
     """
     header = [str(h) for h in header]
     if not header:
@@ -115,6 +135,7 @@ def game_from_rows(
     cost_positions = [cost_columns[p] for p in players]
     labels: list[dict[str, int]] = [{} for _ in players]
     entries: dict[tuple[int, ...], tuple[int | str, list[float]]] = {}
+    extra: list[tuple[tuple[int, ...], list[float]]] = []  # further samples of profiles already seen
     count = 0
     for row_id, values in rows:
         count += 1
@@ -156,12 +177,21 @@ def game_from_rows(
             costs.append(value)
         key = tuple(profile)
         if key in entries:
-            first = entries[key][0]
-            raise GameFormatError(
-                f"duplicate profile {_describe(key, labels, players)}, first given at row {first}",
-                source=source,
-                row=row_id,
-            )
+            first, first_costs = entries[key]
+            if strict:
+                raise GameFormatError(
+                    f"duplicate profile {_describe(key, labels, players)}, first given at row {first} "
+                    "(without the strict check, repeated rows are read as samples)",
+                    source=source,
+                    row=row_id,
+                )
+            if math.isnan(costs[0]):
+                continue  # a missing row beside sampled ones adds nothing
+            if math.isnan(first_costs[0]):
+                entries[key] = (row_id, costs)
+            else:
+                extra.append((key, costs))
+            continue
         entries[key] = (row_id, costs)
     if count == 0:
         raise GameFormatError("the table has a header but no rows", source=source)
@@ -171,13 +201,19 @@ def game_from_rows(
     for key, (_, costs) in entries.items():
         tensor[key] = costs
     strategies = [list(d) for d in labels]
-    if not allow_missing and len(entries) != int(np.prod(shape)):
+    known = [(key, costs) for key, (_, costs) in entries.items() if not math.isnan(costs[0])]
+    if not allow_missing and len(entries) != int(np.prod(shape)):  # a row without costs is a known missing profile
         missing = np.argwhere(np.isnan(tensor[..., 0]))
         first_missing = tuple(int(k) for k in missing[0])
         raise GameFormatError(
             f"{len(missing)} of {int(np.prod(shape))} profiles are missing, the first "
             f"{_describe(first_missing, labels, players)}",
             source=source,
+        )
+    if extra:  # some profile was sampled more than once: keep every sample
+        sampled = known + extra
+        return MetaGame.from_samples(
+            shape, [key for key, _ in sampled], [costs for _, costs in sampled], strategies, players, title
         )
     return MetaGame(tensor, strategies, players, title)
 
@@ -192,7 +228,7 @@ def _describe(profile: tuple[int, ...], labels: list[dict[str, int]], players: l
 
 
 # ------------------------------------------------------------------------- CSV
-def read_csv(path: str | Path, *, allow_missing: bool = False) -> MetaGame:
+def read_csv(path: str | Path, *, allow_missing: bool = False, strict: bool = False) -> MetaGame:
     """Read a long-format CSV payoff table; see the module docstring for the columns."""
     path = Path(path)
     try:
@@ -202,10 +238,12 @@ def read_csv(path: str | Path, *, allow_missing: bool = False) -> MetaGame:
         raise GameFormatError(f"cannot read: {error.strerror}", source=str(path)) from None
     except UnicodeDecodeError:
         raise GameFormatError("not a UTF-8 text file", source=str(path)) from None
-    return loads_csv(text, source=str(path), title=path.stem, allow_missing=allow_missing)
+    return loads_csv(text, source=str(path), title=path.stem, allow_missing=allow_missing, strict=strict)
 
 
-def loads_csv(text: str, *, source: str = "<csv>", title: str = "", allow_missing: bool = False) -> MetaGame:
+def loads_csv(
+    text: str, *, source: str = "<csv>", title: str = "", allow_missing: bool = False, strict: bool = False
+) -> MetaGame:
     """Parse CSV text; row numbers in errors are file line numbers (header = 1)."""
     reader = csv.reader(io.StringIO(text))
     try:
@@ -224,7 +262,7 @@ def loads_csv(text: str, *, source: str = "<csv>", title: str = "", allow_missin
         except csv.Error as error:
             raise GameFormatError(f"not valid CSV: {error}", source=source, row=reader.line_num) from None
 
-    return game_from_rows(header, numbered(), source=source, title=title, allow_missing=allow_missing)
+    return game_from_rows(header, numbered(), source=source, title=title, allow_missing=allow_missing, strict=strict)
 
 
 def dumps_csv(game: MetaGame) -> str:
@@ -261,7 +299,7 @@ def to_dataframe(game: MetaGame):  # -> pandas.DataFrame (pandas imported lazily
     return frame
 
 
-def from_dataframe(frame, *, title: str = "", allow_missing: bool = False) -> MetaGame:
+def from_dataframe(frame, *, title: str = "", allow_missing: bool = False, strict: bool = False) -> MetaGame:
     """Read a long-format pandas DataFrame (see the module docstring for the columns).
 
     Errors name the row by its index label.
@@ -273,4 +311,4 @@ def from_dataframe(frame, *, title: str = "", allow_missing: bool = False) -> Me
         (label, list(values))
         for label, values in zip(frame.index, frame.itertuples(index=False, name=None), strict=True)
     )
-    return game_from_rows(header, rows, source="DataFrame", title=title, allow_missing=allow_missing)
+    return game_from_rows(header, rows, source="DataFrame", title=title, allow_missing=allow_missing, strict=strict)

@@ -39,7 +39,7 @@ def cases(folder: Path) -> list[tuple[str, Path, str]]:
     # CSV
     add("header-only.csv", HEADER)
     add("unknown-column.csv", "strategy:A,cost:A,extra\nx,1,2\n")
-    add("duplicate-profile.csv", _csv(full + ["x,x,9,9"]))
+    add("duplicate-profile.csv", _csv(full + ["x,x,9,9"]), "read")  # a repeated row is a sample
     add("nan-cost.csv", _csv(["x,x,nan,2", *full[1:]]))
     add("inf-cost.csv", _csv(["x,x,inf,2", *full[1:]]))
     add("text-cost.csv", _csv(["x,x,abc,2", *full[1:]]))

@@ -180,9 +180,19 @@ def test_user_errors_exit_2_with_one_line_and_no_traceback(tmp_path, args, messa
 def test_bad_csv_row_is_named(tmp_path):
     bad = tmp_path / "bad.csv"
     bad.write_text("strategy:A,cost:A\nx,1\nx,2\n")
-    completed = run("solve", str(bad), check=False)
+    completed = run("solve", str(bad), "--strict", check=False)
     assert completed.returncode == 2
-    assert completed.stderr.strip() == f"egta: error: {bad}, row 3: duplicate profile (A=x), first given at row 2"
+    assert completed.stderr.strip() == (
+        f"egta: error: {bad}, row 3: duplicate profile (A=x), first given at row 2 "
+        "(without the strict check, repeated rows are read as samples)"
+    )
+
+
+def test_repeated_rows_are_samples_with_a_regret_interval(tmp_path):
+    sampled = tmp_path / "sampled.csv"
+    sampled.write_text("strategy:A,cost:A\nx,1\nx,2\ny,0\ny,0.5\n")
+    completed = run("solve", str(sampled), "--solver", "pure-equilibria")
+    assert "regret 95% CI" in completed.stdout and "certified <=" in completed.stdout
 
 
 def test_main_in_process_returns_status(capsys):

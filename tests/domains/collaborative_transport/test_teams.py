@@ -39,9 +39,18 @@ def test_the_team_kernel_at_two_robots_is_the_pair_kernel_bit_for_bit():
     sim = TransportSimulator(TransportParameters().with_overrides({"humans": 3, "robot2_control_cost": 2.0}))
     states = random_states(sim, 16, 0)
     roles = np.random.default_rng(0).integers(0, 2, size=(16, 2))
-    pair = kernel.advance_kernel(states, roles, 30, sim._kernel_parameters)
+    pair = kernel.advance_kernel(states, roles, 30, sim._kernel_parameters, sim.noise, sim.noise_scale)
     team = kernel.advance_team_kernel(
-        states, roles, 30, sim._kernel_parameters, sim.offsets, sim.torque_shares, sim.max_force, sim.weights
+        states,
+        roles,
+        30,
+        sim._kernel_parameters,
+        sim.offsets,
+        sim.torque_shares,
+        sim.max_force,
+        sim.weights,
+        sim.noise,
+        sim.noise_scale,
     )
     assert np.array_equal(pair[0], team[0]) and np.array_equal(pair[1], team[1])
 

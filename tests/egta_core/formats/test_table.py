@@ -41,7 +41,6 @@ def test_rows_in_any_order_give_the_same_game():
 @pytest.mark.parametrize(
     "body, message",
     [
-        ("x,x,1,2\nx,x,3,4\ny,x,1,1\ny,y,1,1\nx,y,1,1\n", "row 3: duplicate profile (A=x, B=x), first given at row 2"),
         ("x,x,1,2\nx,y,1,2\ny,x,1,2\n", "1 of 4 profiles are missing, the first (A=y, B=y)"),
         ("x,x,1,abc\n", "row 2, column 'cost:B': cost 'abc' is not a number"),
         ("x,x,1,nan\n", "row 2, column 'cost:B': cost 'nan' is not finite"),
