@@ -516,15 +516,18 @@ def build_domain_game(
 ) -> tuple[MetaGame, BuildReport]:
     """:func:`build_game` for a registered domain, with its source and cache key worked out.
 
-    ``samples > 1`` (a :class:`~egta_core.contracts.Stochastic` simulator): build once per noise
-    realization ``sample(sample_seed(seed, s))``, ``s = 0 .. samples - 1``, and return the game of
-    their means with every sample kept (:attr:`MetaGame.samples`). Each sample has its own cache key
+    ``samples > 1``, or any build with a noisy (:class:`~egta_core.contracts.Stochastic`)
+    simulator: build once per noise realization ``sample(sample_seed(seed, s))``, ``s = 0 ..
+    samples - 1``, and return the game of their means with every sample kept
+    (:attr:`MetaGame.samples`). Each sample has its own cache key
     (the build's and ``(seed, s)``), so a rebuild with more samples simulates only the new ones.
     """
     state = domain.initial_state() if state is None else np.asarray(state, dtype=float)
     if samples < 1:
         raise EgtaError(f"samples must be at least 1, got {samples}")
-    if samples > 1:
+    source = domain_source(domain)
+    if samples > 1 or (implements(source, Stochastic) and source.is_stochastic):
+        # a noisy simulator is always built from seeded realizations (never the world's own noise)
         return _build_samples(
             domain,
             state,

@@ -43,6 +43,7 @@ from typing import Any
 import numpy as np
 
 from egta_core import __version__
+from egta_core.builder import sequence_labels
 from egta_core.contracts import (
     GENERIC_DEFAULTS,
     MODES,
@@ -294,11 +295,22 @@ def _build_parser() -> argparse.ArgumentParser:
     game.add_argument("-o", "--output", required=True, metavar="GAME", help="output file: " + ", ".join(SUFFIXES))
     game.add_argument(
         "--samples",
-        type=_count(1),
+        type=_samples_option,
         default=1,
-        metavar="N",
+        metavar="N|auto",
         help="a noisy domain: simulate every profile N times, each sample one seeded noise realization shared by "
-        "all profiles (common random numbers); the game holds the means and every sample (default: 1)",
+        "all profiles (common random numbers); the game holds the means and every sample (default: 1). auto: "
+        "sample adaptively until the selected pure profile's regret is certified <= --epsilon (95 %%) or --budget "
+        "samples are spent",
+    )
+    game.add_argument(
+        "--epsilon",
+        type=_finite("--epsilon", positive=True),
+        metavar="E",
+        help="with --samples auto: the regret to certify",
+    )
+    game.add_argument(
+        "--budget", type=_count(1), metavar="B", help="with --samples auto: the most samples to draw (default: 100000)"
     )
     game.add_argument("--seed", type=_count(0), default=0, help="seed of the samples' noise (default: 0)")
     cache_options(game)
@@ -760,6 +772,10 @@ def _command_game(host: PluginHost, args: argparse.Namespace) -> int:
     defaults = _defaults_of(domain)
     k = args.k or defaults.k
     steps = args.steps_per_role or defaults.steps_for("game")
+    if args.samples == "auto":
+        return _command_game_adaptive(domain, args, output, k, steps)
+    if args.epsilon is not None or args.budget is not None:
+        raise EgtaError("--epsilon and --budget go with --samples auto")
     cache = _open_cache(args)
     start = time.perf_counter()
     with open_executor(args.workers, args.dask_local, args.scheduler) as chosen:
@@ -799,6 +815,43 @@ def _command_game(host: PluginHost, args: argparse.Namespace) -> int:
         )
         return EXIT_INCOMPLETE
     return EXIT_OK
+
+
+def _samples_option(text: str) -> int | str:
+    if text.strip() == "auto":
+        return "auto"
+    return _count(1)(text)
+
+
+def _command_game_adaptive(domain: Domain, args: argparse.Namespace, output: Path, k: int, steps: int) -> int:
+    from egta_core.sampling import adaptive_sample, domain_draw
+
+    if args.epsilon is None:
+        raise EgtaError("--samples auto needs --epsilon E (the regret to certify)")
+    start = time.perf_counter()
+    draw = domain_draw(domain, domain.initial_state(), k=k, steps_per_role=steps, seed=args.seed)
+    sizes = [len(r) ** k for r in domain.roles]
+    game, report = adaptive_sample(draw, sizes, epsilon=args.epsilon, budget=args.budget or 100_000)
+    labels = [sequence_labels(r, k) for r in domain.roles]
+    assert game.samples is not None  # a sampled game
+    game = MetaGame.from_samples(
+        game.shape,
+        np.array([np.unravel_index(int(p), game.shape) for p in game.samples.profiles]),
+        game.samples.costs,
+        labels,
+        domain.players,
+        f"{domain.name} role sequences, k={k}, steps per role={steps}, adaptive samples (seed {args.seed})",
+    )
+    save_game(game, output)
+    chosen = game.profile_label(report.candidate)
+    verdict = "certified" if report.certified else "NOT certified (budget spent)"
+    print(
+        f"wrote {output}: {game!r}; {report.samples} samples in {report.rounds} rounds; {chosen}: regret "
+        f"{report.regret:.3g}, at most {report.regret_upper:.3g} with 95 % confidence ({verdict} <= {args.epsilon:g}); "
+        f"{time.perf_counter() - start:.3f} s",
+        file=sys.stderr,
+    )
+    return EXIT_OK if report.certified else EXIT_INCOMPLETE
 
 
 def _command_cache(args: argparse.Namespace) -> int:

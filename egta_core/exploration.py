@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from egta_core.builder import build_context, domain_source, evaluate_unit, schedules_of
-from egta_core.contracts import Domain, ProfileCache
+from egta_core.contracts import Domain, ProfileCache, ProfileEvaluator, Simulator
 from egta_core.errors import EgtaError
 
 #: A profile counts as an equilibrium when no player gains more than this times the costs' scale.
@@ -93,7 +93,8 @@ class ProfileOracle:
     Profiles are tuples of strategy indices (player ``i``'s strategy encodes its role in each of
     the ``k`` segments, first segment most significant, as in the full game's labels). Costs are
     kept per exploration and, when ``cache`` is given, in the profile cache under the same key a
-    full build of this state would use.
+    full build of this state would use. ``source`` replaces the domain's simulator (one noise
+    realization of it, say); it must not be combined with the domain's cache key.
     """
 
     def __init__(
@@ -104,8 +105,9 @@ class ProfileOracle:
         k: int,
         steps_per_role: int,
         cache: ProfileCache | None = None,
+        source: Simulator | ProfileEvaluator | None = None,
     ) -> None:
-        self.source = domain_source(domain)
+        self.source = domain_source(domain) if source is None else source
         self.state = np.asarray(state, dtype=float)
         self.k = int(k)
         self.steps_per_role = int(steps_per_role)

@@ -36,6 +36,14 @@ against every unilateral deviation (:mod:`egta_core.exploration`) — linear in 
 teams whose full game is too large; ``search="auto"`` is ``full`` up to :data:`AUTO_FULL_LIMIT`
 profiles and ``best-response`` beyond. None of them takes a seed, so robots agree either way.
 
+**Noise.** With a noisy simulator (:class:`~egta_core.contracts.Stochastic`) each robot estimates
+its meta-game from ``samples`` seeded noise realizations. ``sample_seeds="shared"`` (default) seeds
+them from the observation alone — :func:`observation_seed` hashes the state rounded to 1e-6 and the
+step — so robots that observe the same state draw the same samples, build the same game and select
+the same profile; ``"own"`` seeds them from the robot's own seed and the step (independent samples:
+robots may select different profiles). The solver's answers on a sampled game get the certified
+bound only (no bootstrap: ``bootstrap=0``), which keeps a replan cheap.
+
 Modes: ``closed-loop`` replans at every switch (every ``steps_per_role`` steps) and
 takes the first role of its sequence; ``open-loop`` plans once at step 0 and follows
 its whole sequence (holding the last role to the horizon); ``random`` takes a uniform
@@ -50,9 +58,9 @@ from typing import Literal
 
 import numpy as np
 
-from egta_core.builder import build_domain_metagame
+from egta_core.builder import build_domain_game, build_domain_metagame, domain_source
 from egta_core.cache import MemoryCache
-from egta_core.contracts import MODES, Domain, Mode
+from egta_core.contracts import MODES, Domain, Mode, Stochastic, implements
 from egta_core.errors import EgtaError
 from egta_core.exploration import ProfileOracle, explore
 from egta_core.game import MetaGame
@@ -63,6 +71,17 @@ Search = Literal["full", "best-response", "auto"]
 SEARCHES: tuple[Search, ...] = ("full", "best-response", "auto")
 #: ``search="auto"`` builds the full game up to this many profiles (8^4: four robots, two roles, k = 3).
 AUTO_FULL_LIMIT = 4096
+#: Where a noisy planner's samples come from.
+SampleSeeds = Literal["shared", "own"]
+
+
+def observation_seed(state: np.ndarray, step: int) -> int:
+    """A seed every robot computes alike from what it observes: the state rounded to 1e-6 and the step."""
+    import hashlib
+
+    rounded = np.round(np.asarray(state, dtype=float), 6) + 0.0  # + 0.0: -0.0 and 0.0 hash alike
+    digest = hashlib.sha256(rounded.tobytes() + int(step).to_bytes(8, "little", signed=True)).digest()
+    return int.from_bytes(digest[:4], "little")
 
 
 def select_equilibrium(result: SolverResult, tolerance: float = EQUILIBRIUM_TOLERANCE) -> Equilibrium:
@@ -150,9 +169,13 @@ class RecedingHorizonPlanner:
         Per-solve time limit in seconds.
     cache : MemoryCache, optional
         This robot's own profile cache (a new one by default).
-    search : {"full", "best-response"}
+    search : {"full", "best-response", "auto"}
         Build and solve the whole meta-game, or explore pure profiles (see the module docstring;
         ``solver`` is then unused).
+    samples : int
+        Noise realizations per replan with a noisy simulator (ignored otherwise).
+    sample_seeds : {"shared", "own"}
+        Seed them from the observation (default) or from this robot's own seed.
     """
 
     domain: Domain
@@ -165,6 +188,8 @@ class RecedingHorizonPlanner:
     time_limit: float | None = None
     cache: MemoryCache | None = None
     search: Search = "full"
+    samples: int = 1
+    sample_seeds: SampleSeeds = "shared"
     history: list[PlanRecord] = field(default_factory=list)
 
     def __post_init__(self) -> None:
@@ -187,6 +212,11 @@ class RecedingHorizonPlanner:
             self.cache = MemoryCache()
         self._sequence: list[int] = []
         self._random = np.random.default_rng([self.seed, self.player])
+        if self.samples < 1:
+            raise EgtaError(f"samples must be at least 1, got {self.samples}")
+        if self.sample_seeds not in ("shared", "own"):
+            raise EgtaError(f"unknown sample_seeds {self.sample_seeds!r}; use shared or own")
+        self._noise: bool | None = None  # whether the domain's simulator is noisy, found at the first plan
 
     @property
     def roles(self) -> tuple[str, ...]:
@@ -212,9 +242,26 @@ class RecedingHorizonPlanner:
         start = time.perf_counter()
         if self.search == "best-response":
             return self._explore(state, step, start)
-        game = build_domain_metagame(self.domain, state, k=self.k, steps_per_role=self.steps_per_role, cache=self.cache)
+        if self._noise is None:
+            source = domain_source(self.domain)
+            self._noise = implements(source, Stochastic) and bool(source.is_stochastic)
+        if self._noise:
+            noise_seed = observation_seed(state, step) if self.sample_seeds == "shared" else hash_seed(self.seed, step)
+            game, _ = build_domain_game(
+                self.domain,
+                state,
+                k=self.k,
+                steps_per_role=self.steps_per_role,
+                cache=self.cache,
+                samples=self.samples,
+                seed=noise_seed,
+            )
+        else:
+            game = build_domain_metagame(
+                self.domain, state, k=self.k, steps_per_role=self.steps_per_role, cache=self.cache
+            )
         assert self.solver is not None  # checked in __post_init__ for the planning modes
-        result = run_solver(self.solver, game, seed=self.seed, time_limit=self.time_limit)
+        result = run_solver(self.solver, game, seed=self.seed, time_limit=self.time_limit, bootstrap=0)
         selected = select_equilibrium(result)
         mixed = selected.strategies[self.player]
         if selected.is_pure:
@@ -253,3 +300,8 @@ def _frozen(array: np.ndarray) -> np.ndarray:
     array = np.array(array, dtype=float)
     array.flags.writeable = False
     return array
+
+
+def hash_seed(seed: int, step: int) -> int:
+    """A robot's own seed for the samples of the replan at ``step`` (``sample_seeds="own"``)."""
+    return int(np.random.SeedSequence([int(seed), int(step)]).generate_state(1, dtype=np.uint32)[0])

@@ -147,6 +147,12 @@ def test_a_team_of_four_exploring_in_separate_processes_forms_the_selected_profi
     assert len(taken) > 1 or len(set(next(iter(taken)))) > 1, "the team never differentiated its roles"
 
 
+def test_with_noisy_humans_robots_in_separate_processes_still_form_the_selected_profile():
+    """Each robot samples the noise itself, seeded from what it observes (the planner's default)."""
+    episode, robots = _run("closed-loop", "pure-or-least-regret", (3, 4242), {"human_noise": 0.5})
+    _assert_one_profile_at_every_switch("closed-loop", episode, robots)
+
+
 def test_the_same_check_catches_the_papers_replicator_dynamics_with_independent_seeds():
     """The property has teeth: with replicator dynamics from each robot's own seed, the robots
     select different equilibria (seeds 0 and 1000, open-loop)."""

@@ -104,3 +104,67 @@ def test_egta_game_writes_one_row_per_sample(tmp_path):
         "game", "collaborative-transport", "--samples", "2", "--no-cache", "-o", str(tmp_path / "h.csv"), check=False
     )
     assert refused.returncode == 2 and "--samples must be 1" in refused.stderr
+
+
+def _noisy_planners(sample_seeds, noise=0.5, samples=3):
+    from egta_core.api import default_host
+    from egta_core.planner import RecedingHorizonPlanner
+
+    host = default_host()
+    return [
+        RecedingHorizonPlanner(
+            CollaborativeTransport(human_noise=noise),
+            i,
+            solver=host.solver("pure-or-least-regret"),
+            k=3,
+            steps_per_role=5,
+            seed=17 + 1000 * i,
+            samples=samples,
+            sample_seeds=sample_seeds,
+        )
+        for i in range(2)
+    ]
+
+
+def test_the_observation_seed_depends_on_what_robots_see_only():
+    from egta_core.planner import observation_seed
+
+    state = CollaborativeTransport().initial_state()
+    assert observation_seed(state, 5) == observation_seed(state.copy() + 1e-9, 5)
+    assert observation_seed(state, 5) != observation_seed(state, 10)
+    negative = state.copy()
+    negative[2] = -0.0
+    assert observation_seed(negative, 0) == observation_seed(state, 0)
+
+
+def test_robots_with_their_own_seeds_and_shared_sample_seeds_never_miscoordinate():
+    from egta_core.episode import run_episode
+    from egta_core.planner import miscoordinated_switches
+
+    planners = _noisy_planners("shared")
+    run_episode(CollaborativeTransport(human_noise=0.5), planners, horizon=100, steps_per_role=5)
+    switches, missed = miscoordinated_switches(planners)
+    assert switches >= 10 and missed == 0
+    first = [p.history[0].game for p in planners]
+    assert first[0] == first[1] and first[0].samples is not None  # the same samples, the same game
+
+
+def test_own_sample_seeds_give_each_robot_its_own_game():
+    planners = _noisy_planners("own")
+    state = CollaborativeTransport(human_noise=0.5).initial_state()
+    for planner in planners:
+        planner(state, 0)
+    games = [p.history[0].game for p in planners]
+    assert not np.array_equal(games[0].costs, games[1].costs)
+
+
+def test_a_planner_never_plans_with_the_worlds_own_noise():
+    planners = _noisy_planners("shared", samples=1)
+    world = CollaborativeTransport(human_noise=0.5)
+    state = world.initial_state()
+    planners[0](state, 0)
+    game = planners[0].history[0].game
+    own = build_domain_game(world, state, k=3, steps_per_role=5)[0]
+    assert game.samples is not None and own.samples is not None  # both are seeded realizations
+    world_noise = TransportSimulator(world.params)  # realization 0, what the world runs
+    assert world_noise.noise_seed == 0 and sample_seed(0, 0) != 0

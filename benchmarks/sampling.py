@@ -1,0 +1,95 @@
+"""Adaptive against uniform sampling: samples to certify the same epsilon, and whether the answer is right.
+
+Both samplers (``egta_core.sampling``) stop at the same rule: the selected pure profile's regret
+is at most ``epsilon`` with 95 % confidence (variance-based bounds). Reported per setting: the
+median samples each used, their ratio, how often each certified within the budget, and how often
+the profile returned is an ``epsilon``-equilibrium of the noise-free game:
+
+- transport: the collaborative-transport meta-game (8x8, k = 3, 33 steps per role) with
+  ``human_noise`` > 0 at the start of the paper's scenario and of suite scenarios; its noise-free
+  game is the same domain with ``human_noise = 0``;
+- random: 8x8 games with costs uniform in [0, 10] and Gaussian noise (sd 1), seeded; the noise-free
+  game is the one the noise was added to.
+
+Usage::
+
+    python benchmarks/sampling.py [--trials 40] [--scenarios 6]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+
+import numpy as np
+
+from egta_core.builder import build_domain_metagame
+from egta_core.game import MetaGame
+from egta_core.sampling import adaptive_sample, domain_draw, uniform_sample
+from egtakit_domains.collaborative_transport import CollaborativeTransport
+from egtakit_domains.collaborative_transport.scenarios import suite
+
+BUDGET = 200_000
+
+
+def row(label, adaptive, uniform, truths, epsilon):
+    a = [r.samples for r in adaptive]
+    u = [r.samples for r in uniform]
+    right_a = sum(t.regret(r.candidate) <= epsilon for r, t in zip(adaptive, truths, strict=True))
+    right_u = sum(t.regret(r.candidate) <= epsilon for r, t in zip(uniform, truths, strict=True))
+    ratio = statistics.median(np.array(u) / np.array(a))
+    n = len(a)
+    print(
+        f"| {label} | {epsilon:g} | {n} | {statistics.median(a):.0f} | {statistics.median(u):.0f} | {ratio:.1f}x "
+        f"| {sum(r.certified for r in adaptive)}/{n} | {sum(r.certified for r in uniform)}/{n} "
+        f"| {right_a}/{n} | {right_u}/{n} |",
+        flush=True,
+    )
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--trials", type=int, default=40)
+    parser.add_argument("--scenarios", type=int, default=6)
+    args = parser.parse_args()
+    print(
+        "| game | epsilon | runs | adaptive samples (median) | uniform samples (median) | uniform / adaptive (median) "
+        "| adaptive certified | uniform certified | adaptive answer epsilon-NE of the noise-free game | uniform's |"
+    )
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    base = CollaborativeTransport().parameters
+    layouts = [{}] + [s.parameters(base) for s in suite(args.scenarios - 1)]
+    for noise in (0.5, 1.0):
+        for epsilon in (2.0, 1.0):
+            adaptive, uniform, truths = [], [], []
+            for index, layout in enumerate(layouts):
+                noisy = CollaborativeTransport(**{**layout, "human_noise": noise})
+                calm = CollaborativeTransport(**{**layout, "human_noise": 0.0})
+                state = noisy.initial_state()
+                truths.append(build_domain_metagame(calm, state, k=3, steps_per_role=33))
+                for sampler, out in ((adaptive_sample, adaptive), (uniform_sample, uniform)):
+                    draw = domain_draw(noisy, state, k=3, steps_per_role=33, seed=index)
+                    out.append(sampler(draw, (8, 8), epsilon=epsilon, budget=BUDGET)[1])
+            row(f"transport, human_noise {noise}", adaptive, uniform, truths, epsilon)
+    for epsilon in (1.0, 0.5):
+        adaptive, uniform, truths = [], [], []
+        for trial in range(args.trials):
+            rng = np.random.default_rng([8, trial])
+            truth = MetaGame(rng.uniform(0, 10, size=(8, 8, 2)))
+
+            def draw(requests, truth=truth, trial=trial):
+                out = []
+                for profile, index in requests:
+                    noise = np.random.default_rng([trial, *profile, index]).normal(0.0, 1.0, size=2)
+                    out.append(truth.costs[profile] + noise)
+                return np.array(out)
+
+            truths.append(truth)
+            adaptive.append(adaptive_sample(draw, (8, 8), epsilon=epsilon, budget=BUDGET)[1])
+            uniform.append(uniform_sample(draw, (8, 8), epsilon=epsilon, budget=BUDGET)[1])
+        row("random 8x8, noise sd 1", adaptive, uniform, truths, epsilon)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,81 @@
+"""Adaptive sampling: it certifies what it claims, with fewer samples than uniform sampling."""
+
+import numpy as np
+import pytest
+
+from egta_core.errors import EgtaError
+from egta_core.game import MetaGame
+from egta_core.sampling import adaptive_sample, domain_draw, uniform_sample
+
+
+def noisy(truth: MetaGame, sd: float, trial: int):
+    def draw(requests):
+        return np.array(
+            [truth.costs[p] + np.random.default_rng([trial, *p, i]).normal(0.0, sd, size=2) for p, i in requests]
+        )
+
+    return draw
+
+
+@pytest.mark.parametrize("trial", range(6))
+def test_adaptive_certifies_with_fewer_samples_and_is_right_in_the_true_game(trial):
+    truth = MetaGame(np.random.default_rng([8, trial]).uniform(0, 10, size=(8, 8, 2)))
+    game, report = adaptive_sample(noisy(truth, 1.0, trial), (8, 8), epsilon=1.0, budget=100_000)
+    _, baseline = uniform_sample(noisy(truth, 1.0, trial), (8, 8), epsilon=1.0, budget=100_000)
+    assert report.certified and report.regret_upper <= 1.0
+    assert truth.regret(report.candidate) <= 1.0  # the certificate holds in the noise-free game
+    assert report.samples < baseline.samples
+    assert game.samples is not None and len(game.samples) == report.samples
+
+
+def test_a_profile_surely_worse_than_epsilon_is_eliminated():
+    # no pure equilibrium; the least-regret profile has regret 0.313 (seed [8, 0])
+    truth = MetaGame(np.random.default_rng([8, 0]).uniform(0, 10, size=(8, 8, 2)))
+    _, report = adaptive_sample(noisy(truth, 1.0, 0), (8, 8), epsilon=0.5, budget=200_000)
+    assert report.certified and truth.regret(report.candidate) <= 0.5
+
+
+def test_the_budget_bounds_the_work_and_is_reported():
+    truth = MetaGame(np.random.default_rng(1).uniform(0, 10, size=(4, 4, 2)))
+    _, report = adaptive_sample(noisy(truth, 3.0, 1), (4, 4), epsilon=0.01, budget=200)
+    assert not report.certified and report.samples <= 200
+    with pytest.raises(EgtaError, match="below the 32"):
+        adaptive_sample(noisy(truth, 1.0, 1), (4, 4), epsilon=1.0, budget=20)
+
+
+def test_transport_draws_are_common_random_numbers_by_sample_index():
+    from egta_core.api import default_host
+
+    domain = default_host().domain("collaborative-transport", human_noise=0.5)
+    draw = domain_draw(domain, domain.initial_state(), k=2, steps_per_role=5, seed=3)
+    first = draw([((0, 1), 0), ((0, 1), 1)])
+    again = domain_draw(domain, domain.initial_state(), k=2, steps_per_role=5, seed=3)([((0, 1), 0)])
+    assert np.array_equal(first[0], again[0]) and not np.array_equal(first[0], first[1])
+    calm = default_host().domain("collaborative-transport")
+    with pytest.raises(EgtaError, match="deterministic"):
+        domain_draw(calm, calm.initial_state(), k=2, steps_per_role=5)
+
+
+def test_egta_game_samples_auto(tmp_path):
+    from tests.conftest import run_egta
+
+    out = tmp_path / "auto.csv"
+    done = run_egta(
+        "game",
+        "collaborative-transport",
+        "--param",
+        "human_noise=0.5",
+        "--samples",
+        "auto",
+        "--epsilon",
+        "2",
+        "--no-cache",
+        "-o",
+        str(out),
+    )
+    assert "certified <= 2" in done.stderr
+    assert "regret 95% CI" in run_egta("solve", str(out), "--solver", "pure-equilibria").stdout
+    refused = run_egta(
+        "game", "collaborative-transport", "--samples", "auto", "-o", str(tmp_path / "x.csv"), check=False
+    )
+    assert refused.returncode == 2 and "--epsilon" in refused.stderr
