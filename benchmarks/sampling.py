@@ -38,9 +38,11 @@ def row(label, adaptive, uniform, truths, epsilon):
     right_a = sum(t.regret(r.candidate) <= epsilon for r, t in zip(adaptive, truths, strict=True))
     right_u = sum(t.regret(r.candidate) <= epsilon for r, t in zip(uniform, truths, strict=True))
     ratio = statistics.median(np.array(u) / np.array(a))
+    total = sum(u) / sum(a)
     n = len(a)
     print(
         f"| {label} | {epsilon:g} | {n} | {statistics.median(a):.0f} | {statistics.median(u):.0f} | {ratio:.1f}x "
+        f"| {total:.1f}x "
         f"| {sum(r.certified for r in adaptive)}/{n} | {sum(r.certified for r in uniform)}/{n} "
         f"| {right_a}/{n} | {right_u}/{n} |",
         flush=True,
@@ -54,9 +56,10 @@ def main() -> int:
     args = parser.parse_args()
     print(
         "| game | epsilon | runs | adaptive samples (median) | uniform samples (median) | uniform / adaptive (median) "
+        "| uniform / adaptive (totals) "
         "| adaptive certified | uniform certified | adaptive answer epsilon-NE of the noise-free game | uniform's |"
     )
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     base = CollaborativeTransport().parameters
     layouts = [{}] + [s.parameters(base) for s in suite(args.scenarios - 1)]
     for noise in (0.5, 1.0):
