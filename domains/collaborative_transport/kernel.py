@@ -1,5 +1,9 @@
 """The transport simulator's step as a compiled loop (numba), for planning speed.
 
+One kernel for every team size (:func:`advance_team_kernel`); with two robots it gives the numbers
+the case study always had, bit for bit (a separate two-robot kernel was checked equal to it on
+random states and then removed; it was 2 % faster).
+
 The numpy implementation in :mod:`domains.collaborative_transport.simulator` is the
 reference; this kernel computes the same numbers state by state (the tests check that
 the two agree to 1e-12) and is what the simulator uses when numba is installed, unless
@@ -61,8 +65,8 @@ PARAMETER_ORDER = (
     "beta",
     "min_distance",
 )
-#: Per-robot parameters, robot 1's then robot 2's, after :data:`PARAMETER_ORDER`.
-PER_ROBOT = ("max_force", "time_cost", "proximity_cost", "control_cost")  # robots 1 and 2 (the two-robot kernel)
+#: Per-robot parameters, robot 1's then robot 2's, after :data:`PARAMETER_ORDER` (the kernel takes the team's arrays).
+PER_ROBOT = ("max_force", "time_cost", "proximity_cost", "control_cost")
 
 
 def parameter_array(parameters) -> np.ndarray:
@@ -74,174 +78,14 @@ def parameter_array(parameters) -> np.ndarray:
 
 
 @njit(cache=True, fastmath=False)
-def advance_kernel(states, roles, steps, p, noise, noise_scale):  # pragma: no cover - compiled
-    """Two robots: ``steps`` steps of every state; ``noise (H, 3, 2)`` is the humans' acceleration noise by clock.
-
-    ``noise_scale`` 0 skips it (the noise-free numbers, bit for bit).
-    """
-    dt = p[0]
-    length = p[1]
-    mass = p[2]
-    drag = p[3]
-    angular_drag = p[4]
-    goal_x = p[5]
-    goal_y = p[6]
-    goal_radius = p[7]
-    hgx = np.array([p[8], p[10], p[12]])
-    hgy = np.array([p[9], p[11], p[13]])
-    nh = int(p[14])
-    attract = p[15]
-    repel = p[16]
-    hdamp = p[17]
-    hmax = p[18]
-    goal_gain = p[19]
-    vdamp = p[20]
-    ogain = p[21]
-    odamp = p[22]
-    again = p[23]
-    aradius = p[24]
-    wdist = p[25]
-    beta = p[26]
-    dmin = p[27]
-    fmax = p[28:30]
-    p1 = p[30:32]
-    p2 = p[32:34]
-    p3 = p[34:36]
-    half = length / 2.0
-    inertia = mass * length * length / 12.0
-    out = states.copy()
-    total = np.zeros((states.shape[0], 2))
-    px = np.empty(2)
-    py = np.empty(2)
-    ux = np.empty(2)
-    uy = np.empty(2)
-    hx = np.empty(3)
-    hy = np.empty(3)
-    gx = np.array([goal_x - half, goal_x + half])
-    sign = np.array([-1.0, 1.0])
-    for b in range(states.shape[0]):
-        s = out[b]
-        for _ in range(steps):
-            if s[18] > 0.5:
-                break
-            c = math.cos(s[4])
-            sn = math.sin(s[4])
-            omega = s[5]
-            angle = math.atan2(sn, c)
-            torque_o = -ogain * angle - odamp * omega
-            for h in range(nh):
-                hx[h] = s[6 + 4 * h]
-                hy[h] = s[7 + 4 * h]
-            for i in range(2):
-                ox = sign[i] * half * c
-                oy = sign[i] * half * sn
-                px[i] = s[0] + ox
-                py[i] = s[1] + oy
-                vx = s[2] + omega * sign[i] * half * (-sn)
-                vy = s[3] + omega * sign[i] * half * c
-                tgx = gx[i] - px[i]
-                tgy = goal_y - py[i]
-                dist = math.sqrt(tgx * tgx + tgy * tgy)
-                scale = goal_gain / max(dist, 0.5)
-                ugx = scale * tgx - vdamp * vx
-                ugy = scale * tgy - vdamp * vy
-                uox = (torque_o / half) * sign[i] * (-sn)
-                uoy = (torque_o / half) * sign[i] * c
-                uax = 0.0
-                uay = 0.0
-                for h in range(nh):
-                    ax = px[i] - hx[h]
-                    ay = py[i] - hy[h]
-                    gap = max(math.sqrt(ax * ax + ay * ay), 1e-6)
-                    push = max(1.0 / gap - 1.0 / aradius, 0.0) / gap
-                    uax += push * ax
-                    uay += push * ay
-                uax *= again
-                uay *= again
-                w = min(max(1.0 - dist / wdist, 0.0), 1.0)
-                lx = (1 - w) * ugx + w * uox + uax
-                ly = (1 - w) * ugy + w * uoy + uay
-                if roles[b, i] == 0:
-                    fx, fy = lx, ly
-                else:
-                    fx = w * beta * lx + (1 - w) * uox + uax
-                    fy = w * beta * ly + (1 - w) * uoy + uay
-                norm = math.sqrt(fx * fx + fy * fy)
-                k = min(1.0, fmax[i] / max(norm, 1e-12))
-                ux[i] = fx * k
-                uy[i] = fy * k
-            # least distance from the rod segment to a human
-            abx = px[1] - px[0]
-            aby = py[1] - py[0]
-            dh = 1e300
-            for h in range(nh):
-                rx = hx[h] - px[0]
-                ry = hy[h] - py[0]
-                t = min(max((rx * abx + ry * aby) / (length * length), 0.0), 1.0)
-                qx = hx[h] - (px[0] + t * abx)
-                qy = hy[h] - (py[0] + t * aby)
-                dh = min(dh, math.sqrt(qx * qx + qy * qy))
-            dh = max(dh, dmin)
-            for i in range(2):
-                total[b, i] += p1[i] + p2[i] / dh + p3[i] * math.sqrt(ux[i] * ux[i] + uy[i] * uy[i])
-            # rod
-            torque = 0.0
-            for i in range(2):
-                torque += (sign[i] * half * c) * uy[i] - (sign[i] * half * sn) * ux[i]
-            old_vx = s[2]
-            old_vy = s[3]
-            old_omega = s[5]
-            s[2] += (ux[0] + ux[1] - drag * old_vx) / mass * dt
-            s[3] += (uy[0] + uy[1] - drag * old_vy) / mass * dt
-            s[0] += s[2] * dt
-            s[1] += s[3] * dt
-            s[5] += (torque - angular_drag * old_omega) / inertia * dt
-            s[4] += s[5] * dt
-            # humans
-            for h in range(nh):
-                base = 6 + 4 * h
-                tx = hgx[h] - hx[h]
-                ty = hgy[h] - hy[h]
-                d2 = max(tx * tx + ty * ty, 1.0)
-                accx = attract * tx / d2
-                accy = attract * ty / d2
-                for i in range(2):
-                    ax = hx[h] - px[i]
-                    ay = hy[h] - py[i]
-                    r2 = max(ax * ax + ay * ay, 0.09)
-                    accx += repel * ax / r2
-                    accy += repel * ay / r2
-                accx -= hdamp * s[base + 2]
-                accy -= hdamp * s[base + 3]
-                if noise_scale > 0.0:  # the noise of this step (the clock before it), the same for every profile
-                    tau = int(s[19]) % noise.shape[0]
-                    accx += noise_scale * noise[tau, h, 0]
-                    accy += noise_scale * noise[tau, h, 1]
-                nvx = s[base + 2] + accx * dt
-                nvy = s[base + 3] + accy * dt
-                speed = math.sqrt(nvx * nvx + nvy * nvy)
-                k = min(1.0, hmax / max(speed, 1e-12))
-                nvx *= k
-                nvy *= k
-                s[base + 2] = nvx
-                s[base + 3] = nvy
-                s[base] = hx[h] + nvx * dt
-                s[base + 1] = hy[h] + nvy * dt
-            if math.hypot(s[0] - goal_x, s[1] - goal_y) < goal_radius:
-                s[18] = 1.0
-            s[19] += 1.0
-    return out, total
-
-
-@njit(cache=True, fastmath=False)
 def advance_team_kernel(
     states, roles, steps, p, offsets, shares, fmax, weights, noise, noise_scale
 ):  # pragma: no cover
-    """:func:`advance_kernel` for ``N`` robots at ``offsets`` along the rod (the numpy reference's team step).
+    """``steps`` steps of every state for ``N`` robots at ``offsets`` along the rod (the numpy reference's step).
 
-    ``shares`` is each robot's share of the levelling force in units of torque / half,
-    ``fmax`` each robot's force limit and ``weights (3, N)`` each robot's cost weights; ``noise``
-    and ``noise_scale`` as in :func:`advance_kernel`.
+    ``shares`` is each robot's share of the levelling force in units of torque / half, ``fmax`` each
+    robot's force limit and ``weights (3, N)`` each robot's cost weights; ``noise (H, 3, 2)`` is the
+    humans' acceleration noise by clock, ``noise_scale`` 0 skips it (the noise-free numbers).
     """
     dt = p[0]
     length = p[1]

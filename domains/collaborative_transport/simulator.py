@@ -257,15 +257,6 @@ class TransportSimulator:
             raise EgtaError(f"roles must have shape ({len(states)}, {n}), got {roles.shape}")
         if ((roles < 0) | (roles > 1)).any():
             raise EgtaError("roles must be 0 (leader) or 1 (follower)")
-        if self.compiled and n == 2:
-            return kernel.advance_kernel(
-                np.ascontiguousarray(states),
-                np.ascontiguousarray(roles, dtype=np.int64),
-                int(steps),
-                self._kernel_parameters,
-                self.noise,
-                self.noise_scale,
-            )
         if self.compiled:
             return kernel.advance_team_kernel(
                 np.ascontiguousarray(states),

@@ -7,13 +7,12 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 from pathlib import Path
 
 from egta_core.atomic import write_text_atomic
 from egta_core.errors import GameFormatError
 from egta_core.formats.gameanalysis_json import dumps_gameanalysis, game_from_gameanalysis, is_gameanalysis
-from egta_core.formats.json_file import dumps_json, game_from_dict, read_json
+from egta_core.formats.json_file import dumps_json, game_from_dict, parse_json, read_json
 from egta_core.formats.nfg import dumps_nfg, loads_nfg, read_nfg
 from egta_core.formats.rs_table import dumps_rs_csv, is_role_symmetric_header, loads_rs_csv
 from egta_core.formats.table import dumps_csv, from_dataframe, loads_csv, read_csv, to_dataframe
@@ -66,12 +65,7 @@ def _read_text(path: Path) -> str:
 
 def loads_json(text: str, *, source: str = "<json>") -> AnyGame:
     """Parse JSON text: an egtakit game, or a gameanalysis role-symmetric game."""
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as error:
-        raise GameFormatError(f"not valid JSON: {error.msg}", source=source, row=error.lineno) from None
-    except RecursionError:
-        raise GameFormatError("nested too deeply to be a game", source=source) from None
+    data = parse_json(text, source=source)
     if is_gameanalysis(data):
         return game_from_gameanalysis(data, source=source)
     return game_from_dict(data, source=source)

@@ -152,11 +152,9 @@ def dumps_gameanalysis(game: RoleSymmetricGame) -> str:
 
 def loads_gameanalysis(text: str, *, source: str = "<json>") -> RoleSymmetricGame:
     """Parse gameanalysis JSON text."""
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as error:
-        raise GameFormatError(f"not valid JSON: {error.msg}", source=source, row=error.lineno) from None
-    return game_from_gameanalysis(data, source=source)
+    from egta_core.formats.json_file import parse_json
+
+    return game_from_gameanalysis(parse_json(text, source=source), source=source)
 
 
 def is_sample_game(path: str | Path) -> bool:

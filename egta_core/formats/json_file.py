@@ -142,15 +142,19 @@ def dumps_json(game: MetaGame) -> str:
     return json.dumps(game_to_dict(game), indent=1) + "\n"
 
 
-def loads_json(text: str, *, source: str = "<json>") -> MetaGame:
-    """Parse egtakit JSON text into a game."""
+def parse_json(text: str, *, source: str = "<json>") -> Any:
+    """``json.loads`` with its failures as one-line :class:`GameFormatError` naming ``source`` (and the line)."""
     try:
-        data = json.loads(text)
+        return json.loads(text)
     except json.JSONDecodeError as error:
         raise GameFormatError(f"not valid JSON: {error.msg}", source=source, row=error.lineno) from None
     except RecursionError:
         raise GameFormatError("nested too deeply to be a game", source=source) from None
-    return game_from_dict(data, source=source)
+
+
+def loads_json(text: str, *, source: str = "<json>") -> MetaGame:
+    """Parse egtakit JSON text into a game."""
+    return game_from_dict(parse_json(text, source=source), source=source)
 
 
 def read_json(path: str | Path) -> MetaGame:

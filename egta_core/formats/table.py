@@ -256,8 +256,8 @@ def loads_csv(
     def numbered() -> Iterable[tuple[int, list[str]]]:
         try:
             for values in reader:
-                if not values or all(v.strip() == "" for v in values):
-                    continue  # blank lines are not profiles
+                if not values or all(v == "" for v in values):
+                    continue  # blank lines are not profiles (a label " " with no costs is a missing profile)
                 yield reader.line_num, values
         except csv.Error as error:
             raise GameFormatError(f"not valid CSV: {error}", source=source, row=reader.line_num) from None

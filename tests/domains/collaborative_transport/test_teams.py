@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from egta_core.errors import EgtaError
-from egtakit_domains.collaborative_transport import CollaborativeTransport, kernel
+from egtakit_domains.collaborative_transport import CollaborativeTransport
 from egtakit_domains.collaborative_transport.parameters import TransportParameters
 from egtakit_domains.collaborative_transport.scenarios import suite
 from egtakit_domains.collaborative_transport.simulator import TransportSimulator, attachment_offsets
@@ -33,26 +33,6 @@ def test_the_team_kernel_agrees_with_the_numpy_reference(robots):
     np.testing.assert_allclose(a, b, atol=1e-11)
     np.testing.assert_allclose(cost_a, cost_b, atol=1e-10)
     assert cost_a.shape == (12, robots)
-
-
-def test_the_team_kernel_at_two_robots_is_the_pair_kernel_bit_for_bit():
-    sim = TransportSimulator(TransportParameters().with_overrides({"humans": 3, "robot2_control_cost": 2.0}))
-    states = random_states(sim, 16, 0)
-    roles = np.random.default_rng(0).integers(0, 2, size=(16, 2))
-    pair = kernel.advance_kernel(states, roles, 30, sim._kernel_parameters, sim.noise, sim.noise_scale)
-    team = kernel.advance_team_kernel(
-        states,
-        roles,
-        30,
-        sim._kernel_parameters,
-        sim.offsets,
-        sim.torque_shares,
-        sim.max_force,
-        sim.weights,
-        sim.noise,
-        sim.noise_scale,
-    )
-    assert np.array_equal(pair[0], team[0]) and np.array_equal(pair[1], team[1])
 
 
 def test_robots_are_spaced_evenly_from_end_to_end_and_copy_robot_1_or_2_by_parity():
