@@ -13,7 +13,7 @@ the profile returned is an ``epsilon``-equilibrium of the noise-free game:
 
 Usage::
 
-    python benchmarks/sampling.py [--trials 40] [--scenarios 6]
+    python benchmarks/sampling.py [--trials 40] [--scenarios 6] [--per-run]
 """
 
 from __future__ import annotations
@@ -53,6 +53,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trials", type=int, default=40)
     parser.add_argument("--scenarios", type=int, default=6)
+    parser.add_argument("--per-run", action="store_true", help="also print each transport run's sample counts")
     args = parser.parse_args()
     print(
         "| game | epsilon | runs | adaptive samples (median) | uniform samples (median) | uniform / adaptive (median) "
@@ -74,6 +75,11 @@ def main() -> int:
                     draw = domain_draw(noisy, state, k=3, steps_per_role=33, seed=index)
                     out.append(sampler(draw, (8, 8), epsilon=epsilon, budget=BUDGET)[1])
             row(f"transport, human_noise {noise}", adaptive, uniform, truths, epsilon)
+            if args.per_run:
+                print(
+                    f"|   per run: adaptive {[r.samples for r in adaptive]}, uniform {[r.samples for r in uniform]} "
+                    f"(uniform certified {[r.certified for r in uniform]}) |"
+                )
     for epsilon in (1.0, 0.5):
         adaptive, uniform, truths = [], [], []
         for trial in range(args.trials):
