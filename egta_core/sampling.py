@@ -162,6 +162,24 @@ def _finish(pool: _Pool, candidate, upper, epsilon, rounds) -> tuple[MetaGame, S
     )
 
 
+def _first_round(
+    draw: Draw, shape: Sequence[int], *, epsilon: float, budget: int, initial: int
+) -> tuple[_Pool, list[tuple[int, ...]]]:
+    """``initial`` samples of every profile (both samplers start so), after checking the arguments."""
+    if epsilon <= 0 or budget < 1 or initial < 2:
+        raise EgtaError("sampling needs epsilon > 0, a budget >= 1 and at least 2 initial samples")
+    everything = list(np.ndindex(*(int(s) for s in shape)))
+    if initial * len(everything) > budget:
+        raise EgtaError(
+            f"the budget of {budget} samples is below the {initial * len(everything)} the first round needs "
+            f"({initial} of each of {len(everything)} profiles)"
+        )
+    pool = _Pool(draw, shape)
+    for _ in range(initial):
+        pool.add(everything)
+    return pool, everything
+
+
 def adaptive_sample(
     draw: Draw,
     shape: Sequence[int],
@@ -175,18 +193,7 @@ def adaptive_sample(
 
     Returns the game of every sample drawn (means as costs) and the report; see the module docstring.
     """
-    if epsilon <= 0 or budget < 1 or initial < 2:
-        raise EgtaError("adaptive sampling needs epsilon > 0, a budget >= 1 and at least 2 initial samples")
-    shape = tuple(int(s) for s in shape)
-    everything = list(np.ndindex(*shape))
-    if initial * len(everything) > budget:
-        raise EgtaError(
-            f"the budget of {budget} samples is below the {initial * len(everything)} the first round needs "
-            f"({initial} of each of {len(everything)} profiles)"
-        )
-    pool = _Pool(draw, shape)
-    for _ in range(initial):
-        pool.add(everything)
+    pool, _ = _first_round(draw, shape, epsilon=epsilon, budget=budget, initial=initial)
     rounds = 0
     eliminated: set[tuple[int, ...]] = set()
     best: tuple[tuple[int, ...], float] | None = None
@@ -220,11 +227,7 @@ def uniform_sample(
     initial: int = 2,
 ) -> tuple[MetaGame, SamplingReport]:
     """The baseline: one more sample of every profile per round, the same stopping rule as :func:`adaptive_sample`."""
-    shape = tuple(int(s) for s in shape)
-    everything = list(np.ndindex(*shape))
-    pool = _Pool(draw, shape)
-    for _ in range(initial):
-        pool.add(everything)
+    pool, everything = _first_round(draw, shape, epsilon=epsilon, budget=budget, initial=initial)
     rounds = 0
     while True:
         rounds += 1

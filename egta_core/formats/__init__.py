@@ -11,6 +11,7 @@ from pathlib import Path
 
 from egta_core.atomic import write_text_atomic
 from egta_core.errors import GameFormatError
+from egta_core.formats.files import read_utf8
 from egta_core.formats.gameanalysis_json import dumps_gameanalysis, game_from_gameanalysis, is_gameanalysis
 from egta_core.formats.json_file import dumps_json, game_from_dict, parse_json, read_json
 from egta_core.formats.nfg import dumps_nfg, loads_nfg, read_nfg
@@ -54,15 +55,6 @@ def _suffix(path: Path) -> str:
     return suffix
 
 
-def _read_text(path: Path) -> str:
-    try:
-        return path.read_text(encoding="utf-8")
-    except UnicodeDecodeError:
-        raise GameFormatError("not a UTF-8 text file", source=str(path)) from None
-    except OSError as error:
-        raise GameFormatError(f"cannot read: {error.strerror}", source=str(path)) from None
-
-
 def loads_json(text: str, *, source: str = "<json>") -> AnyGame:
     """Parse JSON text: an egtakit game, or a gameanalysis role-symmetric game."""
     data = parse_json(text, source=source)
@@ -82,7 +74,7 @@ def load_game(path: str | Path, *, strict: bool = False) -> AnyGame:
         raise GameFormatError("no such file", source=str(path))
     if suffix == ".nfg":
         return read_nfg(path)
-    text = _read_text(path)
+    text = read_utf8(path)
     if suffix == ".csv":
         first = next(csv.reader(io.StringIO(text)), [])
         if is_role_symmetric_header(first):

@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from egta_core.errors import EgtaError, GameFormatError
+from egta_core.formats.files import read_utf8
 from egta_core.game import MetaGame
 from egta_core.limits import check_game_size
 
@@ -159,11 +160,4 @@ def loads_json(text: str, *, source: str = "<json>") -> MetaGame:
 
 def read_json(path: str | Path) -> MetaGame:
     """Read an egtakit JSON game file."""
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except UnicodeDecodeError:
-        raise GameFormatError("not a UTF-8 text file", source=str(path)) from None
-    except OSError as error:
-        raise GameFormatError(f"cannot read: {error.strerror}", source=str(path)) from None
-    return loads_json(text, source=str(path))
+    return loads_json(read_utf8(path), source=str(path))

@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from egta_core.errors import EgtaError, GameFormatError
+from egta_core.formats.files import read_utf8
 from egta_core.formats.table import format_number
 from egta_core.rsgame import RoleSymmetricGame
 
@@ -190,14 +191,7 @@ def loads_rs_csv(text: str, *, source: str = "<csv>") -> RoleSymmetricGame:
 
 def read_rs_csv(path: str | Path) -> RoleSymmetricGame:
     """Read a role-symmetric CSV file."""
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except UnicodeDecodeError:
-        raise GameFormatError("not a UTF-8 text file", source=str(path)) from None
-    except OSError as error:
-        raise GameFormatError(f"cannot read: {error.strerror}", source=str(path)) from None
-    return loads_rs_csv(text, source=str(path))
+    return loads_rs_csv(read_utf8(path), source=str(path))
 
 
 def rs_to_dataframe(game: RoleSymmetricGame) -> pandas.DataFrame:
