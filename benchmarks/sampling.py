@@ -37,12 +37,13 @@ def row(label, adaptive, uniform, truths, epsilon):
     u = [r.samples for r in uniform]
     right_a = sum(t.regret(r.candidate) <= epsilon for r, t in zip(adaptive, truths, strict=True))
     right_u = sum(t.regret(r.candidate) <= epsilon for r, t in zip(uniform, truths, strict=True))
-    ratio = statistics.median(np.array(u) / np.array(a))
+    ratios = np.array(u) / np.array(a)
+    ratio = statistics.median(ratios)
     total = sum(u) / sum(a)
     n = len(a)
     print(
         f"| {label} | {epsilon:g} | {n} | {statistics.median(a):.0f} | {statistics.median(u):.0f} | {ratio:.1f}x "
-        f"| {total:.1f}x "
+        f"| {total:.1f}x | {int((ratios >= 5).sum())}/{len(ratios)} "
         f"| {sum(r.certified for r in adaptive)}/{n} | {sum(r.certified for r in uniform)}/{n} "
         f"| {right_a}/{n} | {right_u}/{n} |",
         flush=True,
@@ -57,10 +58,10 @@ def main() -> int:
     args = parser.parse_args()
     print(
         "| game | epsilon | runs | adaptive samples (median) | uniform samples (median) | uniform / adaptive (median) "
-        "| uniform / adaptive (totals) "
+        "| uniform / adaptive (totals) | runs with ratio >= 5x "
         "| adaptive certified | uniform certified | adaptive answer epsilon-NE of the noise-free game | uniform's |"
     )
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     base = CollaborativeTransport().parameters
     layouts = [{}] + [s.parameters(base) for s in suite(args.scenarios - 1)]
     for noise in (0.5, 1.0):

@@ -831,7 +831,7 @@ def _command_game_adaptive(domain: Domain, args: argparse.Namespace, output: Pat
     start = time.perf_counter()
     draw = domain_draw(domain, domain.initial_state(), k=k, steps_per_role=steps, seed=args.seed)
     sizes = [len(r) ** k for r in domain.roles]
-    game, report = adaptive_sample(draw, sizes, epsilon=args.epsilon, budget=args.budget or 100_000)
+    game, report = adaptive_sample(draw, sizes, epsilon=args.epsilon, budget=args.budget or 100_000, complete=True)
     labels = [sequence_labels(r, k) for r in domain.roles]
     assert game.samples is not None  # a sampled game
     game = MetaGame.from_samples(
@@ -846,7 +846,8 @@ def _command_game_adaptive(domain: Domain, args: argparse.Namespace, output: Pat
     chosen = game.profile_label(report.candidate)
     verdict = "certified" if report.certified else "NOT certified (budget spent)"
     print(
-        f"wrote {output}: {game!r}; {report.samples} samples in {report.rounds} rounds; {chosen}: regret "
+        f"wrote {output}: {game!r}; {report.samples} samples in {report.rounds} rounds "
+        f"(+ {report.completion} to complete the table); {chosen}: regret "
         f"{report.regret:.3g}, at most {report.regret_upper:.3g} with 95 % confidence ({verdict} <= {args.epsilon:g}); "
         f"{time.perf_counter() - start:.3f} s",
         file=sys.stderr,

@@ -39,8 +39,8 @@ def test_the_budget_bounds_the_work_and_is_reported():
     truth = MetaGame(np.random.default_rng(1).uniform(0, 10, size=(4, 4, 2)))
     _, report = adaptive_sample(noisy(truth, 3.0, 1), (4, 4), epsilon=0.01, budget=200)
     assert not report.certified and report.samples <= 200
-    with pytest.raises(EgtaError, match="below the 32"):
-        adaptive_sample(noisy(truth, 1.0, 1), (4, 4), epsilon=1.0, budget=20)
+    with pytest.raises(EgtaError, match="below the 14"):
+        adaptive_sample(noisy(truth, 1.0, 1), (4, 4), epsilon=1.0, budget=10)
 
 
 def test_transport_draws_are_common_random_numbers_by_sample_index():
@@ -79,3 +79,25 @@ def test_egta_game_samples_auto(tmp_path):
         "game", "collaborative-transport", "--samples", "auto", "-o", str(tmp_path / "x.csv"), check=False
     )
     assert refused.returncode == 2 and "--epsilon" in refused.stderr
+
+
+def test_the_walk_samples_neighbourhoods_only_and_complete_fills_the_table():
+    # noise-free costs with a pure equilibrium: two samples of each profile the walk reaches certify exactly
+    truth = MetaGame(np.random.default_rng([8, 4]).uniform(0, 10, size=(8, 8, 2)))
+    game, report = adaptive_sample(noisy(truth, 0.0, 4), (8, 8), epsilon=0.1, budget=1_000)
+    assert report.certified and truth.regret(report.candidate) <= 0.1
+    counts = game.sample_counts
+    assert counts is not None and report.samples == counts.sum() < 2 * 64
+    assert not game.is_complete and report.completion == 0
+    filled, again = adaptive_sample(noisy(truth, 0.0, 4), (8, 8), epsilon=0.1, budget=1_000, complete=True)
+    assert filled.is_complete and again.samples == report.samples
+    assert again.completion == 2 * len(game.missing_profiles())
+    assert np.allclose(filled.costs, truth.costs)
+
+
+def test_the_start_profile_is_checked():
+    truth = MetaGame(np.random.default_rng(1).uniform(0, 10, size=(4, 4, 2)))
+    with pytest.raises(EgtaError, match=r"start profile \(0, 4\) is outside"):
+        adaptive_sample(noisy(truth, 1.0, 1), (4, 4), epsilon=1.0, budget=100, start=(0, 4))
+    _, report = adaptive_sample(noisy(truth, 0.0, 1), (4, 4), epsilon=1.0, budget=100, start=(3, 3))
+    assert report.certified and truth.regret(report.candidate) <= 1.0
