@@ -47,6 +47,48 @@ class PureThenReplicator:
         return fallback
 
 
+class PureThenExact:
+    """All pure equilibria when any exist; otherwise one exact equilibrium (Lemke–Howson, 2 players).
+
+    A 2-player game without a pure equilibrium gets Lemke–Howson from label 0 — exact (regret
+    ~1e-15 of the cost range) and deterministic, in microseconds; with more players replicator
+    dynamics runs, as in ``pure-then-replicator``.
+    """
+
+    name = "pure-then-exact"
+    summary = "every pure equilibrium if the game has one, else Lemke-Howson (2 players) or replicator dynamics"
+    requirement = "any complete game"
+    checks_deadline = True
+
+    def __init__(self, **replicator_parameters) -> None:
+        from .lemke_howson import LemkeHowson
+
+        self.pure = PureEquilibria()
+        self.exact = LemkeHowson()
+        self.replicator = ReplicatorDynamics(**replicator_parameters)
+
+    def supports(self, game: MetaGame) -> bool:
+        """Applies to every complete game."""
+        return True
+
+    def prepare(self) -> None:
+        """Load the compiled pivoting loop before the timed call."""
+        self.exact.prepare()
+
+    def solve(self, game: MetaGame, *, seed: int = 0, deadline: float | None = None) -> SolverOutput:
+        """Pure equilibria, or the fallback's answer with a note saying which ran."""
+        output = self.pure.solve(game, seed=seed, deadline=deadline)
+        if output.profiles:
+            return output
+        if self.exact.supports(game):
+            fallback = self.exact.solve(game, seed=seed, deadline=deadline)
+            fallback.notes.insert(0, "no pure equilibrium: Lemke-Howson was used")
+        else:
+            fallback = self.replicator.solve(game, seed=seed, deadline=deadline)
+            fallback.notes.insert(0, "no pure equilibrium: replicator dynamics was used")
+        return fallback
+
+
 def pure_regrets(costs: np.ndarray) -> np.ndarray:
     """Each pure profile's regret: the most any player saves by deviating alone, shape ``costs.shape[:-1]``."""
     regret = np.zeros(costs.shape[:-1])

@@ -85,6 +85,16 @@ nashpy = LazySolvers(
         ),
     ]
 )
+lemke_howson = LazySolvers(
+    [
+        _entry(
+            "lemke-howson",
+            "lemke_howson",
+            "LemkeHowson",
+            "one exact equilibrium of a 2-player game by Lemke-Howson, lexicographic pivoting (never cycles)",
+        )
+    ]
+)
 pure_then_replicator = LazySolvers(
     [
         _entry(
@@ -92,6 +102,12 @@ pure_then_replicator = LazySolvers(
             "fallback",
             "PureThenReplicator",
             "every pure equilibrium if the game has one, else replicator dynamics (N players; fast planning)",
+        ),
+        _entry(
+            "pure-then-exact",
+            "fallback",
+            "PureThenExact",
+            "every pure equilibrium if the game has one, else Lemke-Howson (2 players) or replicator dynamics",
         ),
         _entry(
             "pure-or-least-regret",
