@@ -220,6 +220,40 @@ def run_many(
     ]
 
 
+#: ``egta solve``'s default for 2-player games: all equilibria only up to this many profiles (10 x 10),
+#: where vertex enumeration finishes in tens of milliseconds.
+ALL_EQUILIBRIA_UP_TO = 100
+
+
+def default_solvers(game: AnyGame, host: PluginHost | None = None) -> list[str]:
+    """The solvers ``egta solve`` runs when none is named, chosen by the game's size and player count.
+
+    - role-symmetric games: ``pure-equilibria`` and ``replicator-dynamics`` (the solvers that take them);
+    - 1 player: ``pure-equilibria``;
+    - 2 players: ``pure-equilibria`` and ``lemke-howson`` (one exact equilibrium, microseconds), and
+      ``vertex-enumeration`` (every extreme equilibrium) up to :data:`ALL_EQUILIBRIA_UP_TO` profiles;
+    - 3 or more players: ``pure-equilibria`` and ``replicator-dynamics``.
+
+    Only installed solvers are listed; ``egta solve --solver all`` runs every installed solver instead.
+    """
+    host = host or default_host()
+    installed = set(host.solvers.names())
+    if isinstance(game, RoleSymmetricGame):
+        wanted = ["pure-equilibria", "replicator-dynamics"]
+    elif game.num_players == 1:
+        wanted = ["pure-equilibria"]
+    elif game.num_players == 2:
+        wanted = ["pure-equilibria", "lemke-howson"]
+        if game.num_profiles <= ALL_EQUILIBRIA_UP_TO:
+            wanted.append("vertex-enumeration")
+    else:
+        wanted = ["pure-equilibria", "replicator-dynamics"]
+    chosen = [name for name in wanted if name in installed]
+    if not chosen:
+        raise EgtaError("none of the default solvers is installed: name one with --solver (see 'egta solvers')")
+    return chosen
+
+
 def _accepts(solver: Solver, game: AnyGame) -> bool:
     if isinstance(game, RoleSymmetricGame):
         return implements(solver, SolvesRoleSymmetric)

@@ -180,7 +180,9 @@ def _build_parser() -> argparse.ArgumentParser:
         "--solver",
         action="append",
         metavar="NAME",
-        help=_SOLVER_HELP + " (repeatable; default: every solver that supports the game)",
+        help=_SOLVER_HELP + " (repeatable; 'all': every installed solver that supports the game; default: a suite "
+        "chosen by the game: pure equilibria, then for 2 players Lemke-Howson and, up to 10x10, vertex "
+        "enumeration; for 3+ players replicator dynamics)",
     )
     solve.add_argument("--seed", type=_count(0), default=0, help="seed for every random choice (default: 0)")
     solve.add_argument(
@@ -623,9 +625,15 @@ def _command_solve(host: PluginHost, args: argparse.Namespace) -> int:
     game = load_game(args.game, strict=args.strict)
     game.require_complete("solving")
     full_game = _load_full_game(args.full, game) if args.full else None
-    solvers: list[Solver] | None = None
-    if args.solver:
-        specs = list(dict.fromkeys(args.solver))  # a repeated --solver runs once
+    from egta_core.api import default_solvers
+
+    solvers: list[Solver] | None = None  # None: every installed solver (--solver all)
+    if not args.solver:
+        solvers = [_solver_factory(host, spec)() for spec in default_solvers(game, host)]
+    elif args.solver != ["all"]:
+        specs = list(dict.fromkeys(s for s in args.solver if s != "all"))  # a repeated --solver runs once
+        if len(specs) != len(args.solver) and "all" in args.solver:
+            raise EgtaError("--solver all runs every solver: give it alone")
         solvers = [_solver_factory(host, spec)() for spec in specs]
     if args.format == "table":
         print(f"solving {args.game} ...", file=sys.stderr, flush=True)

@@ -227,11 +227,12 @@ def deduplicate(
 
     The survivors keep the order in which their groups first appeared. Near-pure profiles
     (every probability within ``distance`` of 0 or 1) are merged by hashing their pure
-    profile — thousands of them in linear time; only the others are compared pairwise,
-    against the survivors at once. Raises :class:`TimeoutError` if ``deadline`` passes.
+    profile — thousands of them in linear time; the others are compared with the survivors
+    near them (all survivors at once when there are few, a k-d tree's neighbours otherwise).
+    Raises :class:`TimeoutError` if ``deadline`` passes.
     """
-    if not equilibria:
-        return []
+    if len(equilibria) < 2:
+        return list(equilibria)
     flat = np.array([np.concatenate(e.strategies) for e in equilibria])
     regrets = np.array([e.regret for e in equilibria])
     order = np.lexsort((np.arange(len(equilibria)), regrets))  # lowest regret first, then first seen
@@ -239,6 +240,15 @@ def deduplicate(
     group = np.empty(len(equilibria), dtype=np.int64)  # index of the survivor each profile merged into
     by_pure: dict[bytes, int] = {}
     kept_mixed: list[int] = []
+    mixed_rows = np.flatnonzero(~near_pure)
+    # many mixed profiles: a k-d tree (max-norm balls) finds each one's neighbours, instead of comparing it
+    # with every survivor
+    tree = None
+    if len(mixed_rows) > 64:
+        from scipy.spatial import cKDTree
+
+        tree = cKDTree(flat[mixed_rows])
+    survivor = np.zeros(len(equilibria), dtype=bool)
     for count, k in enumerate(order):
         if deadline is not None and count % 256 == 0 and time.monotonic() > deadline:
             raise TimeoutError
@@ -246,13 +256,19 @@ def deduplicate(
             key = (flat[k] > 0.5).tobytes()
             group[k] = by_pure.setdefault(key, int(k))
             continue
-        if kept_mixed:
-            gaps = np.abs(flat[kept_mixed] - flat[k]).max(axis=1)
+        if tree is not None:
+            near = mixed_rows[tree.query_ball_point(flat[k], r=distance, p=np.inf)]
+            candidates = near[survivor[near]]
+        else:
+            candidates = np.array(kept_mixed, dtype=np.int64)
+        if len(candidates):
+            gaps = np.abs(flat[candidates] - flat[k]).max(axis=1)
             closest = int(np.argmin(gaps))
             if gaps[closest] <= distance:
-                group[k] = kept_mixed[closest]
+                group[k] = int(candidates[closest])
                 continue
         kept_mixed.append(int(k))
+        survivor[k] = True
         group[k] = k
     first_seen: dict[int, int] = {}
     for k in range(len(equilibria)):
@@ -260,15 +276,160 @@ def deduplicate(
     return [equilibria[j] for j in sorted(first_seen, key=first_seen.__getitem__)]
 
 
+#: A returned probability below ``-NEGATIVE_TOLERANCE`` makes the profile invalid.
+NEGATIVE_TOLERANCE = 1e-12
+#: A returned mixture whose probabilities sum farther than this from 1 is invalid.
+SUM_TOLERANCE = 1e-9
+
+
+def validate_profiles(
+    game: MetaGame, profiles: Sequence[Sequence[np.ndarray]]
+) -> tuple[list[list[np.ndarray]], list[str]]:
+    """The valid profiles (clipped at 0 and renormalised) and a reason for each invalid one.
+
+    Valid: one finite vector per player of that player's length, no entry below
+    ``-NEGATIVE_TOLERANCE``, summing to 1 within ``SUM_TOLERANCE`` — the core never trusts a
+    solver's probabilities (Gambit's ``lcp`` once returned a -1e-4 probability with regret 4e-16).
+    """
+    stacked, reasons = _stack_valid(game, profiles)
+    count = len(stacked[0]) if stacked else 0
+    return [[x[k] for x in stacked] for k in range(count)], reasons
+
+
+def _stack_valid(game: MetaGame, profiles: Sequence[Sequence[np.ndarray]]) -> tuple[list[np.ndarray], list[str]]:
+    """:func:`validate_profiles` as one ``(K_valid, |S_i|)`` array per player, checked all at once."""
+    players = game.num_players
+    if not profiles:
+        return [np.empty((0, n)) for n in game.shape], []
+    reasons: dict[int, str] = {}
+    stacked: list[np.ndarray] = []
+    try:  # the usual case, every entry of the right shape: one array per player, no loop over profiles
+        if any(len(p) != players for p in profiles):
+            raise ValueError
+        for i, n in enumerate(game.shape):
+            x = np.array([p[i] for p in profiles], dtype=float)
+            if x.shape != (len(profiles), n):
+                raise ValueError
+            stacked.append(x)
+        shaped = list(range(len(profiles)))
+    except (ValueError, TypeError):
+        shaped = []
+        for k, profile in enumerate(profiles):
+            if len(profile) != players:
+                reasons[k] = f"profile {k}: {len(profile)} strategies for {players} players"
+                continue
+            for i, (entry, size) in enumerate(zip(profile, game.shape, strict=True)):
+                if np.shape(entry) != (size,):
+                    reasons[k] = f"profile {k}: player {game.players[i]!r} has shape {np.shape(entry)}, not ({size},)"
+                    break
+            else:
+                shaped.append(k)
+        stacked = [
+            np.array([profiles[k][i] for k in shaped], dtype=float).reshape(len(shaped), n)
+            for i, n in enumerate(game.shape)
+        ]
+    bad = np.zeros(len(shaped), dtype=bool)
+    for i, x in enumerate(stacked):
+        finite = np.isfinite(x).all(axis=1)
+        lowest = np.where(finite, x.min(axis=1, initial=np.inf), -np.inf)
+        sums = x.sum(axis=1)
+        for row in np.flatnonzero(~bad & ((lowest < -NEGATIVE_TOLERANCE) | (np.abs(sums - 1.0) > SUM_TOLERANCE))):
+            who = f"profile {shaped[row]}: player {game.players[i]!r}"
+            if not finite[row]:
+                reasons[shaped[row]] = f"{who} has a non-finite probability"
+            elif lowest[row] < -NEGATIVE_TOLERANCE:
+                reasons[shaped[row]] = f"{who} has probability {lowest[row]:.3g} < 0"
+            else:
+                reasons[shaped[row]] = f"{who}'s probabilities sum to {sums[row]:.12g}"
+            bad[row] = True
+    keep = ~bad
+    out = []
+    for x in stacked:
+        if bad.any():
+            x = x[keep]
+        if (x < 0).any() or (np.abs(x.sum(axis=1) - 1.0) > 0).any():
+            x = np.clip(x, 0.0, None)
+            x /= x.sum(axis=1, keepdims=True)
+        out.append(x)
+    return out, [reasons[k] for k in sorted(reasons)]
+
+
+def score_profiles(
+    game: MetaGame, profiles: Sequence[Sequence[np.ndarray]], concept: SolutionConcept = NASH
+) -> list[Equilibrium]:
+    """Score valid profiles in one batch: pure ones by indexing the cost tensor, mixed ones by one
+    batched contraction per player (see :func:`score_profile` for one profile)."""
+    if not profiles:
+        return []
+    stacked = [np.array([p[i] for p in profiles], dtype=float) for i in range(game.num_players)]
+    return _score_stacked(game, stacked, concept)
+
+
+def _score_stacked(game: MetaGame, stacked: list[np.ndarray], concept: SolutionConcept) -> list[Equilibrium]:
+    """:func:`score_profiles` on one ``(K, |S_i|)`` array per player."""
+    players = game.num_players
+    count = len(stacked[0])
+    if not count:
+        return []
+    pure = np.logical_and.reduce([x.max(axis=1) == 1.0 for x in stacked])
+    if pure.all() and players == 2:
+        rows, columns = np.argmax(stacked[0], axis=1), np.argmax(stacked[1], axis=1)
+        deviations = [game.costs[:, columns, 0].T, game.costs[rows, :, 1]]
+    elif pure.all():
+        index = [np.argmax(x, axis=1) for x in stacked]
+        deviations = [
+            np.moveaxis(game.costs[..., i], i, -1)[tuple(index[j] for j in range(players) if j != i)]
+            for i in range(players)
+        ]
+        if players == 1:  # nothing to index: the one player's costs, for every profile
+            deviations = [np.broadcast_to(deviations[0], stacked[0].shape)]
+    else:
+        from egta_core.game import deviation_costs
+
+        deviations = deviation_costs(game.costs, stacked)
+    costs = np.stack([(d * x).sum(axis=1) for d, x in zip(deviations, stacked, strict=True)], axis=1)
+    regrets = np.maximum(costs - np.stack([d.min(axis=1) for d in deviations], axis=1), 0.0)
+    worst = regrets.max(axis=1)
+    scale = game.cost_scale
+    nash = concept is NASH or concept.name == "nash"
+    # read-only arrays, whose rows (views) every Equilibrium shares: no copy per profile
+    owned = [np.array(x) for x in stacked]
+    for array in (*owned, costs, regrets):
+        array.flags.writeable = False
+    out = []
+    for k in range(count):
+        strategies = tuple(x[k] for x in owned)
+        regret = float(worst[k])
+        gap = regret / scale if nash else float(concept.gap(game, list(strategies)))
+        out.append(Equilibrium(strategies, costs[k], regrets[k], regret, gap))
+    return out
+
+
 def _score_and_merge(
     game: MetaGame, profiles: Sequence[Sequence[np.ndarray]], concept: SolutionConcept, deadline: float | None
 ) -> list[Equilibrium]:
-    """Score every profile and de-duplicate, checking ``deadline`` (raises TimeoutError)."""
-    scored = []
-    for count, profile in enumerate(profiles):
-        if deadline is not None and count % 64 == 0 and time.monotonic() > deadline:
+    """Score every profile in batches and de-duplicate, checking ``deadline`` (raises TimeoutError)."""
+    scored: list[Equilibrium] = []
+    if isinstance(game, RoleSymmetricGame):  # role mixtures: one at a time, by the game's own methods
+        for count, profile in enumerate(profiles):
+            if deadline is not None and count % 64 == 0 and time.monotonic() > deadline:
+                raise TimeoutError
+            scored.append(score_profile(game, profile, concept))  # type: ignore[arg-type]
+        return deduplicate(scored, deadline=deadline)
+    stacked, _ = _stack_valid(game, profiles)  # run_solver has reported the invalid ones already
+    return _merge_stacked(game, stacked, concept, deadline)
+
+
+def _merge_stacked(
+    game: MetaGame, stacked: list[np.ndarray], concept: SolutionConcept, deadline: float | None
+) -> list[Equilibrium]:
+    """Score validated profiles (one array per player) in batches of 4096, then de-duplicate."""
+    scored: list[Equilibrium] = []
+    batch = 4096
+    for start in range(0, len(stacked[0]), batch):
+        if deadline is not None and start and time.monotonic() > deadline:
             raise TimeoutError
-        scored.append(score_profile(game, profile, concept))
+        scored += _score_stacked(game, [x[start : start + batch] for x in stacked], concept)
     return deduplicate(scored, deadline=deadline)
 
 
@@ -421,11 +582,24 @@ def run_solver(
     except Exception as error:  # a plugin's bug must not take the other solvers down
         return failed("error", time.perf_counter() - start, f"{type(error).__name__}: {error}".strip().splitlines()[0])
     seconds = time.perf_counter() - start
+    invalid: list[str] = []
+    stacked: list[np.ndarray] | None = None
+    if not role_symmetric:
+        if output.count_profiles:
+            return failed(
+                "error", seconds, f"{solver.name} returned count profiles for a game that is not role-symmetric"
+            )
+        stacked, invalid = _stack_valid(game, output.profiles)  # type: ignore[arg-type]
+        if invalid and not len(stacked[0]):
+            return failed("error", seconds, f"{solver.name} returned only invalid profiles ({invalid[0]})")
     # scoring and de-duplication run under the limit too: what is left of it, and at least a
     # quarter of it (a solver that stops at its deadline still gets its answer scored)
     deadline = None if time_limit is None else time.monotonic() + max(time_limit - seconds, 0.25 * time_limit)
     try:
-        equilibria = _score_output(game, output, concept, deadline)
+        if stacked is not None:
+            equilibria = _merge_stacked(game, stacked, concept, deadline)  # type: ignore[arg-type]
+        else:
+            equilibria = _score_output(game, output, concept, deadline)
         if full_game is not None:
             equilibria = [score_in_full_game(e, full_game) for e in equilibria]
     except TimeoutError:
@@ -438,6 +612,9 @@ def run_solver(
         return failed("error", seconds, f"{solver.name} returned an invalid profile: {error}")
     converged = bool(output.converged) and all(e.concept_gap <= tolerance for e in equilibria)
     notes = list(output.notes)
+    if invalid:
+        shown = "; ".join(invalid[:3]) + (f"; and {len(invalid) - 3} more" if len(invalid) > 3 else "")
+        notes.append(f"{solver.name} returned {len(invalid)} invalid profile(s), dropped: {shown}")
     if output.converged and not converged:
         worst = max(e.concept_gap for e in equilibria)
         if concept.name == "nash":

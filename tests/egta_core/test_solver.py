@@ -1,6 +1,7 @@
 import time
 
 import numpy as np
+import pytest
 
 from egta_core.game import MetaGame
 from egta_core.solver import Equilibrium, SolverOutput, deduplicate, run_solver, run_solvers, score_profile
@@ -142,3 +143,41 @@ def test_deduplication_merges_near_pure_and_near_mixed_profiles(pd_game):
     ]
     kept = deduplicate([score_profile(pd_game, p) for p in profiles])
     assert len(kept) == 3
+
+
+def test_an_invalid_profile_is_dropped_with_a_note_naming_the_solver(pd_game):
+    answer = FixedAnswer([[[1.0001, -1e-4], [0, 1]], [[0, 1], [0, 1]], [[0.5, 0.5 + 2e-9], [0, 1]]])
+    result = run_solver(answer, pd_game)
+    assert [e.pure_profile() for e in result.equilibria] == [(1, 1)]
+    note = result.notes[-1]
+    assert note.startswith(f"{answer.name} returned 2 invalid profile(s), dropped")
+    assert "probability -0.0001 < 0" in note and "sum to 1.000000002" in note
+    tiny = run_solver(FixedAnswer([[[1 + 1e-13, -1e-13], [0, 1]]]), pd_game)  # within 1e-12: kept
+    assert len(tiny.equilibria) == 1 and not any("invalid" in n for n in tiny.notes)
+
+
+@pytest.mark.parametrize("shape", [(5, 7), (3, 4, 5), (4, 4, 4, 4)])
+def test_batched_scoring_equals_one_at_a_time(shape):
+    from egta_core.game import MetaGame
+    from egta_core.solver import score_profile, score_profiles
+
+    rng = np.random.default_rng(len(shape))
+    game = MetaGame(rng.uniform(-5, 5, size=(*shape, len(shape))))
+    profiles = [[rng.dirichlet(np.ones(n)) for n in shape] for _ in range(20)]
+    profiles += [[np.eye(n)[rng.integers(n)] for n in shape] for _ in range(20)]
+    for batched, single in zip(score_profiles(game, profiles), [score_profile(game, p) for p in profiles], strict=True):
+        np.testing.assert_allclose(batched.costs, single.costs, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(batched.player_regrets, single.player_regrets, rtol=1e-12, atol=1e-12)
+        assert batched.concept_gap == pytest.approx(single.concept_gap, abs=1e-12)
+
+
+def test_many_mixed_duplicates_merge_through_the_tree():
+    from egta_core.game import MetaGame
+    from egta_core.solver import deduplicate, score_profiles
+
+    rng = np.random.default_rng(0)
+    game = MetaGame(rng.uniform(size=(6, 6, 2)))
+    centres = [[rng.dirichlet(np.ones(6)), rng.dirichlet(np.ones(6))] for _ in range(50)]
+    jittered = [[x + d, y - d] for x, y in centres for d in (0.0, 2e-7, -3e-7)]  # 150 profiles, 50 groups
+    merged = deduplicate(score_profiles(game, [[x, y] for x, y in jittered]))
+    assert len(merged) == 50

@@ -1,0 +1,164 @@
+"""Issue 13's measurements in one process: one exact equilibrium, the core's scoring cost, contractions.
+
+1. **One equilibrium, 2 players**: seeded random n x n games (n = 4, 8, 12, 16; costs normal), each
+   contestant's median time per game (median over ``--repeats`` calls), then the median over the
+   games; the largest regret relative to the cost range. Contestants: egtakit ``lemke-howson``
+   (the solver's call; and through ``run_solver``, which scores and validates) and — where
+   installed — Gambit ``lcp`` stopping after one equilibrium (pygambit) and QuantEcon's
+   Lemke–Howson. The ratio is against Gambit ``lcp`` (else QuantEcon). nashpy's Lemke–Howson is
+   left out: it cycles forever on some of these games (it has no lexicographic rule).
+2. **The common path**: ``run_solver(pure-equilibria)`` against the raw ``solve`` call on the
+   collaborative-transport role-sequence games with 2, 3 and 4 robots (k = 3: 8^N profiles).
+3. **N-player contractions**: one ``deviation_costs`` call (the work of a replicator step) on a random
+   4-player 6^4 and 3-player 8^3 game, against the einsum that re-planned its contraction on every
+   call (the code before issue 13), in the same process.
+
+Usage::
+
+    python benchmarks/solver_goals.py [--games 20] [--repeats 7]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+import warnings
+
+import numpy as np
+
+from egta_core.builder import build_domain_metagame
+from egta_core.errors import EgtaError
+from egta_core.game import MetaGame, deviation_costs
+from egta_core.plugins import load_plugins
+from egta_core.solver import run_solver
+from egtakit_domains.collaborative_transport import CollaborativeTransport
+
+
+def timed(call, repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        call()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def relative_regret(game: MetaGame, x, y) -> float:
+    """Regret over the cost range; inf for an answer that is not a pair of distributions (nashpy's NaNs)."""
+    try:
+        return float(game.regret([np.asarray(x, dtype=float), np.asarray(y, dtype=float)]) / game.cost_scale)
+    except EgtaError:
+        return float("inf")
+
+
+def one_equilibrium(host, games: int, repeats: int) -> None:
+    try:
+        import pygambit
+    except ImportError:
+        pygambit = None
+    try:
+        from quantecon.game_theory import NormalFormGame, Player
+        from quantecon.game_theory import lemke_howson as qe_lemke_howson
+    except ImportError:
+        NormalFormGame = None
+    solver = host.solver("lemke-howson")
+    solver.prepare()
+    print("| n | contestant | median time per game [ms] | max regret / cost range | ratio to the reference |")
+    print("|---:|---|---:|---:|---:|")
+    for n in (4, 8, 12, 16):
+        rows: dict[str, list[tuple[float, float]]] = {}
+        for seed in range(games):
+            game = MetaGame(np.random.default_rng([13, n, seed]).normal(size=(n, n, 2)))
+            A, B = -game.costs[..., 0], -game.costs[..., 1]  # payoffs for the payoff-maximising libraries
+            contestants = {
+                "egtakit lemke-howson (solve)": lambda game=game: solver.solve(game).profiles[0],
+                "egtakit lemke-howson (run_solver)": lambda game=game: (
+                    run_solver(solver, game).equilibria[0].strategies
+                ),
+            }
+            if pygambit is not None:
+                gambit_game = pygambit.Game.from_arrays(A, B)
+
+                def gambit_lcp(g=gambit_game, n=n):
+                    profile = pygambit.nash.lcp_solve(g, rational=False, stop_after=1).equilibria[0]
+                    players = list(g.players)
+                    return [np.array([float(profile[s]) for s in p.strategies]) for p in players]
+
+                contestants["Gambit lcp (stop after 1)"] = gambit_lcp
+            if NormalFormGame is not None:
+                qe_game = NormalFormGame((Player(A), Player(B.T)))
+                qe_lemke_howson(qe_game, init_pivot=0)  # compile
+                contestants["QuantEcon lemke_howson"] = lambda g=qe_game: qe_lemke_howson(g, init_pivot=0)
+            for name, call in contestants.items():
+                try:
+                    x, y = call()
+                except Exception:  # nashpy may fail on a game; count it as infinite regret
+                    rows.setdefault(name, []).append((float("nan"), float("inf")))
+                    continue
+                rows.setdefault(name, []).append((timed(call, repeats), relative_regret(game, x, y)))
+        reference = next((r for r in ("Gambit lcp (stop after 1)", "QuantEcon lemke_howson") if r in rows), None)
+        reference = reference or "egtakit lemke-howson (solve)"
+        base = statistics.median(t for t, _ in rows[reference])
+        for name, results in rows.items():
+            median = statistics.median(t for t, _ in results)
+            worst = max(r for _, r in results)
+            print(f"| {n} | {name} | {median * 1e3:.4f} | {worst:.1e} | {median / base:.3f} |", flush=True)
+
+
+def common_path(host, repeats: int) -> None:
+    print()
+    print("| robots | profiles | raw pure-equilibria solve [ms] | run_solver [ms] | run_solver / raw |")
+    print("|---:|---:|---:|---:|---:|")
+    solver = host.solver("pure-equilibria")
+    for robots in (2, 3, 4):
+        domain = CollaborativeTransport(robots=robots)
+        game = build_domain_metagame(domain, domain.initial_state(), k=3, steps_per_role=33)
+        raw = timed(lambda game=game: solver.solve(game, seed=0, deadline=None), max(repeats, 25))
+        full = timed(lambda game=game: run_solver(solver, game), max(repeats, 25))
+        print(f"| {robots} | {game.num_profiles} | {raw * 1e3:.4f} | {full * 1e3:.4f} | {full / raw:.2f} |", flush=True)
+
+
+def replanned_einsum(costs: np.ndarray, mixed) -> list[np.ndarray]:
+    """The contraction as it was before issue 13: einsum with optimize=True, planned on every call."""
+    players = costs.ndim - 1
+    axes = "abcdefgh"[:players]
+    out = []
+    for i in range(players):
+        spec = f"{axes}," + ",".join(axes[j] for j in range(players) if j != i) + f"->{axes[i]}"
+        others = [mixed[j] for j in range(players) if j != i]
+        out.append(np.einsum(spec, costs[..., i], *others, optimize=players > 3))
+    return out
+
+
+def contractions(repeats: int) -> None:
+    print()
+    print("| game | deviation_costs now [us] | re-planned einsum (before) [us] | before / now |")
+    print("|---|---:|---:|---:|")
+    rng = np.random.default_rng(6)
+    for shape in ((8, 8, 8), (6, 6, 6, 6)):
+        costs = rng.uniform(size=(*shape, len(shape)))
+        mixed = [rng.dirichlet(np.ones(n)) for n in shape]
+        for a, b in zip(deviation_costs(costs, mixed), replanned_einsum(costs, mixed), strict=True):
+            assert np.allclose(a, b)
+        now = timed(lambda c=costs, m=mixed: [deviation_costs(c, m) for _ in range(100)], repeats) / 100
+        before = timed(lambda c=costs, m=mixed: [replanned_einsum(c, m) for _ in range(100)], repeats) / 100
+        label = "x".join(map(str, shape))
+        print(f"| {label} | {now * 1e6:.1f} | {before * 1e6:.1f} | {before / now:.1f} |", flush=True)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--games", type=int, default=20)
+    parser.add_argument("--repeats", type=int, default=7)
+    args = parser.parse_args()
+    warnings.simplefilter("ignore", RuntimeWarning)  # nashpy's overflowing tableaux
+    host = load_plugins(strict=True)
+    one_equilibrium(host, args.games, args.repeats)
+    common_path(host, args.repeats)
+    contractions(args.repeats)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
