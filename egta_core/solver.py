@@ -414,7 +414,7 @@ def _score_and_merge(
         for count, profile in enumerate(profiles):
             if deadline is not None and count % 64 == 0 and time.monotonic() > deadline:
                 raise TimeoutError
-            scored.append(score_profile(game, profile, concept))  # type: ignore[arg-type]
+            scored.append(score_profile(game, profile, concept))
         return deduplicate(scored, deadline=deadline)
     stacked, _ = _stack_valid(game, profiles)  # run_solver has reported the invalid ones already
     return _merge_stacked(game, stacked, concept, deadline)
