@@ -599,6 +599,7 @@ def _result_json(result: SolverResult) -> dict[str, Any]:
                 **({"full_regret": e.full_regret} if not math.isnan(e.full_regret) else {}),
                 **({"regret_interval": list(e.regret_interval)} if e.regret_interval is not None else {}),
                 **({"regret_bound": e.regret_bound} if not math.isnan(e.regret_bound) else {}),
+                **({"joint": e.joint.tolist()} if e.joint is not None else {}),
             }
             for e in result.equilibria
         ],

@@ -61,5 +61,60 @@ class LogitQuantalResponse:
         return float(max(np.max(np.abs(x - r)) for x, r in zip(mixed, self.response(game, mixed), strict=True)))
 
 
+def _as_joint(game: MetaGame, profile) -> np.ndarray:
+    """A joint distribution over pure profiles: ``profile`` itself (shape ``game.shape``), or the product of
+    a list of per-player mixtures."""
+    if isinstance(profile, np.ndarray) and profile.shape == game.shape:
+        return profile
+    mixed = game.mixed_profile(list(profile))
+    joint = mixed[0]
+    for x in mixed[1:]:
+        joint = np.multiply.outer(joint, x)
+    return joint
+
+
+def deviation_gains(game: MetaGame, joint: np.ndarray, *, coarse: bool) -> list[np.ndarray]:
+    """Each player's gain from deviating under the joint distribution ``joint`` (costs saved; > 0 = gains).
+
+    ``coarse``: entry ``i`` has shape ``(|S_i|,)``, the gain of committing to ``t`` before the draw,
+    ``E[c_i] - E[c_i(t, a_-i)]``. Otherwise ``(|S_i|, |S_i|)``: ``[s, t]`` the gain of playing ``t``
+    whenever ``s`` is recommended, ``sum_{a: a_i = s} p(a) (c_i(a) - c_i(t, a_-i))``.
+    """
+    gains = []
+    for i in range(game.num_players):
+        own = np.moveaxis(game.costs[..., i], i, 0).reshape(game.shape[i], -1)  # (|S_i|, rest)
+        weights = np.moveaxis(joint, i, 0).reshape(game.shape[i], -1)
+        if coarse:
+            others = weights.sum(axis=0)
+            gains.append(float((weights * own).sum()) - own @ others)
+        else:
+            cross = weights @ own.T  # [s, t]: sum over the rest of p(s, r) c_i(t, r)
+            gains.append(np.diag(cross)[:, None] - cross)
+    return gains
+
+
+@dataclass(frozen=True)
+class CorrelatedEquilibrium:
+    """(Coarse) correlated equilibrium (Aumann, 1974; Hannan / Moulin–Vial for the coarse one).
+
+    An answer is a joint distribution over pure profiles (``SolverOutput.joint``); a list of mixtures is
+    read as their product. The gap is the largest gain any player has from a deviation (after seeing its
+    recommendation; ``coarse``: before), over the game's cost range.
+    """
+
+    coarse: bool = False
+
+    @property
+    def name(self) -> str:
+        """``"correlated"`` or ``"coarse-correlated"``."""
+        return "coarse-correlated" if self.coarse else "correlated"
+
+    def gap(self, game: MetaGame, profile) -> float:
+        """Largest deviation gain over the cost range (0 exactly at a solution)."""
+        joint = _as_joint(game, profile)
+        worst = max(float(g.max()) for g in deviation_gains(game, joint, coarse=self.coarse))
+        return max(worst, 0.0) / game.cost_scale
+
+
 #: The default concept: what a solver without a ``concept`` attribute computes.
 NASH = Nash()

@@ -374,7 +374,12 @@ class SolutionConcept(Protocol):
         ...
 
     def gap(self, game: MetaGame, profile: Sequence[np.ndarray]) -> float:
-        """How far ``profile`` is from satisfying the concept (0 exactly at a solution)."""
+        """How far ``profile`` is from satisfying the concept (0 exactly at a solution).
+
+        A concept whose answers are joint distributions (:class:`~egta_core.concepts.CorrelatedEquilibrium`)
+        receives the distribution itself, an array of shape ``game.shape``, for answers a solver returned
+        in ``SolverOutput.joint``.
+        """
         ...
 
 

@@ -70,6 +70,9 @@ class SolverOutput:
     notes: list[str] = field(default_factory=list)
     #: Role-symmetric games only: pure count profiles (one count vector over all strategies each).
     count_profiles: list[np.ndarray] = field(default_factory=list)
+    #: Joint distributions over pure profiles (each of shape ``game.shape``), for concepts whose answers
+    #: are not products of mixtures (correlated equilibria).
+    joint: list[np.ndarray] = field(default_factory=list)
 
 
 @runtime_checkable
@@ -119,6 +122,11 @@ class Equilibrium:
     regret_bound : float
         A sampled game: ``regret + 2 epsilon``, a bound on the true regret that holds with the
         result's confidence (:attr:`SolverResult.epsilon`, Hoeffding); NaN otherwise.
+    joint : numpy.ndarray or None
+        A joint answer (:attr:`SolverOutput.joint`, correlated equilibria): the distribution over pure
+        profiles, shape ``game.shape``. Then ``strategies`` are its marginals, ``costs`` the expected
+        costs under it, and ``regret`` / ``player_regrets`` the Nash regret of the product of the
+        marginals (0 only if that product is a Nash equilibrium); ``concept_gap`` is the concept's.
 
     In a role-symmetric game the "players" are the roles: one entry of ``strategies``,
     ``costs`` (per player of the role) and ``player_regrets`` per role.
@@ -133,6 +141,7 @@ class Equilibrium:
     full_regret: float = float("nan")
     regret_interval: tuple[float, float] | None = None
     regret_bound: float = float("nan")
+    joint: np.ndarray | None = None
 
     @property
     def is_pure(self) -> bool:
@@ -405,6 +414,48 @@ def _score_stacked(game: MetaGame, stacked: list[np.ndarray], concept: SolutionC
     return out
 
 
+def _distinct(equilibria: list[Equilibrium], distance: float = DEDUPLICATION_DISTANCE) -> list[Equilibrium]:
+    """Joint answers with no earlier one within ``distance`` (max-norm over the joint distribution)."""
+    kept: list[Equilibrium] = []
+    for e in equilibria:
+        assert e.joint is not None
+        if not any(np.abs(e.joint - k.joint).max() <= distance for k in kept if k.joint is not None):
+            kept.append(e)
+    return kept
+
+
+def _validate_joint(game: MetaGame, joints: Sequence[np.ndarray]) -> tuple[list[np.ndarray], list[str]]:
+    """Joint distributions that are valid (shape, finite, >= -1e-12, sum 1 within 1e-9), clipped; and reasons."""
+    valid, reasons = [], []
+    for k, entry in enumerate(joints):
+        joint = np.asarray(entry, dtype=float)
+        if joint.shape != game.shape:
+            reasons.append(f"joint distribution {k} has shape {joint.shape}, not {game.shape}")
+        elif not np.isfinite(joint).all():
+            reasons.append(f"joint distribution {k} has a non-finite probability")
+        elif joint.min() < -NEGATIVE_TOLERANCE:
+            reasons.append(f"joint distribution {k} has probability {joint.min():.3g} < 0")
+        elif abs(joint.sum() - 1.0) > SUM_TOLERANCE:
+            reasons.append(f"joint distribution {k}'s probabilities sum to {joint.sum():.12g}")
+        else:
+            clipped = np.clip(joint, 0.0, None)
+            valid.append(clipped / clipped.sum())
+    return valid, reasons
+
+
+def score_joint(game: MetaGame, joint: np.ndarray, concept: SolutionConcept) -> Equilibrium:
+    """Score a joint distribution: its marginals' Nash regret, its expected costs, the concept's gap."""
+    players = game.num_players
+    marginals = [joint.sum(axis=tuple(j for j in range(players) if j != i)) for i in range(players)]
+    product = _score_stacked(game, [m[None, :] for m in marginals], NASH)[0]
+    costs = np.array([float((joint * game.costs[..., i]).sum()) for i in range(players)])
+    frozen = joint.copy()
+    for array in (costs, frozen):
+        array.flags.writeable = False
+    gap = float(concept.gap(game, frozen))  # type: ignore[arg-type]  # joint concepts take the distribution itself
+    return dataclasses.replace(product, costs=costs, concept_gap=gap, joint=frozen)
+
+
 def _score_and_merge(
     game: MetaGame, profiles: Sequence[Sequence[np.ndarray]], concept: SolutionConcept, deadline: float | None
 ) -> list[Equilibrium]:
@@ -590,7 +641,9 @@ def run_solver(
                 "error", seconds, f"{solver.name} returned count profiles for a game that is not role-symmetric"
             )
         stacked, invalid = _stack_valid(game, output.profiles)  # type: ignore[arg-type]
-        if invalid and not len(stacked[0]):
+        joints, bad_joints = _validate_joint(game, output.joint)  # type: ignore[arg-type]
+        invalid += bad_joints
+        if invalid and not len(stacked[0]) and not joints:
             return failed("error", seconds, f"{solver.name} returned only invalid profiles ({invalid[0]})")
     # scoring and de-duplication run under the limit too: what is left of it, and at least a
     # quarter of it (a solver that stops at its deadline still gets its answer scored)
@@ -598,6 +651,7 @@ def run_solver(
     try:
         if stacked is not None:
             equilibria = _merge_stacked(game, stacked, concept, deadline)  # type: ignore[arg-type]
+            equilibria += _distinct([score_joint(game, j, concept) for j in joints])  # type: ignore[arg-type]
         else:
             equilibria = _score_output(game, output, concept, deadline)
         if full_game is not None:

@@ -95,6 +95,32 @@ lemke_howson = LazySolvers(
         )
     ]
 )
+correlated = LazySolvers(
+    [
+        _entry(
+            "correlated-equilibrium",
+            "correlated",
+            "CorrelatedEquilibriumSolver",
+            "a correlated equilibrium of least expected social cost, by linear program (N players)",
+        ),
+        _entry(
+            "coarse-correlated-equilibrium",
+            "correlated",
+            "CoarseCorrelatedEquilibriumSolver",
+            "a coarse correlated equilibrium of least expected social cost, by linear program (N players)",
+        ),
+    ]
+)
+logit_qre = LazySolvers(
+    [
+        _entry(
+            "logit-qre",
+            "logit_qre",
+            "LogitQRE",
+            "logit quantal response equilibrium at a fixed temperature, traced from uniform play (N players)",
+        )
+    ]
+)
 pure_then_replicator = LazySolvers(
     [
         _entry(

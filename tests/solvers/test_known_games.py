@@ -41,7 +41,7 @@ def test_every_builtin_solver_is_registered():
     }
 
 
-@pytest.mark.parametrize("name", ALL_SOLVERS)
+@pytest.mark.parametrize("name", [n for n in ALL_SOLVERS if n != "logit-qre"])  # a QRE is no Nash equilibrium
 def test_prisoners_dilemma_every_solver_finds_defect_defect(name):
     result = run_solver(HOST.solver(name), prisoners_dilemma(), seed=1)
     assert result.converged, result.notes
