@@ -232,7 +232,8 @@ def default_solvers(game: AnyGame, host: PluginHost | None = None) -> list[str]:
     - 1 player: ``pure-equilibria``;
     - 2 players: ``pure-equilibria`` and ``lemke-howson`` (one exact equilibrium, microseconds), and
       ``vertex-enumeration`` (every extreme equilibrium) up to :data:`ALL_EQUILIBRIA_UP_TO` profiles;
-    - 3 or more players: ``pure-equilibria`` and ``replicator-dynamics``.
+    - 3 or more players: ``pure-equilibria`` and ``replicator-newton`` (replicator dynamics whose supports
+      Newton's method solves exactly).
 
     Only installed solvers are listed; ``egta solve --solver all`` runs every installed solver instead.
     """
@@ -247,7 +248,7 @@ def default_solvers(game: AnyGame, host: PluginHost | None = None) -> list[str]:
         if game.num_profiles <= ALL_EQUILIBRIA_UP_TO:
             wanted.append("vertex-enumeration")
     else:
-        wanted = ["pure-equilibria", "replicator-dynamics"]
+        wanted = ["pure-equilibria", "replicator-newton"]
     chosen = [name for name in wanted if name in installed]
     if not chosen:
         raise EgtaError("none of the default solvers is installed: name one with --solver (see 'egta solvers')")

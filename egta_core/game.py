@@ -443,6 +443,18 @@ def deviation_costs(costs: np.ndarray, mixed: Sequence[np.ndarray]) -> list[np.n
     return [_others_contracted(costs[..., i], mixed, i, batched) for i in range(num_players)]
 
 
+def pair_costs(costs: np.ndarray, mixed: Sequence[np.ndarray], i: int, j: int) -> np.ndarray:
+    """Player ``i``'s cost of each of its strategies against each of player ``j``'s, every other player
+    playing ``mixed``: shape ``(|S_i|, |S_j|)`` (the derivative of ``i``'s deviation costs in ``j``'s mixture)."""
+    if i == j:
+        raise ValueError("pair_costs needs two different players")
+    table = costs[..., i]
+    for k in range(costs.ndim - 2, -1, -1):  # the last axis first, so earlier axes keep their positions
+        if k not in (i, j):
+            table = np.tensordot(table, mixed[k], axes=([k], [0]))
+    return table if i < j else table.T
+
+
 def _others_contracted(own: np.ndarray, mixed: Sequence[np.ndarray], i: int, batched: bool) -> np.ndarray:
     """Player ``i``'s cost tensor ``own`` averaged over every other player's mixture, one axis at a time.
 

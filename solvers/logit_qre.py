@@ -24,7 +24,7 @@ import numpy as np
 
 from egta_core.concepts import LogitQuantalResponse
 from egta_core.errors import EgtaError
-from egta_core.game import MetaGame, deviation_costs
+from egta_core.game import MetaGame, deviation_costs, pair_costs
 from egta_core.solver import SolverOutput
 
 
@@ -132,12 +132,7 @@ def _jacobian(
         for j in range(players):
             if j == i:
                 continue
-            # player i's cost of each own strategy against each of j's, the others mixed: (|S_i|, |S_j|)
-            table = costs[..., i]
-            for k in range(players - 1, -1, -1):
-                if k not in (i, j):
-                    table = np.tensordot(table, profile[k], axes=([k], [0]))
-            block = table if i < j else table.T
+            block = pair_costs(costs, profile, i, j)
             jacobian[offsets[i] : offsets[i + 1], offsets[j] : offsets[j + 1]] = sensitivity @ block / temperature
     return jacobian
 

@@ -37,6 +37,16 @@ replicator_dynamics = LazySolvers(
         )
     ]
 )
+replicator_newton = LazySolvers(
+    [
+        _entry(
+            "replicator-newton",
+            "replicator_newton",
+            "ReplicatorNewton",
+            "replicator dynamics, then Newton's method on the support: Nash equilibria to 1e-12 (N players)",
+        )
+    ]
+)
 fictitious_play = LazySolvers(
     [
         _entry(
