@@ -12,6 +12,10 @@
 3. **N-player contractions**: one ``deviation_costs`` call (the work of a replicator step) on a random
    4-player 6^4 and 3-player 8^3 game, against the einsum that re-planned its contraction on every
    call (the code before issue 13), in the same process.
+4. **N-player equilibria**: on ``--games`` seeded random 8x8x8 and 6^4 games (costs normal), how often
+   each method returns a profile with regret <= 1e-8 of the cost range, and its median time:
+   ``replicator-newton``, ``replicator-dynamics`` (both through ``run_solver``) and, where installed,
+   Gambit ``ipa`` (the time of its call alone).
 
 Usage::
 
@@ -147,6 +151,48 @@ def contractions(repeats: int) -> None:
         print(f"| {label} | {now * 1e6:.1f} | {before * 1e6:.1f} | {before / now:.1f} |", flush=True)
 
 
+def n_player(host, games: int) -> None:
+    """Per method: how often it reaches regret <= 1e-8 of the cost range, and its median time per game."""
+    try:
+        import pygambit
+    except ImportError:
+        pygambit = None
+    print()
+    print("| game | method | regret <= 1e-8 | median time [ms] | worst regret / range |")
+    print("|---|---|---:|---:|---:|")
+    for shape in ((8, 8, 8), (6, 6, 6, 6)):
+        rows: dict[str, list[tuple[float, float]]] = {}
+        for seed in range(games):
+            game = MetaGame(np.random.default_rng([9, len(shape), seed]).normal(size=(*shape, len(shape))))
+            methods = {
+                name: (lambda game=game, name=name: run_solver(host.solver(name), game, seed=0, time_limit=30))
+                for name in ("replicator-newton", "replicator-dynamics")
+            }
+            for name, call in methods.items():
+                start = time.perf_counter()
+                result = call()
+                seconds = time.perf_counter() - start
+                best = min((e.regret for e in result.equilibria), default=float("inf")) / game.cost_scale
+                rows.setdefault(f"egtakit {name}", []).append((seconds, best))
+            if pygambit is not None:
+                gambit_game = pygambit.Game.from_arrays(*[-game.costs[..., i] for i in range(len(shape))])
+                start = time.perf_counter()
+                profile = pygambit.nash.ipa_solve(gambit_game).equilibria[0]
+                seconds = time.perf_counter() - start
+                mixed = [np.array([float(profile[s]) for s in p.strategies]) for p in gambit_game.players]
+                try:
+                    regret = game.regret([np.clip(x, 0, None) / np.clip(x, 0, None).sum() for x in mixed])
+                except EgtaError:
+                    regret = float("inf")
+                rows.setdefault("Gambit ipa", []).append((seconds, regret / game.cost_scale))
+        label = "x".join(map(str, shape))
+        for name, results in rows.items():
+            hits = sum(r <= 1e-8 for _, r in results)
+            median = statistics.median(t for t, _ in results)
+            worst = max(r for _, r in results)
+            print(f"| {label} | {name} | {hits}/{len(results)} | {median * 1e3:.1f} | {worst:.1e} |", flush=True)
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--games", type=int, default=20)
@@ -157,6 +203,7 @@ def main() -> int:
     one_equilibrium(host, args.games, args.repeats)
     common_path(host, args.repeats)
     contractions(args.repeats)
+    n_player(host, args.games)
     return 0
 
 

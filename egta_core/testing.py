@@ -424,8 +424,12 @@ def check_solver_respects_deadline(solver) -> None:
 
 
 def check_solver_solves_prisoners_dilemma(solver) -> None:
-    """What it calls converged on the prisoner's dilemma is (defect, defect), its only equilibrium."""
-    from egta_core.solver import score_profile
+    """What it calls converged on the prisoner's dilemma is (defect, defect), its only equilibrium.
+
+    A solver of another concept (``solver.concept``) is judged by that concept's gap, and its answer
+    must still favour defection: every sensible concept does, and a sign error would not.
+    """
+    from egta_core.solver import score_profile, solution_concept
 
     game = reference_games()[0]
     if not solver.supports(game):
@@ -433,15 +437,22 @@ def check_solver_solves_prisoners_dilemma(solver) -> None:
     output = solver.solve(game, seed=0, deadline=time.monotonic() + 60)
     if not output.converged:
         return
+    concept = solution_concept(solver)
+    nash = concept.name == "nash"
     for profile in output.profiles:
-        scored = score_profile(game, profile)
-        if scored.regret > 1e-6 or scored.pure_profile() != (1, 1):
+        scored = score_profile(game, profile, concept)
+        off = scored.regret if nash else scored.concept_gap
+        if off > 1e-6 or scored.pure_profile() != (1, 1):
+            measure = "regret" if nash else f"{concept.name} gap"
             _fail(
                 "prisoner's dilemma",
                 f"claims convergence at {[np.round(p, 3).tolist() for p in profile]} "
-                f"(regret {scored.regret:.3g}); the only equilibrium is (D, D) — a "
+                f"({measure} {off:.3g}); the only equilibrium is (D, D) — a "
                 "cost/payoff sign error?",
             )
+    for joint in getattr(output, "joint", []):
+        if np.unravel_index(int(np.argmax(joint)), game.shape) != (1, 1) or concept.gap(game, joint) > 1e-6:
+            _fail("prisoner's dilemma", f"claims a joint distribution {np.round(joint, 3).tolist()} not on (D, D)")
 
 
 SOLVER_CHECKS: tuple[Callable, ...] = (

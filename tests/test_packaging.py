@@ -26,6 +26,12 @@ BUILTIN_SOLVERS = {
     "nashpy-support-enumeration",
     "nashpy-vertex-enumeration",
     "nashpy-lemke-howson",
+    "lemke-howson",
+    "pure-then-exact",
+    "correlated-equilibrium",
+    "coarse-correlated-equilibrium",
+    "logit-qre",
+    "replicator-newton",
     "pure-then-replicator",
     "pure-or-least-regret",
 }

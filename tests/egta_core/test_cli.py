@@ -63,13 +63,21 @@ def test_solve_json_has_the_documented_shape(tmp_path):
     assert isinstance(result["seconds"], float)
 
 
-def test_solve_without_solver_runs_every_supporting_one(tmp_path):
+def test_solve_without_solver_runs_the_default_suite_and_all_runs_every_supporting_one(tmp_path):
     path = tmp_path / "three.json"
     save_game(three_player_coordination(), path)
     data = json.loads(run("solve", str(path), "--format", "json", "--seed", "3").stdout)
-    solvers = {r["solver"] for r in data["results"]}
-    assert "pure-equilibria" in solvers and "replicator-dynamics" in solvers
-    assert not any(s.startswith("nashpy") for s in solvers)  # 2-player only: not run
+    assert [r["solver"] for r in data["results"]] == ["pure-equilibria", "replicator-newton"]
+    every = json.loads(run("solve", str(path), "--format", "json", "--solver", "all").stdout)
+    solvers = {r["solver"] for r in every["results"]}
+    assert {"pure-equilibria", "replicator-dynamics", "correlated-equilibrium", "logit-qre"} <= solvers
+    assert not any(s.startswith("nashpy") or s == "lemke-howson" for s in solvers)  # 2-player only: not run
+    two = tmp_path / "pd.json"
+    save_game(prisoners_dilemma(), two)
+    data = json.loads(run("solve", str(two), "--format", "json").stdout)
+    assert [r["solver"] for r in data["results"]] == ["pure-equilibria", "lemke-howson", "vertex-enumeration"]
+    refused = run("solve", str(two), "--solver", "all", "--solver", "pure-equilibria", check=False)
+    assert refused.returncode == 2 and "give it alone" in refused.stderr
 
 
 def test_solve_csv_one_row_per_solver_and_equilibrium():
