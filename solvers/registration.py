@@ -131,6 +131,34 @@ logit_qre = LazySolvers(
         )
     ]
 )
+external = LazySolvers(
+    [
+        _entry(
+            "gambit-lcp",
+            "external",
+            "GambitLcp",
+            "Gambit's lcp (Lemke), one equilibrium of a 2-player game (optional: pygambit)",
+        ),
+        _entry(
+            "gambit-enummixed",
+            "external",
+            "GambitEnumMixed",
+            "Gambit's enummixed, every extreme equilibrium of a 2-player game (optional: pygambit)",
+        ),
+        _entry(
+            "gambit-ipa",
+            "external",
+            "GambitIpa",
+            "Gambit's ipa, one equilibrium of an N-player game (optional: pygambit)",
+        ),
+        _entry(
+            "quantecon-lemke-howson",
+            "external",
+            "QuantEconLemkeHowson",
+            "QuantEcon's Lemke-Howson, one equilibrium of a 2-player game (optional: quantecon)",
+        ),
+    ]
+)
 pure_then_replicator = LazySolvers(
     [
         _entry(

@@ -32,6 +32,10 @@ BUILTIN_SOLVERS = {
     "coarse-correlated-equilibrium",
     "logit-qre",
     "replicator-newton",
+    "gambit-lcp",
+    "gambit-enummixed",
+    "gambit-ipa",
+    "quantecon-lemke-howson",
     "pure-then-replicator",
     "pure-or-least-regret",
 }

@@ -43,6 +43,8 @@ def test_every_builtin_solver_is_registered():
 
 @pytest.mark.parametrize("name", [n for n in ALL_SOLVERS if n != "logit-qre"])  # a QRE is no Nash equilibrium
 def test_prisoners_dilemma_every_solver_finds_defect_defect(name):
+    if not HOST.solver(name).supports(prisoners_dilemma()):
+        pytest.skip(f"{name}: {HOST.solver(name).requirement}")  # an optional adapter whose library is absent
     result = run_solver(HOST.solver(name), prisoners_dilemma(), seed=1)
     assert result.converged, result.notes
     assert [e.pure_profile() for e in result.equilibria] == [(1, 1)]
