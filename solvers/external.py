@@ -44,6 +44,10 @@ class _Gambit:
         payoffs = payoffs_from_costs(game.costs)
         return pygambit.Game.from_arrays(*[payoffs[..., i] for i in range(game.num_players)])
 
+    def _run(self, gambit_game):
+        """The Gambit call (each method its own)."""
+        raise NotImplementedError
+
     def _profiles(self, gambit_game, result) -> list[list[np.ndarray]]:
         return [
             [np.array([float(profile[s]) for s in player.strategies]) for player in gambit_game.players]
