@@ -27,7 +27,9 @@ Steps:
    (one vectorised OR over all pairs).
 
 The work grows as ``C(m + n, m)``; :meth:`VertexEnumeration.supports` refuses
-games above ``max_bases`` (16 x 16 would need 6e8 systems).
+games above ``max_bases`` (3e6 by default: 12 x 12 is 2.7e6; 16 x 16 would need 6e8 systems).
+The systems are built and solved a block of 65,536 at a time, so memory stays flat whatever the
+size, and the deadline is read between blocks.
 """
 
 from __future__ import annotations
@@ -81,12 +83,14 @@ def _polytope_vertices(tight: np.ndarray, deadline: float | None = None) -> np.n
         _check_clock(deadline)
         supports = np.array(list(itertools.combinations(range(k), size)))
         columns = np.array(list(itertools.combinations(range(rows), size)))
-        pairs = np.array(np.meshgrid(np.arange(len(supports)), np.arange(len(columns)), indexing="ij")).reshape(2, -1).T
-        for begin in range(0, len(pairs), _CHUNK):
+        # (support, column set) pairs, a block of supports at a time: never all pairs at once
+        # (16 x 16 has 1.7e8 of them at size 8)
+        block = max(1, _CHUNK // len(columns))
+        for begin in range(0, len(supports), block):
             _check_clock(deadline)
-            chunk = pairs[begin : begin + _CHUNK]
-            rows_s = supports[chunk[:, 0]]  # (b, size)
-            cols_t = columns[chunk[:, 1]]  # (b, size)
+            these = np.arange(begin, min(begin + block, len(supports)))
+            rows_s = supports[np.repeat(these, len(columns))]  # (b, size)
+            cols_t = columns[np.tile(np.arange(len(columns)), len(these))]  # (b, size)
             # system matrix: M[b, j, r] = tight[S_b[r], T_b[j]]  (i.e. tight[S, T]^T)
             matrices = tight[rows_s[:, None, :], cols_t[:, :, None]]
             try:
@@ -176,13 +180,13 @@ class VertexEnumeration:
     summary = "all extreme equilibria of a 2-player game by batched vertex enumeration (exact, degenerate games too)"
     checks_deadline = True
 
-    def __init__(self, *, max_bases: int = 2_000_000) -> None:
+    def __init__(self, *, max_bases: int = 3_000_000) -> None:
         self.max_bases = max_bases
 
     @property
     def requirement(self) -> str:
         """What :meth:`supports` demands."""
-        return f"2 players and C(m+n, m) <= {self.max_bases:,} bases (about 10 x 10)"
+        return f"2 players and C(m+n, m) <= {self.max_bases:,} bases (about 12 x 12)"
 
     def supports(self, game: MetaGame) -> bool:
         """Two players, and a number of candidate bases within ``max_bases``."""
