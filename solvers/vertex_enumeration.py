@@ -70,16 +70,16 @@ def _check_clock(deadline: float | None) -> None:
         raise DeadlinePassedError
 
 
-def _polytope_vertices(tight: np.ndarray, deadline: float | None = None) -> np.ndarray:
-    """Non-zero vertices of ``{z >= 0, tight^T z <= 1}`` for ``tight`` of shape ``(k, l)``.
+def _polytope_vertices(tight: np.ndarray, size: int, deadline: float | None = None) -> np.ndarray:
+    """Non-zero vertices with support size ``size`` of ``{z >= 0, tight^T z <= 1}`` (``tight``: ``(k, l)``).
 
     ``z`` has ``k`` coordinates and there are ``rows`` inequality rows (columns of
     ``tight``). Returns an array of shape ``(V, k)``. Raises :class:`DeadlinePassedError` when
-    ``deadline`` (a :func:`time.monotonic` value) passes; it is checked per chunk of bases.
+    ``deadline`` (a :func:`time.monotonic` value) passes; it is checked per block of bases.
     """
     k, rows = tight.shape
     found = []
-    for size in range(1, min(k, rows) + 1):
+    if size <= min(k, rows):
         _check_clock(deadline)
         supports = np.array(list(itertools.combinations(range(k), size)))
         columns = np.array(list(itertools.combinations(range(rows), size)))
@@ -107,10 +107,13 @@ def _polytope_vertices(tight: np.ndarray, deadline: float | None = None) -> np.n
             feasible = (points >= -TOLERANCE).all(axis=1) & ((points @ tight) <= 1 + TOLERANCE).all(axis=1)
             if feasible.any():
                 found.append(np.clip(points[feasible], 0.0, None))
-    if not found:
-        return np.zeros((0, k))
-    vertices = np.concatenate(found)
-    # Vertices reached from several bases (degenerate games) are one vertex.
+    return np.concatenate(found) if found else np.zeros((0, k))
+
+
+def _distinct_vertices(vertices: np.ndarray) -> np.ndarray:
+    """Vertices reached from several bases (degenerate games) are one vertex."""
+    if not len(vertices):
+        return vertices
     keys = np.round(vertices / 1e-7).astype(np.int64)
     _, first = np.unique(keys, axis=0, return_index=True)
     return vertices[np.sort(first)]
@@ -126,41 +129,52 @@ def _label_masks(points: np.ndarray, slack: np.ndarray, zero_first: bool) -> tup
 
 def extreme_equilibria(
     payoff_a: np.ndarray, payoff_b: np.ndarray, deadline: float | None = None
-) -> tuple[list[tuple[np.ndarray, np.ndarray]], bool]:
+) -> tuple[list[tuple[np.ndarray, np.ndarray]], bool, bool]:
     """All extreme equilibria of the bimatrix game ``(A, B)`` of *payoffs*.
 
-    Raises :class:`DeadlinePassedError` if ``deadline`` (:func:`time.monotonic`) passes first.
+    Both polytopes are enumerated together, support size by support size; if ``deadline``
+    (:func:`time.monotonic`) passes, the equilibria among the vertices found so far are returned —
+    true equilibria, every one (in a nondegenerate game) of support size up to the last size finished.
 
     Returns
     -------
     equilibria : list of (x, y)
         Probability vectors, in a deterministic order.
     degenerate : bool
-        Whether the game is degenerate (some vertex carries too many labels).
+        Whether the game is degenerate (some vertex carries too many labels; as far as enumerated).
+    complete : bool
+        False when the deadline stopped the enumeration.
     """
     a, b = _rescale(np.asarray(payoff_a, float)), _rescale(np.asarray(payoff_b, float))
     m, n = a.shape
-    vertices_p = _polytope_vertices(b, deadline)  # x with B^T x <= 1
-    vertices_q = _polytope_vertices(a.T, deadline)  # y with A y <= 1
+    found_p, found_q = [np.zeros((0, m))], [np.zeros((0, n))]
+    complete = True
+    try:
+        for size in range(1, min(m, n) + 1):
+            found_p.append(_polytope_vertices(b, size, deadline))  # x with B^T x <= 1
+            found_q.append(_polytope_vertices(a.T, size, deadline))  # y with A y <= 1
+    except DeadlinePassedError:
+        complete = False
+    vertices_p = _distinct_vertices(np.concatenate(found_p))
+    vertices_q = _distinct_vertices(np.concatenate(found_q))
     labels_p, count_p = _label_masks(vertices_p, vertices_p @ b, zero_first=True)  # [x_i = 0 | (B^T x)_j = 1]
     labels_q, count_q = _label_masks(vertices_q, vertices_q @ a.T, zero_first=False)  # [(A y)_i = 1 | y_j = 0]
     degenerate = bool((count_p > m).any() or (count_q > n).any())
     if not len(vertices_p) or not len(vertices_q):
-        return [], degenerate
+        return [], degenerate, complete
     # pack the m + n labels into bits and test all pairs at once
     weights = (1 << np.arange(m + n, dtype=np.int64)) if m + n < 63 else None
     if weights is not None:
         mask_p = labels_p.astype(np.int64) @ weights
         mask_q = labels_q.astype(np.int64) @ weights
-        complete = (mask_p[:, None] | mask_q[None, :]) == (1 << (m + n)) - 1
+        matched = (mask_p[:, None] | mask_q[None, :]) == (1 << (m + n)) - 1
     else:
-        complete = (labels_p[:, None, :] | labels_q[None, :, :]).all(axis=2)
-    pairs = np.argwhere(complete)
+        matched = (labels_p[:, None, :] | labels_q[None, :, :]).all(axis=2)
     out = []
-    for i, j in pairs:
+    for i, j in np.argwhere(matched):
         x, y = vertices_p[i], vertices_q[j]
         out.append((x / x.sum(), y / y.sum()))
-    return out, degenerate
+    return out, degenerate, complete
 
 
 def is_degenerate(game: MetaGame) -> bool:
@@ -196,16 +210,16 @@ class VertexEnumeration:
         return math.comb(m + n, m) <= self.max_bases
 
     def solve(self, game: MetaGame, *, seed: int = 0, deadline: float | None = None) -> SolverOutput:
-        """Every extreme equilibrium (``seed`` unused); none, marked not converged, if ``deadline`` passes first."""
+        """Every extreme equilibrium (``seed`` unused); at the deadline, those found so far, not converged."""
         game.require_complete(f"solver {self.name!r}")
         payoffs = game.payoffs
-        try:
-            found, degenerate = extreme_equilibria(payoffs[..., 0], payoffs[..., 1], deadline)
-        except DeadlinePassedError:
-            return SolverOutput(
-                [], converged=False, notes=["stopped at the time limit before the enumeration finished"]
-            )
+        found, degenerate, complete = extreme_equilibria(payoffs[..., 0], payoffs[..., 1], deadline)
         notes = []
+        if not complete:
+            notes.append(
+                f"incomplete: stopped at the time limit; these {len(found)} equilibria are those among the "
+                "vertices enumerated so far (smallest supports first), not all"
+            )
         if degenerate:
             notes.append("the game is degenerate: equilibria form connected sets; these are their extreme points")
-        return SolverOutput([[x, y] for x, y in found], converged=True, notes=notes)
+        return SolverOutput([[x, y] for x, y in found], converged=complete, notes=notes)

@@ -85,3 +85,13 @@ def test_vertex_enumeration_on_a_random_nondegenerate_game_agrees_with_nashpy():
     covered, extra = same_set(found_points(ours), found_points(theirs))
     assert covered and not extra
     assert len(ours.equilibria) % 2 == 1
+
+
+def test_vertex_enumeration_at_its_time_limit_returns_what_it_found_marked_incomplete():
+    from egta_core.game import MetaGame
+
+    game = MetaGame(np.random.default_rng([20261212, 12]).normal(size=(12, 12, 2)))  # ~6 s to finish
+    result = run_solver(HOST.solver("vertex-enumeration"), game, time_limit=0.3)
+    assert result.status == "not-converged" and any(n.startswith("incomplete") for n in result.notes)
+    assert result.equilibria and all(e.regret <= 1e-9 * game.cost_scale for e in result.equilibria)
+    assert result.seconds < 3
