@@ -93,7 +93,10 @@ def test_vertex_enumeration_honours_the_time_limit(tmp_path):
     assert time.perf_counter() - start < 5
     result = json.loads(completed.stdout)["results"][0]
     assert result["status"] == "not-converged" and "time limit" in " ".join(result["notes"])
-    assert completed.returncode == 1  # no profile produced
+    assert result["notes"][0].startswith("incomplete")
+    # what it found before the limit (the smallest supports) comes back; with nothing found, exit 1
+    assert all(e["regret"] <= 1e-9 for e in result["equilibria"])
+    assert completed.returncode == (0 if result["equilibria"] else 1)
 
 
 def test_progress_lines_end_with_a_newline_in_a_log(tmp_path):
