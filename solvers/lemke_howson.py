@@ -28,30 +28,14 @@ equilibria reached (a subset of all equilibria; use ``vertex-enumeration`` for e
 
 from __future__ import annotations
 
-import os
 import time
 
 import numpy as np
 
 from egta_core.errors import EgtaError
 from egta_core.game import MetaGame
+from egta_core.jit import COMPILED, njit  # noqa: F401 - COMPILED: whether the pivoting loop is compiled
 from egta_core.solver import SolverOutput
-
-try:  # numba is optional (the "fast" extra); the same code runs as plain Python without it
-    if os.environ.get("EGTA_NO_NUMBA", "").strip() in ("1", "true", "yes"):
-        raise ImportError("disabled by EGTA_NO_NUMBA")
-    from numba import njit
-
-    COMPILED = True
-except ImportError:  # pragma: no cover - exercised only without numba
-    COMPILED = False
-
-    def njit(*args, **kwargs):  # type: ignore[no-redef]
-        def wrap(function):
-            return function
-
-        return wrap
-
 
 #: Pivot entries at or below this (relative to the tableau's scale, which starts at 1) are zero.
 PIVOT_TOLERANCE = 1e-12

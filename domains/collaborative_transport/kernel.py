@@ -14,25 +14,13 @@ the two agree to 1e-12) and is what the simulator uses when numba is installed, 
 from __future__ import annotations
 
 import math
-import os
 
 import numpy as np
 
-try:  # numba is a dependency, but the numpy path must keep working without it
-    if os.environ.get("EGTA_NO_NUMBA", "").strip() in ("1", "true", "yes"):
-        raise ImportError("disabled by EGTA_NO_NUMBA")
-    from numba import njit
+from egta_core.jit import COMPILED, njit
 
-    AVAILABLE = True
-except ImportError:  # pragma: no cover - exercised only without numba
-    AVAILABLE = False
-
-    def njit(*args, **kwargs):  # type: ignore[no-redef]
-        def wrap(function):
-            return function
-
-        return wrap
-
+#: Whether the kernel is compiled (numba installed and not disabled by ``EGTA_NO_NUMBA``).
+AVAILABLE = COMPILED
 
 #: Order of the scalar parameters in the array the kernel receives; then :data:`PER_ROBOT`.
 PARAMETER_ORDER = (
