@@ -258,6 +258,10 @@ def _finish(pool: _Pool, candidate, upper, epsilon, rounds, fill: int = 0) -> tu
     )
 
 
+#: A new candidate replaces the one being certified only if its estimated cost is below this fraction of it.
+HYSTERESIS = 0.5
+
+
 def _check(shape: Sequence[int], *, epsilon: float, budget: int, initial: int, first: int) -> None:
     if epsilon <= 0 or budget < 1 or initial < 2:
         raise EgtaError("sampling needs epsilon > 0, a budget >= 1 and at least 2 initial samples")
@@ -326,6 +330,7 @@ def adaptive_sample(
     enter(current)
     z = _z(shape, confidence)
     explore_spent = pool.total
+    held: tuple[int, ...] | None = None
     while True:
         rounds += 1
         means = pool.means()
@@ -340,6 +345,12 @@ def adaptive_sample(
         candidate = (
             min(zip(costs, [float(means[p].sum()) for p in options], options, strict=True))[2] if options else None
         )
+        # hysteresis: keep the profile being certified unless another would cost less than half as much more
+        # (noisy cost estimates would otherwise switch between near-tied candidates, wasting each one's samples)
+        if held is not None and held in options and candidate is not None:
+            if costs[options.index(candidate)] >= HYSTERESIS * costs[options.index(held)]:
+                candidate = held
+        held = candidate
         # the walk: a player who would leave the candidate (on the means) sends the search to that player's
         # best response, whose neighbourhood is sampled first
         step = None if candidate is None else _best_deviation(means, candidate)
