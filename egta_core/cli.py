@@ -697,6 +697,8 @@ def _print_solve_table(game: AnyGame, results: Sequence[SolverResult]) -> None:
     role_symmetric = isinstance(game, RoleSymmetricGame)
     full = role_symmetric and any(not math.isnan(e.full_regret) for r in results for e in r.equilibria)
     sampled = isinstance(game, MetaGame) and game.samples is not None
+    # another concept than Nash among the results: its gap beside the Nash regret, and which concept
+    concepts = any(r.concept != "nash" for r in results)
     rows: list[list[object]] = []
     for r in results:
         if not r.equilibria:
@@ -704,6 +706,7 @@ def _print_solve_table(game: AnyGame, results: Sequence[SolverResult]) -> None:
                 [r.solver, "-"]
                 + ["-"] * (2 * len(players))
                 + ["-"] * (2 if full else 1)
+                + (["-", "-"] if concepts else [])
                 + (["-", "-"] if sampled else [])
                 + [r.converged, f"{r.seconds:.4f}", r.status]
             )
@@ -718,6 +721,7 @@ def _print_solve_table(game: AnyGame, results: Sequence[SolverResult]) -> None:
                 + [f"{c:.6g}" for c in e.costs]
                 + [f"{e.regret:.2e}"]
                 + ([f"{e.full_regret:.2e}" if not math.isnan(e.full_regret) else "-"] if full else [])
+                + ([r.concept, f"{e.concept_gap:.2e}"] if concepts else [])
                 + ([_interval_text(e.regret_interval), f"{e.regret_bound:.2e}"] if sampled else [])
                 + [r.converged, f"{r.seconds:.4f}", r.status]
             )
@@ -729,6 +733,7 @@ def _print_solve_table(game: AnyGame, results: Sequence[SolverResult]) -> None:
             + [f"cost:{p}" for p in players]
             + ["max regret"]
             + (["full regret"] if full else [])
+            + (["concept", "concept gap"] if concepts else [])
             + (["regret 95% CI", "certified <="] if sampled else [])
             + ["converged", "seconds", "status"],
             rows,

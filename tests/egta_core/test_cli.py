@@ -213,3 +213,14 @@ def test_every_command_has_help_with_an_example():
     for command in ("plugins", "solvers", "domains", "solve", "convert", "game", "plan", "reproduce", "cache"):
         out = run(command, "--help").stdout
         assert "example" in out, command
+
+
+def test_solve_table_shows_each_concepts_gap_beside_nash_regret(tmp_path):
+    path = tmp_path / "pd.json"
+    save_game(prisoners_dilemma(), path)
+    table = run("solve", str(path), "--solver", "correlated-equilibrium", "--solver", "pure-equilibria").stdout
+    header = table.splitlines()[1]
+    assert "max regret" in header and "concept" in header and "concept gap" in header
+    assert any(line.startswith("correlated-equilibrium") and " correlated " in line for line in table.splitlines())
+    plain = run("solve", str(path), "--solver", "pure-equilibria").stdout
+    assert "concept" not in plain.splitlines()[1]  # Nash only: the table as before
