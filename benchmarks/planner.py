@@ -15,8 +15,8 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import statistics
-import time
+
+from timing import median_time
 
 from egta_core.builder import build_domain_metagame, build_metagame_naive
 from egta_core.episode import run_episode
@@ -25,15 +25,6 @@ from egta_core.plugins import load_plugins
 from egta_core.solver import run_solver
 from egtakit_domains.collaborative_transport import CollaborativeTransport
 from egtakit_domains.collaborative_transport.simulator import TransportSimulator
-
-
-def median_time(call, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        call()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def main() -> int:

@@ -30,6 +30,7 @@ import time
 import warnings
 
 import numpy as np
+from timing import median_time
 
 from egta_core.builder import build_domain_metagame
 from egta_core.errors import EgtaError
@@ -37,15 +38,6 @@ from egta_core.game import MetaGame, deviation_costs
 from egta_core.plugins import load_plugins
 from egta_core.solver import run_solver
 from egtakit_domains.collaborative_transport import CollaborativeTransport
-
-
-def timed(call, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        call()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def relative_regret(game: MetaGame, x, y) -> float:
@@ -100,7 +92,7 @@ def one_equilibrium(host, games: int, repeats: int) -> None:
                 except Exception:  # nashpy may fail on a game; count it as infinite regret
                     rows.setdefault(name, []).append((float("nan"), float("inf")))
                     continue
-                rows.setdefault(name, []).append((timed(call, repeats), relative_regret(game, x, y)))
+                rows.setdefault(name, []).append((median_time(call, repeats), relative_regret(game, x, y)))
         reference = next((r for r in ("Gambit lcp (stop after 1)", "QuantEcon lemke_howson") if r in rows), None)
         reference = reference or "egtakit lemke-howson (solve)"
         base = statistics.median(t for t, _ in rows[reference])
@@ -118,8 +110,8 @@ def common_path(host, repeats: int) -> None:
     for robots in (2, 3, 4):
         domain = CollaborativeTransport(robots=robots)
         game = build_domain_metagame(domain, domain.initial_state(), k=3, steps_per_role=33)
-        raw = timed(lambda game=game: solver.solve(game, seed=0, deadline=None), max(repeats, 25))
-        full = timed(lambda game=game: run_solver(solver, game), max(repeats, 25))
+        raw = median_time(lambda game=game: solver.solve(game, seed=0, deadline=None), max(repeats, 25))
+        full = median_time(lambda game=game: run_solver(solver, game), max(repeats, 25))
         print(f"| {robots} | {game.num_profiles} | {raw * 1e3:.4f} | {full * 1e3:.4f} | {full / raw:.2f} |", flush=True)
 
 
@@ -145,8 +137,8 @@ def contractions(repeats: int) -> None:
         mixed = [rng.dirichlet(np.ones(n)) for n in shape]
         for a, b in zip(deviation_costs(costs, mixed), replanned_einsum(costs, mixed), strict=True):
             assert np.allclose(a, b)
-        now = timed(lambda c=costs, m=mixed: [deviation_costs(c, m) for _ in range(100)], repeats) / 100
-        before = timed(lambda c=costs, m=mixed: [replanned_einsum(c, m) for _ in range(100)], repeats) / 100
+        now = median_time(lambda c=costs, m=mixed: [deviation_costs(c, m) for _ in range(100)], repeats) / 100
+        before = median_time(lambda c=costs, m=mixed: [replanned_einsum(c, m) for _ in range(100)], repeats) / 100
         label = "x".join(map(str, shape))
         print(f"| {label} | {now * 1e6:.1f} | {before * 1e6:.1f} | {before / now:.1f} |", flush=True)
 

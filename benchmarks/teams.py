@@ -23,9 +23,9 @@ from __future__ import annotations
 
 import argparse
 import statistics
-import time
 
 import numpy as np
+from timing import median_time
 
 from egta_core.builder import build_domain_metagame
 from egta_core.episode import run_episode
@@ -37,15 +37,6 @@ from egtakit_domains.collaborative_transport import CollaborativeTransport
 from egtakit_domains.collaborative_transport.teams import CentralAssignment
 
 TEAMS = (2, 3, 4, 6, 8, 10)
-
-
-def median_time(call, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        call()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def states_of(robots: int, count: int) -> list[np.ndarray]:
