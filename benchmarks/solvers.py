@@ -54,7 +54,7 @@ def egtakit_contestants(host, game: MetaGame) -> list[tuple[str, Callable[[], li
             solver.prepare()
 
         def call(solver=solver):
-            return solver.solve(game, seed=0, deadline=None).profiles
+            return solver.solve(game, seed=0, deadline=None).all_profiles(game.shape)
 
         out.append((f"egtakit {entry.name}", call))
     return out

@@ -116,6 +116,7 @@ class MetaGame:
         self._costs = _readonly(costs)
         self._missing = missing
         self._scale: float | None = None
+        self._deviation_plan: tuple[np.ndarray, ...] | None = None
         self._missing.flags.writeable = False
         self._complete = not bool(missing.any())
         self.players: tuple[str, ...] = players
@@ -348,6 +349,48 @@ class MetaGame:
         margin = tolerance * self.cost_scale
         return [np.flatnonzero(d <= d.min() + margin) for d in deviations]
 
+    def pure_scores(self, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Expected costs and per-player regrets of many pure profiles at once.
+
+        Parameters
+        ----------
+        rows : numpy.ndarray
+            Integer array of shape ``(K, N)``: row ``k`` holds each player's strategy index.
+
+        Returns
+        -------
+        costs, regrets : numpy.ndarray
+            Each ``(K, N)``: every player's cost at the profile, and what it saves by its best
+            unilateral deviation (>= 0). The deviations of all players are gathered in one indexing
+            operation over the flat cost tensor, so the cost does not grow with ``N`` beyond the
+            ``sum |S_i|`` deviations per profile.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> pd_costs = np.array([[[1, 1], [3, 0]], [[0, 3], [2, 2]]])
+        >>> costs, regrets = MetaGame(pd_costs).pure_scores(np.array([[0, 0], [1, 1]]))
+        >>> regrets.tolist()
+        [[1.0, 1.0], [0.0, 0.0]]
+        """
+        self.require_complete("scoring pure profiles")
+        players = self.num_players
+        if self._deviation_plan is None:
+            shape = self.shape
+            strides = np.array([int(np.prod(shape[i + 1 :])) for i in range(players)], dtype=np.int64)
+            owner = np.repeat(np.arange(players), shape)  # which player each deviation column belongs to
+            choice = np.concatenate([np.arange(n) for n in shape])  # the strategy it switches to
+            starts = np.concatenate([[0], np.cumsum(shape)[:-1]]).astype(np.int64)
+            self._deviation_plan = (strides, owner, strides[owner], choice * strides[owner] * players + owner, starts)
+        strides, owner, owner_stride, offset, starts = self._deviation_plan
+        base = rows @ strides  # each profile's flat index
+        flat = self._costs.reshape(-1)
+        # a deviation's flat cost index: the profile with the owner's strategy replaced, times N, plus the owner
+        index = (base * players)[:, None] - rows[:, owner] * (owner_stride * players) + offset
+        best = np.minimum.reduceat(flat[index], starts, axis=1)
+        costs = self._costs.reshape(-1, players)[base]
+        return costs, np.maximum(costs - best, 0.0)
+
     @property
     def cost_scale(self) -> float:
         """The cost range every tolerance is relative to (:func:`cost_scale`)."""
@@ -506,13 +549,16 @@ def cost_scale(costs: np.ndarray) -> float:
     return span if span > 0 and np.isfinite(span) else 1.0
 
 
-def pure_equilibrium_indices(costs: np.ndarray, tolerance: float = DEFAULT_TOLERANCE) -> tuple[np.ndarray, ...]:
+def pure_equilibrium_indices(
+    costs: np.ndarray, tolerance: float = DEFAULT_TOLERANCE, *, scale: float | None = None
+) -> tuple[np.ndarray, ...]:
     """Pure Nash equilibria of a complete cost tensor, as :func:`numpy.nonzero` returns them.
 
     Entry ``i`` holds player ``i``'s strategy in each equilibrium, row-major order.
-    ``tolerance`` is relative to :func:`cost_scale`.
+    ``tolerance`` is relative to ``scale``, by default :func:`cost_scale` of ``costs`` (pass a
+    game's cached :attr:`MetaGame.cost_scale` to skip recomputing it).
     """
-    tolerance = tolerance * cost_scale(costs)
+    tolerance = tolerance * (cost_scale(costs) if scale is None else scale)
     num_players = costs.ndim - 1
     if num_players == 2:  # the common case, without the generic loop's overhead
         a, b = costs[..., 0], costs[..., 1]

@@ -26,6 +26,7 @@ so every solver is compared on the same footing.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import multiprocessing
 import time
 import traceback
@@ -73,6 +74,23 @@ class SolverOutput:
     #: Joint distributions over pure profiles (each of shape ``game.shape``), for concepts whose answers
     #: are not products of mixtures (correlated equilibria).
     joint: list[np.ndarray] = field(default_factory=list)
+    #: Pure answers in their cheap form: a ``(K, N)`` integer array, row ``k`` holding each player's
+    #: strategy index (the one-hot profiles it stands for need not be built). The core checks each
+    #: row is in range, de-duplicates and scores them by indexing the cost tensor.
+    pure: np.ndarray | None = None
+
+    @property
+    def is_empty(self) -> bool:
+        """Whether the output holds no answer at all (no profile, pure row, count profile or joint)."""
+        return not (self.profiles or self.count_profiles or self.joint or (self.pure is not None and len(self.pure)))
+
+    def all_profiles(self, shape: Sequence[int]) -> list[list[np.ndarray]]:
+        """``profiles`` followed by the one-hot profile of every row of ``pure`` (for a game of ``shape``)."""
+        if self.pure is None or not len(self.pure):
+            return list(self.profiles)
+        eyes = [np.eye(n) for n in shape]
+        rows = np.asarray(self.pure).tolist()
+        return list(self.profiles) + [[eyes[i][k] for i, k in enumerate(row)] for row in rows]
 
 
 @runtime_checkable
@@ -376,42 +394,81 @@ def score_profiles(
 
 def _score_stacked(game: MetaGame, stacked: list[np.ndarray], concept: SolutionConcept) -> list[Equilibrium]:
     """:func:`score_profiles` on one ``(K, |S_i|)`` array per player."""
-    players = game.num_players
     count = len(stacked[0])
     if not count:
         return []
     pure = np.logical_and.reduce([x.max(axis=1) == 1.0 for x in stacked])
-    if pure.all() and players == 2:
-        rows, columns = np.argmax(stacked[0], axis=1), np.argmax(stacked[1], axis=1)
-        deviations = [game.costs[:, columns, 0].T, game.costs[rows, :, 1]]
-    elif pure.all():
-        index = [np.argmax(x, axis=1) for x in stacked]
-        deviations = [
-            np.moveaxis(game.costs[..., i], i, -1)[tuple(index[j] for j in range(players) if j != i)]
-            for i in range(players)
-        ]
-        if players == 1:  # nothing to index: the one player's costs, for every profile
-            deviations = [np.broadcast_to(deviations[0], stacked[0].shape)]
-    else:
-        from egta_core.game import deviation_costs
+    if pure.all():
+        costs, regrets = game.pure_scores(np.stack([np.argmax(x, axis=1) for x in stacked], axis=1))
+        return _equilibria(game, [np.array(x) for x in stacked], costs, regrets, concept)
+    from egta_core.game import deviation_costs
 
-        deviations = deviation_costs(game.costs, stacked)
+    deviations = deviation_costs(game.costs, stacked)
     costs = np.stack([(d * x).sum(axis=1) for d, x in zip(deviations, stacked, strict=True)], axis=1)
     regrets = np.maximum(costs - np.stack([d.min(axis=1) for d in deviations], axis=1), 0.0)
-    worst = regrets.max(axis=1)
-    scale = game.cost_scale
-    nash = concept is NASH or concept.name == "nash"
-    # read-only arrays, whose rows (views) every Equilibrium shares: no copy per profile
-    owned = [np.array(x) for x in stacked]
+    return _equilibria(game, [np.array(x) for x in stacked], costs, regrets, concept)
+
+
+def _equilibria(
+    game: MetaGame, owned: list[np.ndarray], costs: np.ndarray, regrets: np.ndarray, concept: SolutionConcept
+) -> list[Equilibrium]:
+    """One :class:`Equilibrium` per row, sharing read-only arrays (rows are views: no copy per profile)."""
     for array in (*owned, costs, regrets):
-        array.flags.writeable = False
-    out = []
-    for k in range(count):
-        strategies = tuple(x[k] for x in owned)
-        regret = float(worst[k])
-        gap = regret / scale if nash else float(concept.gap(game, list(strategies)))
-        out.append(Equilibrium(strategies, costs[k], regrets[k], regret, gap))
-    return out
+        array.flags.writeable = False  # a view of a read-only array stays read-only
+    worst = regrets.max(axis=1).tolist()
+    if concept is NASH or concept.name == "nash":
+        scale = game.cost_scale
+        gaps = [regret / scale for regret in worst]
+    else:
+        gaps = [float(concept.gap(game, [x[k] for x in owned])) for k in range(len(worst))]
+    return [
+        Equilibrium(strategies, cost, regret, largest, gap)
+        for strategies, cost, regret, largest, gap in zip(
+            zip(*owned, strict=True), costs, regrets, worst, gaps, strict=True
+        )
+    ]
+
+
+def _valid_pure(game: MetaGame, pure: np.ndarray | None) -> tuple[np.ndarray, list[str]]:
+    """The rows of :attr:`SolverOutput.pure` that name a strategy of every player, and a reason per bad row."""
+    players = game.num_players
+    empty = np.empty((0, players), dtype=np.int64)
+    if pure is None:
+        return empty, []
+    array = np.asarray(pure)
+    if array.ndim != 2 or array.shape[1] != players:
+        return empty, [f"the pure answers have shape {array.shape}, not (K, {players})"]
+    if array.dtype.kind not in "iu":
+        if array.dtype.kind != "f" or not np.isfinite(array).all() or (array != np.round(array)).any():
+            return empty, ["the pure answers are not whole strategy indices"]
+        array = array.astype(np.int64)
+    if not len(array) or (array.min() >= 0 and (array < game.shape).all()):  # the usual case: two reductions
+        return array, []
+    bad = ((array < 0) | (array >= np.array(game.shape))).any(axis=1)
+    reasons = [
+        f"pure answer {k}: {array[k].tolist()} names a strategy outside the game's {list(game.shape)}"
+        for k in np.flatnonzero(bad)
+    ]
+    return array[~bad], reasons
+
+
+def _score_pure_rows(game: MetaGame, rows: np.ndarray, concept: SolutionConcept) -> list[Equilibrium]:
+    """Score validated pure rows: repeated rows merged (the first kept), one-hot strategies built at once."""
+    count = len(rows)
+    if count > 1:
+        first: dict[tuple[int, ...], int] = {}
+        for k, key in enumerate(map(tuple, rows.tolist())):
+            first.setdefault(key, k)
+        if len(first) < count:
+            rows = rows[list(first.values())]
+            count = len(rows)
+    costs, regrets = game.pure_scores(rows)
+    shape = game.shape
+    starts = [0, *itertools.accumulate(shape[:-1])]
+    hot = np.zeros((count, sum(shape)))
+    hot[np.arange(count)[:, None], rows + starts] = 1.0
+    owned = [hot[:, start : start + n] for start, n in zip(starts, shape, strict=True)]
+    return _equilibria(game, owned, costs, regrets, concept)
 
 
 def _distinct(equilibria: list[Equilibrium], distance: float = DEDUPLICATION_DISTANCE) -> list[Equilibrium]:
@@ -635,23 +692,37 @@ def run_solver(
     seconds = time.perf_counter() - start
     invalid: list[str] = []
     stacked: list[np.ndarray] | None = None
+    if role_symmetric and output.pure is not None and len(output.pure):
+        return failed("error", seconds, f"{solver.name} returned pure rows for a role-symmetric game (count profiles)")
     if not role_symmetric:
         if output.count_profiles:
             return failed(
                 "error", seconds, f"{solver.name} returned count profiles for a game that is not role-symmetric"
             )
-        stacked, invalid = _stack_valid(game, output.profiles)  # type: ignore[arg-type]
-        joints, bad_joints = _validate_joint(game, output.joint)  # type: ignore[arg-type]
+        rows, invalid = _valid_pure(game, output.pure)  # type: ignore[arg-type]
+        if output.profiles or not len(rows):
+            stacked, bad_profiles = _stack_valid(game, output.profiles)  # type: ignore[arg-type]
+            invalid += bad_profiles
+            if len(rows):  # pure rows beside mixtures: one batch, so one de-duplication over both
+                stacked = [
+                    np.vstack([x, np.eye(n)[rows[:, i]]])
+                    for i, (x, n) in enumerate(zip(stacked, game.shape, strict=True))
+                ]
+                rows = rows[:0]
+        joints, bad_joints = _validate_joint(game, output.joint) if output.joint else ([], [])  # type: ignore[arg-type]
         invalid += bad_joints
-        if invalid and not len(stacked[0]) and not joints:
+        if invalid and not len(rows) and not (stacked and len(stacked[0])) and not joints:
             return failed("error", seconds, f"{solver.name} returned only invalid profiles ({invalid[0]})")
     # scoring and de-duplication run under the limit too: what is left of it, and at least a
     # quarter of it (a solver that stops at its deadline still gets its answer scored)
     deadline = None if time_limit is None else time.monotonic() + max(time_limit - seconds, 0.25 * time_limit)
     try:
-        if stacked is not None:
-            equilibria = _merge_stacked(game, stacked, concept, deadline)  # type: ignore[arg-type]
-            equilibria += _distinct([score_joint(game, j, concept) for j in joints])  # type: ignore[arg-type]
+        if not role_symmetric:
+            equilibria = _score_pure_rows(game, rows, concept) if len(rows) else []  # type: ignore[arg-type]
+            if stacked is not None:
+                equilibria += _merge_stacked(game, stacked, concept, deadline)  # type: ignore[arg-type]
+            if joints:
+                equilibria += _distinct([score_joint(game, j, concept) for j in joints])  # type: ignore[arg-type]
         else:
             equilibria = _score_output(game, output, concept, deadline)
         if full_game is not None:

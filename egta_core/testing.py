@@ -323,7 +323,7 @@ def reference_games() -> list[MetaGame]:
 def _validate_output(solver, game: MetaGame, output) -> None:
     if not isinstance(output, SolverOutput):
         _fail("valid profiles", f"solve returned {type(output).__name__}, not egta_core.solver.SolverOutput")
-    for profile in output.profiles:
+    for profile in output.all_profiles(game.shape):
         if len(profile) != game.num_players:
             _fail(
                 "valid profiles", f"a profile has {len(profile)} entries for {game.num_players} players ({game.title})"
@@ -372,9 +372,10 @@ def check_solver_deterministic_under_seed(solver) -> None:
             continue
         first = solver.solve(game, seed=7, deadline=None)
         second = solver.solve(game, seed=7, deadline=None)
-        same = len(first.profiles) == len(second.profiles) and all(
+        ones, twos = first.all_profiles(game.shape), second.all_profiles(game.shape)
+        same = len(ones) == len(twos) and all(
             all(np.array_equal(np.asarray(a), np.asarray(b)) for a, b in zip(p, q, strict=True))
-            for p, q in zip(first.profiles, second.profiles, strict=True)
+            for p, q in zip(ones, twos, strict=True)
         )
         if not same:
             _fail("determinism under a seed", f"two solves with seed 7 differ on {game.title}")
@@ -439,7 +440,7 @@ def check_solver_solves_prisoners_dilemma(solver) -> None:
         return
     concept = solution_concept(solver)
     nash = concept.name == "nash"
-    for profile in output.profiles:
+    for profile in output.all_profiles(game.shape):
         scored = score_profile(game, profile, concept)
         off = scored.regret if nash else scored.concept_gap
         if off > 1e-6 or scored.pure_profile() != (1, 1):

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from egta_core.game import DEFAULT_TOLERANCE, MetaGame, cost_scale
+from egta_core.game import DEFAULT_TOLERANCE, MetaGame
 from egta_core.solver import SolverOutput
 
 from .pure_equilibria import PureEquilibria
@@ -40,7 +40,7 @@ class PureThenReplicator:
     def solve(self, game: MetaGame, *, seed: int = 0, deadline: float | None = None) -> SolverOutput:
         """Pure equilibria, or replicator dynamics' answer with a note saying so."""
         output = self.pure.solve(game, seed=seed, deadline=deadline)
-        if output.profiles:
+        if not output.is_empty:
             return output
         fallback = self.replicator.solve(game, seed=seed, deadline=deadline)
         fallback.notes.insert(0, "no pure equilibrium: replicator dynamics was used")
@@ -78,7 +78,7 @@ class PureThenExact:
     def solve(self, game: MetaGame, *, seed: int = 0, deadline: float | None = None) -> SolverOutput:
         """Pure equilibria, or the fallback's answer with a note saying which ran."""
         output = self.pure.solve(game, seed=seed, deadline=deadline)
-        if output.profiles:
+        if not output.is_empty:
             return output
         if self.exact.supports(game):
             fallback = self.exact.solve(game, seed=seed, deadline=deadline)
@@ -125,15 +125,13 @@ class PureOrLeastRegret:
     def solve(self, game: MetaGame, *, seed: int = 0, deadline: float | None = None) -> SolverOutput:
         """Pure equilibria, or the least-regret pure profiles with a note giving their regret (``seed`` unused)."""
         output = self.pure.solve(game, seed=seed, deadline=deadline)
-        if output.profiles:
+        if not output.is_empty:
             return output
         regret = pure_regrets(game.costs)
         least = float(regret.min())
-        found = np.nonzero(regret <= least + self.tolerance * cost_scale(game.costs))
-        eyes = [np.eye(n) for n in game.shape]
-        profiles = [[eyes[i][k] for i, k in enumerate(p)] for p in zip(*found, strict=True)]
+        found = np.nonzero(regret <= least + self.tolerance * game.cost_scale)
         note = (
-            f"no pure equilibrium: {len(profiles)} pure profile(s) of least regret {least:.4g} "
-            f"({least / cost_scale(game.costs):.2%} of the cost range), an epsilon-equilibrium"
+            f"no pure equilibrium: {len(found[0])} pure profile(s) of least regret {least:.4g} "
+            f"({least / game.cost_scale:.2%} of the cost range), an epsilon-equilibrium"
         )
-        return SolverOutput(profiles, converged=False, notes=[note])
+        return SolverOutput([], converged=False, notes=[note], pure=np.stack(found, axis=1))

@@ -33,13 +33,11 @@ class PureEquilibria:
         return True
 
     def solve(self, game: MetaGame, *, seed: int = 0, deadline: float | None = None) -> SolverOutput:
-        """All pure equilibria as one-hot mixed profiles (``seed`` is unused)."""
+        """All pure equilibria, as rows of strategy indices (:attr:`SolverOutput.pure`; ``seed`` is unused)."""
         game.require_complete(f"solver {self.name!r}")
-        found = pure_equilibrium_indices(game.costs, self.tolerance)
-        eyes = [np.eye(n) for n in game.shape]  # one-hot rows; the core copies what it keeps
-        profiles = [[eyes[i][k] for i, k in enumerate(p)] for p in zip(*found, strict=True)]
+        found = pure_equilibrium_indices(game.costs, self.tolerance, scale=game.cost_scale)
         notes = [] if len(found[0]) else ["the game has no pure-strategy equilibrium"]
-        return SolverOutput(profiles, converged=True, notes=notes)
+        return SolverOutput([], converged=True, notes=notes, pure=np.stack(found, axis=1))
 
     def solve_role_symmetric(
         self, game: RoleSymmetricGame, *, seed: int = 0, deadline: float | None = None

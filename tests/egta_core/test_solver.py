@@ -181,3 +181,73 @@ def test_many_mixed_duplicates_merge_through_the_tree():
     jittered = [[x + d, y - d] for x, y in centres for d in (0.0, 2e-7, -3e-7)]  # 150 profiles, 50 groups
     merged = deduplicate(score_profiles(game, [[x, y] for x, y in jittered]))
     assert len(merged) == 50
+
+
+class PureRows(FixedAnswer):
+    """A fake solver answering through :attr:`SolverOutput.pure` (rows of strategy indices)."""
+
+    name = "pure-rows"
+
+    def __init__(self, rows, profiles=(), converged=True):
+        super().__init__(list(profiles), converged)
+        self.rows = rows
+
+    def solve(self, game, *, seed, deadline):
+        output = super().solve(game, seed=seed, deadline=deadline)
+        output.pure = np.asarray(self.rows)
+        return output
+
+
+def test_pure_rows_are_scored_like_one_hot_profiles():
+    rng = np.random.default_rng(4)
+    game = MetaGame(rng.normal(size=(3, 4, 2, 3)))
+    rows = np.stack([rng.integers(0, n, size=12) for n in game.shape], axis=1)
+    by_rows = run_solver(PureRows(rows), game, tolerance=10.0)
+    one_hot = [[np.eye(n)[k].tolist() for n, k in zip(game.shape, row, strict=True)] for row in rows]
+    by_profiles = run_solver(FixedAnswer(one_hot), game, tolerance=10.0)
+    assert len(by_rows.equilibria) == len(by_profiles.equilibria) == len({tuple(r) for r in rows.tolist()})
+    for a, b in zip(by_rows.equilibria, by_profiles.equilibria, strict=True):
+        assert a.pure_profile() == b.pure_profile()
+        assert all(np.array_equal(x, y) for x, y in zip(a.strategies, b.strategies, strict=True))
+        np.testing.assert_allclose(a.player_regrets, b.player_regrets, rtol=0, atol=1e-15)
+        np.testing.assert_allclose(a.costs, b.costs, rtol=0, atol=0)
+        assert a.regret == pytest.approx(b.regret, abs=1e-15) and a.concept_gap == pytest.approx(b.concept_gap)
+        assert not a.strategies[0].flags.writeable and not a.costs.flags.writeable
+
+
+def test_pure_rows_repeated_or_beside_mixtures_are_merged(pd_game):
+    result = run_solver(PureRows([[1, 1], [1, 1], [0, 0]]), pd_game)
+    assert [e.pure_profile() for e in result.equilibria] == [(1, 1), (0, 0)]
+    assert result.status == "not-converged"  # (C, C) has regret 1: the core judges, not the solver
+    both = run_solver(PureRows([[1, 1]], profiles=[[[0, 1], [0, 1]], [[0.5, 0.5], [1, 0]]]), pd_game)
+    assert sorted(e.pure_profile() for e in both.equilibria if e.is_pure) == [(1, 1)]  # one (D, D), not two
+    assert len(both.equilibria) == 2
+
+
+@pytest.mark.parametrize(
+    ("rows", "reason"),
+    [
+        ([[0, 2], [1, 1]], "pure answer 0: [0, 2] names a strategy outside the game's [2, 2]"),
+        ([[-1, 0], [1, 1]], "pure answer 0: [-1, 0] names a strategy outside"),
+        ([[0.5, 1.0]], "not whole strategy indices"),
+        ([[1, 1, 1]], "shape (1, 3), not (K, 2)"),
+    ],
+)
+def test_bad_pure_rows_are_dropped_with_a_note(pd_game, rows, reason):
+    result = run_solver(PureRows(rows), pd_game)
+    if [1, 1] in rows:
+        assert [e.pure_profile() for e in result.equilibria] == [(1, 1)]
+        assert reason in result.notes[-1] and result.notes[-1].startswith("pure-rows returned 1 invalid")
+    else:
+        assert result.status == "error" and reason in result.message
+
+
+def test_pure_scores_match_player_regrets():
+    rng = np.random.default_rng(8)
+    for shape in [(5,), (4, 3), (2, 3, 4), (3, 2, 2, 3)]:
+        game = MetaGame(rng.normal(size=(*shape, len(shape))))
+        rows = np.stack([rng.integers(0, n, size=15) for n in shape], axis=1)
+        costs, regrets = game.pure_scores(rows)
+        for k, row in enumerate(rows.tolist()):
+            np.testing.assert_allclose(regrets[k], game.player_regrets(tuple(row)), rtol=0, atol=1e-15)
+            np.testing.assert_array_equal(costs[k], game.costs[tuple(row)])

@@ -27,7 +27,7 @@ def test_without_one_it_returns_the_least_regret_pure_profile_and_says_so():
     a = np.array([[0.0, 1.0], [2.0, 0.0]])  # player 1 minimises over rows
     b = np.array([[1.0, 0.5], [0.0, 4.0]])  # player 2 minimises over columns
     game = MetaGame(np.stack([a, b], axis=-1))
-    assert not HOST.solver("pure-equilibria").solve(game).profiles
+    assert HOST.solver("pure-equilibria").solve(game).is_empty
     np.testing.assert_allclose(pure_regrets(game.costs), [[0.5, 1.0], [2.0, 4.0]])
     result = _solve(game, 0)
     assert [e.pure_profile() for e in result.equilibria] == [(0, 0)]
