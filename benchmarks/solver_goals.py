@@ -12,14 +12,14 @@
 3. **N-player contractions**: one ``deviation_costs`` call (the work of a replicator step) on a random
    4-player 6^4 and 3-player 8^3 game, against the einsum that re-planned its contraction on every
    call (the code before issue 13), in the same process.
-4. **N-player equilibria**: on ``--games`` seeded random 8x8x8 and 6^4 games (costs normal), how often
-   each method returns a profile with regret <= 1e-8 of the cost range, and its median time:
-   ``replicator-newton``, ``replicator-dynamics`` (both through ``run_solver``) and, where installed,
-   Gambit ``ipa`` (the time of its call alone).
+4. **N-player equilibria**: on ``--n-player-games`` seeded random 8x8x8 and 6^4 games (costs normal),
+   how often each method returns a profile with regret <= 1e-8 of the cost range, and its median time:
+   ``support-search``, ``replicator-newton``, ``replicator-dynamics`` (on the first ``--dynamics-games``;
+   all through ``run_solver``) and, where installed, Gambit ``ipa`` (the time of its call alone).
 
 Usage::
 
-    python benchmarks/solver_goals.py [--games 20] [--repeats 7]
+    python benchmarks/solver_goals.py [--games 20] [--repeats 7] [--n-player-games 100] [--dynamics-games 20]
 """
 
 from __future__ import annotations
@@ -143,29 +143,37 @@ def contractions(repeats: int) -> None:
         print(f"| {label} | {now * 1e6:.1f} | {before * 1e6:.1f} | {before / now:.1f} |", flush=True)
 
 
-def n_player(host, games: int) -> None:
-    """Per method: how often it reaches regret <= 1e-8 of the cost range, and its median time per game."""
+def n_player(host, games: int, dynamics_games: int) -> None:
+    """Per method: how often it reaches regret <= 1e-8 of the cost range, and its median time per game.
+
+    ``support-search``, ``replicator-newton`` and Gambit ``ipa`` run on ``games`` seeded games each;
+    plain ``replicator-dynamics`` (seconds per game) on the first ``dynamics_games`` of them.
+    """
     try:
         import pygambit
     except ImportError:
         pygambit = None
     print()
-    print("| game | method | regret <= 1e-8 | median time [ms] | worst regret / range |")
-    print("|---|---|---:|---:|---:|")
+    print("| game | method | games | regret <= 1e-8 | median time [ms] | slowest [ms] | worst regret / range |")
+    print("|---|---|---:|---:|---:|---:|---:|")
+    classes: dict[str, dict[str, int]] = {}
     for shape in ((8, 8, 8), (6, 6, 6, 6)):
         rows: dict[str, list[tuple[float, float]]] = {}
+        label = "x".join(map(str, shape))
         for seed in range(games):
             game = MetaGame(np.random.default_rng([9, len(shape), seed]).normal(size=(*shape, len(shape))))
-            methods = {
-                name: (lambda game=game, name=name: run_solver(host.solver(name), game, seed=0, time_limit=30))
-                for name in ("replicator-newton", "replicator-dynamics")
-            }
-            for name, call in methods.items():
+            names = ["support-search", "replicator-newton"] + (["replicator-dynamics"] if seed < dynamics_games else [])
+            for name in names:
                 start = time.perf_counter()
-                result = call()
+                result = run_solver(host.solver(name), game, seed=0, time_limit=30)
                 seconds = time.perf_counter() - start
                 best = min((e.regret for e in result.equilibria), default=float("inf")) / game.cost_scale
                 rows.setdefault(f"egtakit {name}", []).append((seconds, best))
+                if name == "support-search":
+                    found = result.notes[0] if result.notes else "?"
+                    kind = next((k for k in ("pure", "two mixers", "three mixers") if k in found), "fallback")
+                    counts = classes.setdefault(label, {})
+                    counts[kind] = counts.get(kind, 0) + 1
             if pygambit is not None:
                 gambit_game = pygambit.Game.from_arrays(*[-game.costs[..., i] for i in range(len(shape))])
                 start = time.perf_counter()
@@ -177,25 +185,35 @@ def n_player(host, games: int) -> None:
                 except EgtaError:
                     regret = float("inf")
                 rows.setdefault("Gambit ipa", []).append((seconds, regret / game.cost_scale))
-        label = "x".join(map(str, shape))
         for name, results in rows.items():
             hits = sum(r <= 1e-8 for _, r in results)
             median = statistics.median(t for t, _ in results)
+            slowest = max(t for t, _ in results)
             worst = max(r for _, r in results)
-            print(f"| {label} | {name} | {hits}/{len(results)} | {median * 1e3:.1f} | {worst:.1e} |", flush=True)
+            print(
+                f"| {label} | {name} | {len(results)} | {hits}/{len(results)} | {median * 1e3:.2f} | "
+                f"{slowest * 1e3:.1f} | {worst:.1e} |",
+                flush=True,
+            )
+    print()
+    for label, counts in classes.items():
+        shown = ", ".join(f"{kind} {count}" for kind, count in counts.items())
+        print(f"support-search on {label}: the class that held the equilibrium — {shown}")
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--games", type=int, default=20)
     parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--n-player-games", type=int, default=100, help="seeded games per N-player shape")
+    parser.add_argument("--dynamics-games", type=int, default=20, help="of those, how many plain dynamics runs on")
     args = parser.parse_args()
     warnings.simplefilter("ignore", RuntimeWarning)  # nashpy's overflowing tableaux
     host = load_plugins(strict=True)
     one_equilibrium(host, args.games, args.repeats)
     common_path(host, args.repeats)
     contractions(args.repeats)
-    n_player(host, args.games)
+    n_player(host, args.n_player_games, args.dynamics_games)
     return 0
 
 

@@ -220,9 +220,9 @@ def run_many(
     ]
 
 
-#: ``egta solve``'s default for 2-player games: all equilibria only up to this many profiles (10 x 10),
+#: ``egta solve``'s default for 2-player games: all equilibria only up to this many profiles (12 x 12),
 #: where vertex enumeration finishes in tens of milliseconds.
-ALL_EQUILIBRIA_UP_TO = 100
+ALL_EQUILIBRIA_UP_TO = 144
 
 
 def default_solvers(game: AnyGame, host: PluginHost | None = None) -> list[str]:
@@ -232,8 +232,8 @@ def default_solvers(game: AnyGame, host: PluginHost | None = None) -> list[str]:
     - 1 player: ``pure-equilibria``;
     - 2 players: ``pure-equilibria`` and ``lemke-howson`` (one exact equilibrium, microseconds), and
       ``vertex-enumeration`` (every extreme equilibrium) up to :data:`ALL_EQUILIBRIA_UP_TO` profiles;
-    - 3 or more players: ``pure-equilibria`` and ``replicator-newton`` (replicator dynamics whose supports
-      Newton's method solves exactly).
+    - 3 or more players: ``pure-equilibria`` and ``support-search`` (small supports in closed form, exact;
+      ``replicator-newton`` where no small support holds an equilibrium).
 
     Only installed solvers are listed; ``egta solve --solver all`` runs every installed solver instead.
     """
@@ -248,7 +248,7 @@ def default_solvers(game: AnyGame, host: PluginHost | None = None) -> list[str]:
         if game.num_profiles <= ALL_EQUILIBRIA_UP_TO:
             wanted.append("vertex-enumeration")
     else:
-        wanted = ["pure-equilibria", "replicator-newton"]
+        wanted = ["pure-equilibria", "support-search"]
     chosen = [name for name in wanted if name in installed]
     if not chosen:
         raise EgtaError("none of the default solvers is installed: name one with --solver (see 'egta solvers')")

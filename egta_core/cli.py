@@ -181,8 +181,8 @@ def _build_parser() -> argparse.ArgumentParser:
         action="append",
         metavar="NAME",
         help=_SOLVER_HELP + " (repeatable; 'all': every installed solver that supports the game; default: a suite "
-        "chosen by the game: pure equilibria, then for 2 players Lemke-Howson and, up to 10x10, vertex "
-        "enumeration; for 3+ players replicator dynamics polished by Newton's method)",
+        "chosen by the game: pure equilibria, then for 2 players Lemke-Howson and, up to 12x12, vertex "
+        "enumeration; for 3+ players small-support search, exact, with replicator-newton beyond it)",
     )
     solve.add_argument("--seed", type=_count(0), default=0, help="seed for every random choice (default: 0)")
     solve.add_argument(

@@ -47,6 +47,16 @@ replicator_newton = LazySolvers(
         )
     ]
 )
+support_search = LazySolvers(
+    [
+        _entry(
+            "support-search",
+            "support_search",
+            "SupportSearch",
+            "small supports first (pure, then 2 or 3 players mixing 2 strategies), solved in closed form (N players)",
+        )
+    ]
+)
 fictitious_play = LazySolvers(
     [
         _entry(

@@ -148,3 +148,12 @@ def alive(pid: int) -> bool:
     except OSError:
         return False
     return state != "Z"
+
+
+def pytest_sessionstart(session):
+    """Compile (or load) the numba kernels once, so no test's timing includes a first compilation."""
+    from egtakit_solvers.lemke_howson import LemkeHowson
+    from egtakit_solvers.vertex_enumeration import VertexEnumeration
+
+    LemkeHowson().prepare()
+    VertexEnumeration().prepare()

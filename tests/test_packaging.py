@@ -32,6 +32,7 @@ BUILTIN_SOLVERS = {
     "coarse-correlated-equilibrium",
     "logit-qre",
     "replicator-newton",
+    "support-search",
     "gambit-lcp",
     "gambit-enummixed",
     "gambit-ipa",

@@ -67,7 +67,7 @@ def test_solve_without_solver_runs_the_default_suite_and_all_runs_every_supporti
     path = tmp_path / "three.json"
     save_game(three_player_coordination(), path)
     data = json.loads(run("solve", str(path), "--format", "json", "--seed", "3").stdout)
-    assert [r["solver"] for r in data["results"]] == ["pure-equilibria", "replicator-newton"]
+    assert [r["solver"] for r in data["results"]] == ["pure-equilibria", "support-search"]
     every = json.loads(run("solve", str(path), "--format", "json", "--solver", "all").stdout)
     solvers = {r["solver"] for r in every["results"]}
     assert {"pure-equilibria", "replicator-dynamics", "correlated-equilibrium", "logit-qre"} <= solvers

@@ -85,7 +85,7 @@ def test_a_json_game_that_is_not_utf8_is_one_line(tmp_path):
 # ------------------------------------------------------------------ exits and progress
 def test_vertex_enumeration_honours_the_time_limit(tmp_path):
     path = tmp_path / "big.json"
-    save_game(prisoners_dilemma().__class__(np.random.default_rng(0).normal(size=(10, 10, 2))), path)
+    save_game(prisoners_dilemma().__class__(np.random.default_rng(0).normal(size=(20, 20, 2))), path)  # 10^6 bases
     start = time.perf_counter()
     completed = run_egta(
         "solve", str(path), "--solver", "vertex-enumeration", "--time-limit", "0.05", "--format", "json", check=False

@@ -90,8 +90,64 @@ def test_vertex_enumeration_on_a_random_nondegenerate_game_agrees_with_nashpy():
 def test_vertex_enumeration_at_its_time_limit_returns_what_it_found_marked_incomplete():
     from egta_core.game import MetaGame
 
-    game = MetaGame(np.random.default_rng([20261212, 12]).normal(size=(12, 12, 2)))  # ~6 s to finish
+    game = MetaGame(np.random.default_rng([20261212, 20]).normal(size=(20, 20, 2)))  # > 10^6 bases: minutes
     result = run_solver(HOST.solver("vertex-enumeration"), game, time_limit=0.3)
     assert result.status == "not-converged" and any(n.startswith("incomplete") for n in result.notes)
     assert result.equilibria and all(e.regret <= 1e-9 * game.cost_scale for e in result.equilibria)
     assert result.seconds < 3
+
+
+def _every_basis_vertex(tight):
+    """Reference: the non-zero vertices of {z >= 0, tight^T z <= 1} from every square basis (no walk)."""
+    import itertools
+
+    k, rows = tight.shape
+    found = []
+    for size in range(1, min(k, rows) + 1):
+        for support in itertools.combinations(range(k), size):
+            for columns in itertools.combinations(range(rows), size):
+                matrix = tight[np.ix_(support, columns)].T
+                if abs(np.linalg.det(matrix)) < 1e-12:
+                    continue
+                z = np.zeros(k)
+                z[list(support)] = np.linalg.solve(matrix, np.ones(size))
+                if (z >= -1e-9).all() and (z @ tight <= 1 + 1e-9).all():
+                    found.append(np.clip(z, 0, None))
+    return found
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_the_walk_reaches_every_vertex_of_tied_cost_games(seed):
+    """Degenerate games (integer costs in 0..2, many ties): the lexicographic walk finds every vertex that
+    enumerating every basis finds, and the equilibria contain nashpy vertex enumeration's."""
+    import nashpy
+
+    from egta_core.game import MetaGame
+    from egtakit_solvers import vertex_enumeration as ve
+
+    rng = np.random.default_rng([77, seed])
+    game = MetaGame(rng.integers(0, 3, size=(4, 5, 2)).astype(float))
+    payoffs = game.payoffs
+    for tight in (ve._rescale(payoffs[..., 1]), ve._rescale(payoffs[..., 0]).T):
+        walk = ve._Walk(tight, ve.MAX_BASES)
+        while not walk.done:
+            walk.advance(ve.SLICE)
+        walked = walk.vertices()
+        for vertex in _every_basis_vertex(tight):
+            assert np.abs(walked - vertex).max(axis=1).min() <= 1e-9
+    ours = found_points(run_solver(HOST.solver("vertex-enumeration"), game))
+    theirs = [np.concatenate(e) for e in nashpy.Game(payoffs[..., 0], payoffs[..., 1]).vertex_enumeration()]
+    assert all(min(np.abs(a - b).max() for b in ours) <= 1e-6 for a in theirs)
+
+
+def test_the_plain_python_walk_gives_the_same_vertices():
+    from egtakit_solvers import vertex_enumeration as ve
+
+    if not ve.COMPILED:
+        pytest.skip("numba not installed: only the plain path exists")
+    tight = ve._rescale(np.random.default_rng(5).normal(size=(5, 6)))
+    compiled = ve._Walk(tight, ve.MAX_BASES)
+    compiled.advance(10_000)
+    plain = ve._Walk(tight, ve.MAX_BASES)
+    state = ve._walk.py_func(plain.tight, plain.bases, plain.keys, plain.points, plain.table, 1, 0, 10_000, 10**6)
+    assert state[4] == compiled.count and np.array_equal(state[2][: state[5]], compiled.points[: compiled.head])
