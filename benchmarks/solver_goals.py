@@ -17,9 +17,15 @@
    ``support-search``, ``replicator-newton``, ``replicator-dynamics`` (on the first ``--dynamics-games``;
    all through ``run_solver``) and, where installed, Gambit ``ipa`` (the time of its call alone).
 
+5. **All equilibria, 2 players**: ``vertex-enumeration`` against Gambit ``enummixed`` (up to 12x12) and
+   QuantEcon's ``vertex_enumeration`` on ``--all-games`` seeded random n x n games for n = 4 ... 16 and
+   degenerate ones with tied integer costs (n <= 10): median time, equilibria found, and how many of
+   ours each misses.
+
 Usage::
 
-    python benchmarks/solver_goals.py [--games 20] [--repeats 7] [--n-player-games 100] [--dynamics-games 20]
+    python benchmarks/solver_goals.py [--games 20] [--repeats 7] [--n-player-games 100]
+        [--dynamics-games 20] [--all-games 3] [--limit 5] [--only SECTION]
 """
 
 from __future__ import annotations
@@ -143,11 +149,44 @@ def contractions(repeats: int) -> None:
         print(f"| {label} | {now * 1e6:.1f} | {before * 1e6:.1f} | {before / now:.1f} |", flush=True)
 
 
-def n_player(host, games: int, dynamics_games: int) -> None:
+def _gambit_ipa_in_child(game: MetaGame, limit: float):
+    """Gambit ``ipa`` in a forked process, timed inside it; ``(limit, None)`` if it does not return in time.
+
+    ``ipa`` cannot be interrupted and runs for minutes on some seeded games, so it gets the limit the
+    egtakit solvers get; the child's own clock times the call, so the fork costs Gambit nothing.
+    """
+    import multiprocessing
+
+    def child(connection) -> None:
+        import pygambit
+
+        gambit_game = pygambit.Game.from_arrays(*[-game.costs[..., i] for i in range(game.num_players)])
+        start = time.perf_counter()
+        profile = pygambit.nash.ipa_solve(gambit_game).equilibria[0]
+        seconds = time.perf_counter() - start
+        connection.send((seconds, [[float(profile[s]) for s in p.strategies] for p in gambit_game.players]))
+
+    context = multiprocessing.get_context("fork")
+    receive, send = context.Pipe(duplex=False)
+    process = context.Process(target=child, args=(send,), daemon=True)
+    process.start()
+    try:
+        if not receive.poll(limit):
+            return limit, None
+        seconds, mixed = receive.recv()
+        return seconds, [np.array(x) for x in mixed]
+    finally:
+        if process.is_alive():
+            process.kill()
+        process.join()
+
+
+def n_player(host, games: int, dynamics_games: int, limit: float) -> None:
     """Per method: how often it reaches regret <= 1e-8 of the cost range, and its median time per game.
 
     ``support-search``, ``replicator-newton`` and Gambit ``ipa`` run on ``games`` seeded games each;
-    plain ``replicator-dynamics`` (seconds per game) on the first ``dynamics_games`` of them.
+    plain ``replicator-dynamics`` (seconds per game) on the first ``dynamics_games`` of them; each egtakit
+    run under a time limit of ``limit`` seconds (the iterative methods spend it all where they fail).
     """
     try:
         import pygambit
@@ -165,7 +204,7 @@ def n_player(host, games: int, dynamics_games: int) -> None:
             names = ["support-search", "replicator-newton"] + (["replicator-dynamics"] if seed < dynamics_games else [])
             for name in names:
                 start = time.perf_counter()
-                result = run_solver(host.solver(name), game, seed=0, time_limit=30)
+                result = run_solver(host.solver(name), game, seed=0, time_limit=limit)
                 seconds = time.perf_counter() - start
                 best = min((e.regret for e in result.equilibria), default=float("inf")) / game.cost_scale
                 rows.setdefault(f"egtakit {name}", []).append((seconds, best))
@@ -175,14 +214,10 @@ def n_player(host, games: int, dynamics_games: int) -> None:
                     counts = classes.setdefault(label, {})
                     counts[kind] = counts.get(kind, 0) + 1
             if pygambit is not None:
-                gambit_game = pygambit.Game.from_arrays(*[-game.costs[..., i] for i in range(len(shape))])
-                start = time.perf_counter()
-                profile = pygambit.nash.ipa_solve(gambit_game).equilibria[0]
-                seconds = time.perf_counter() - start
-                mixed = [np.array([float(profile[s]) for s in p.strategies]) for p in gambit_game.players]
+                seconds, mixed = _gambit_ipa_in_child(game, limit)
                 try:
                     regret = game.regret([np.clip(x, 0, None) / np.clip(x, 0, None).sum() for x in mixed])
-                except EgtaError:
+                except (EgtaError, TypeError):  # TypeError: stopped at the limit, no answer
                     regret = float("inf")
                 rows.setdefault("Gambit ipa", []).append((seconds, regret / game.cost_scale))
         for name, results in rows.items():
@@ -201,19 +236,127 @@ def n_player(host, games: int, dynamics_games: int) -> None:
         print(f"support-search on {label}: the class that held the equilibrium — {shown}")
 
 
+def _distinct(points: list[np.ndarray], tolerance: float = 1e-6) -> list[np.ndarray]:
+    kept: list[np.ndarray] = []
+    for p in points:
+        if not any(np.abs(p - q).max() <= tolerance for q in kept):
+            kept.append(p)
+    return kept
+
+
+def all_equilibria(host, games: int) -> None:
+    """Every extreme equilibrium of 2-player games: egtakit vertex-enumeration, Gambit enummixed, QuantEcon.
+
+    Per size, ``games`` seeded random n x n games (costs normal) and, up to 10 x 10, as many degenerate
+    ones (integer costs 0..2, many ties); median time per game; per contestant the distinct equilibria
+    found in all (within 1e-6; Gambit lists some twice on degenerate games), how many of ours it missed
+    and how many of its own we missed. egtakit's time is shown for the solver's call and through
+    ``run_solver`` (which validates, scores and de-duplicates).
+    """
+    try:
+        import pygambit
+    except ImportError:
+        pygambit = None
+    try:
+        from quantecon.game_theory import NormalFormGame, Player, vertex_enumeration
+    except ImportError:
+        NormalFormGame = None
+    solver = host.solver("vertex-enumeration")
+    solver.prepare()
+    if NormalFormGame is not None:  # compile QuantEcon's numba code outside the timings
+        vertex_enumeration(NormalFormGame(np.random.default_rng(0).normal(size=(3, 3, 2))))
+    print()
+    print(
+        "| games | contestant | median time per game [ms] | distinct equilibria | of ours missed | "
+        "of theirs we missed | time / egtakit (solve) |"
+    )
+    print("|---|---|---:|---:|---:|---:|---:|")
+    ours_name = "egtakit vertex-enumeration (solve)"
+    for n in (4, 6, 8, 10, 12, 14, 16):
+        for kind in ("random", "tied") if n <= 10 else ("random",):
+            times: dict[str, list[float]] = {}
+            found: dict[str, int] = {}
+            missed: dict[str, int] = {}
+            extra: dict[str, int] = {}
+            for seed in range(games):
+                rng = np.random.default_rng([14, n, seed, kind == "tied"])
+                tied = rng.integers(0, 3, size=(n, n, 2)).astype(float)
+                game = MetaGame(tied if kind == "tied" else rng.normal(size=(n, n, 2)))
+                A, B = game.payoffs[..., 0], game.payoffs[..., 1]
+                start = time.perf_counter()
+                ours = run_solver(solver, game, time_limit=60)
+                times.setdefault("egtakit vertex-enumeration (run_solver)", []).append(time.perf_counter() - start)
+                points = [np.concatenate(e.strategies) for e in ours.equilibria]
+                judged = "egtakit vertex-enumeration (run_solver)"
+                found[judged] = found.get(judged, 0) + len(points)
+
+                def egtakit(game=game):
+                    return [np.concatenate(p) for p in solver.solve(game, seed=0, deadline=None).profiles]
+
+                contestants = {ours_name: egtakit}
+                if pygambit is not None and n <= 12:
+                    gambit_game = pygambit.Game.from_arrays(A, B)
+
+                    def gambit(g=gambit_game):
+                        result = pygambit.nash.enummixed_solve(g, rational=False).equilibria
+                        return [
+                            np.concatenate([[float(p[s]) for s in player.strategies] for player in g.players])
+                            for p in result
+                        ]
+
+                    contestants["Gambit enummixed"] = gambit
+                if NormalFormGame is not None:
+                    qe_game = NormalFormGame((Player(A), Player(B.T)))
+                    contestants["QuantEcon vertex_enumeration"] = lambda g=qe_game: [
+                        np.concatenate(pair) for pair in vertex_enumeration(g)
+                    ]
+                for name, call in contestants.items():
+                    start = time.perf_counter()
+                    try:
+                        theirs = call()
+                    except Exception:  # e.g. qhull refusing a degenerate polytope: nothing found
+                        theirs = []
+                    times.setdefault(name, []).append(time.perf_counter() - start)
+                    theirs = _distinct(theirs)
+                    found[name] = found.get(name, 0) + len(theirs)
+                    lost = sum(not any(np.abs(p - q).max() <= 1e-6 for q in theirs) for p in points)
+                    missed[name] = missed.get(name, 0) + lost
+                    more = sum(not any(np.abs(p - q).max() <= 1e-6 for q in points) for p in theirs)
+                    extra[name] = extra.get(name, 0) + more
+            base = statistics.median(times[ours_name])
+            for name, values in times.items():
+                median = statistics.median(values)
+                counts = (
+                    f"{found[name]} | {missed[name]} | {extra[name]}" if name in missed else f"{found[name]} | - | -"
+                )
+                print(
+                    f"| {n}x{n} {kind} ({games}) | {name} | {median * 1e3:.2f} | {counts} | {median / base:.2f} |",
+                    flush=True,
+                )
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--games", type=int, default=20)
     parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument("--n-player-games", type=int, default=100, help="seeded games per N-player shape")
     parser.add_argument("--dynamics-games", type=int, default=20, help="of those, how many plain dynamics runs on")
+    parser.add_argument("--all-games", type=int, default=3, help="seeded games per size for all equilibria")
+    parser.add_argument("--limit", type=float, default=5.0, help="time limit per N-player solve [s]")
+    parser.add_argument("--only", choices=["one", "common", "contractions", "n-player", "all"], help="one section")
     args = parser.parse_args()
     warnings.simplefilter("ignore", RuntimeWarning)  # nashpy's overflowing tableaux
     host = load_plugins(strict=True)
-    one_equilibrium(host, args.games, args.repeats)
-    common_path(host, args.repeats)
-    contractions(args.repeats)
-    n_player(host, args.n_player_games, args.dynamics_games)
+    sections = {
+        "one": lambda: one_equilibrium(host, args.games, args.repeats),
+        "common": lambda: common_path(host, args.repeats),
+        "contractions": lambda: contractions(args.repeats),
+        "n-player": lambda: n_player(host, args.n_player_games, args.dynamics_games, args.limit),
+        "all": lambda: all_equilibria(host, args.all_games),
+    }
+    for name, section in sections.items():
+        if args.only in (None, name):
+            section()
     return 0
 
 

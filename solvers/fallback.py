@@ -48,24 +48,26 @@ class PureThenReplicator:
 
 
 class PureThenExact:
-    """All pure equilibria when any exist; otherwise one exact equilibrium (Lemke–Howson, 2 players).
+    """All pure equilibria when any exist; otherwise one exact equilibrium (Lemke–Howson or support search).
 
     A 2-player game without a pure equilibrium gets Lemke–Howson from label 0 — exact (regret
-    ~1e-15 of the cost range) and deterministic, in microseconds; with more players replicator
-    dynamics runs, as in ``pure-then-replicator``.
+    ~1e-15 of the cost range) and deterministic, in microseconds; with more players
+    ``support-search`` runs (small supports solved in closed form, exact; replicator-newton where
+    no small support holds an equilibrium).
     """
 
     name = "pure-then-exact"
-    summary = "every pure equilibrium if the game has one, else Lemke-Howson (2 players) or replicator dynamics"
+    summary = "every pure equilibrium if the game has one, else Lemke-Howson (2 players) or support search (3+)"
     requirement = "any complete game"
     checks_deadline = True
 
-    def __init__(self, **replicator_parameters) -> None:
+    def __init__(self, **fallback_parameters) -> None:
         from .lemke_howson import LemkeHowson
+        from .support_search import SupportSearch
 
         self.pure = PureEquilibria()
         self.exact = LemkeHowson()
-        self.replicator = ReplicatorDynamics(**replicator_parameters)
+        self.search = SupportSearch(**fallback_parameters)
 
     def supports(self, game: MetaGame) -> bool:
         """Applies to every complete game."""
@@ -78,14 +80,14 @@ class PureThenExact:
     def solve(self, game: MetaGame, *, seed: int = 0, deadline: float | None = None) -> SolverOutput:
         """Pure equilibria, or the fallback's answer with a note saying which ran."""
         output = self.pure.solve(game, seed=seed, deadline=deadline)
-        if not output.is_empty:
+        if not output.is_empty or game.num_players == 1:
             return output
         if self.exact.supports(game):
             fallback = self.exact.solve(game, seed=seed, deadline=deadline)
             fallback.notes.insert(0, "no pure equilibrium: Lemke-Howson was used")
         else:
-            fallback = self.replicator.solve(game, seed=seed, deadline=deadline)
-            fallback.notes.insert(0, "no pure equilibrium: replicator dynamics was used")
+            fallback = self.search.solve(game, seed=seed, deadline=deadline)
+            fallback.notes.insert(0, "no pure equilibrium: support search was used")
         return fallback
 
 

@@ -181,7 +181,7 @@ pure_then_replicator = LazySolvers(
             "pure-then-exact",
             "fallback",
             "PureThenExact",
-            "every pure equilibrium if the game has one, else Lemke-Howson (2 players) or replicator dynamics",
+            "every pure equilibrium if the game has one, else Lemke-Howson (2 players) or support search (3+)",
         ),
         _entry(
             "pure-or-least-regret",

@@ -270,13 +270,15 @@ def extreme_equilibria(
     degenerate = bool((count_p > m).any() or (count_q > n).any())
     if not len(vertices_p) or not len(vertices_q):
         return [], degenerate, complete
-    out = []
-    for i, j in _matching_pairs(labels_p, labels_q, m, n):
-        x, y = vertices_p[i], vertices_q[j]
-        out.append((x / x.sum(), y / y.sum()))
-    # smallest supports first, then by the supports' strategies: an order that does not depend on the walk
-    out.sort(key=lambda pair: (sum(int((z > 0).sum()) for z in pair), *(tuple(np.flatnonzero(z > 0)) for z in pair)))
-    return out, degenerate, complete
+    pairs = _matching_pairs(labels_p, labels_q, m, n)
+    xs, ys = vertices_p[pairs[:, 0]], vertices_q[pairs[:, 1]]
+    # smallest supports first, then by the supports (as bit masks): an order that does not depend on the walk
+    support_x, support_y = (xs > 0) @ (1 << np.arange(m)), (ys > 0) @ (1 << np.arange(n))
+    sizes = (xs > 0).sum(axis=1) + (ys > 0).sum(axis=1)
+    order = np.lexsort((support_y, support_x, sizes))
+    xs = xs[order] / xs[order].sum(axis=1, keepdims=True)
+    ys = ys[order] / ys[order].sum(axis=1, keepdims=True)
+    return list(zip(xs, ys, strict=True)), degenerate, complete
 
 
 def _matching_pairs(labels_p: np.ndarray, labels_q: np.ndarray, m: int, n: int) -> np.ndarray:
@@ -307,7 +309,11 @@ def _matching_pairs(labels_p: np.ndarray, labels_q: np.ndarray, m: int, n: int) 
             pairs.append(found[:, ::-1] if swap else found)
     if not pairs:
         return np.zeros((0, 2), dtype=np.int64)
-    return np.unique(np.concatenate(pairs), axis=0)
+    if len(pairs) == 1:  # complementary pairs only: each found once
+        return pairs[0]
+    found = np.concatenate(pairs)
+    _, first = np.unique(found[:, 0] * len(labels_q) + found[:, 1], return_index=True)
+    return found[first]
 
 
 def is_degenerate(game: MetaGame) -> bool:

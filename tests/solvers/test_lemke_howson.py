@@ -97,11 +97,11 @@ def test_bad_label_and_option_are_refused():
         lh.LemkeHowson(labels="some")
 
 
-def test_pure_then_exact_falls_back_to_lemke_howson_then_replicator():
+def test_pure_then_exact_falls_back_to_lemke_howson_then_support_search():
     result = run_solver(HOST.solver("pure-then-exact"), matching_pennies())
     assert result.status == "ok" and "Lemke-Howson" in result.notes[0]
     assert result.equilibria[0].regret <= 1e-12
     assert [e.pure_profile() for e in run_solver(HOST.solver("pure-then-exact"), battle_of_sexes()).equilibria]
-    three = MetaGame(np.random.default_rng(0).uniform(0, 1, size=(2, 2, 2, 3)))
+    three = MetaGame(np.random.default_rng([5, 3, 2, 143]).normal(size=(2, 2, 2, 3)))  # no pure equilibrium
     out = run_solver(HOST.solver("pure-then-exact"), three, seed=0)
-    assert out.equilibria
+    assert out.status == "ok" and "support search" in out.notes[0] and out.equilibria[0].regret <= 1e-12
