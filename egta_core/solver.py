@@ -339,6 +339,9 @@ def _stack_valid(game: MetaGame, profiles: Sequence[Sequence[np.ndarray]]) -> tu
                 raise ValueError
             stacked.append(x)
         shaped = list(range(len(profiles)))
+        quick = _all_valid(stacked)
+        if quick is not None:  # every profile valid: checked with a handful of calls for all players at once
+            return quick, []
     except (ValueError, TypeError):
         shaped = []
         for k, profile in enumerate(profiles):
@@ -379,6 +382,26 @@ def _stack_valid(game: MetaGame, profiles: Sequence[Sequence[np.ndarray]]) -> tu
             x /= x.sum(axis=1, keepdims=True)
         out.append(x)
     return out, [reasons[k] for k in sorted(reasons)]
+
+
+def _all_valid(stacked: list[np.ndarray]) -> list[np.ndarray] | None:
+    """The arrays, clipped and renormalised, if every row of every player is valid; else None."""
+    flat = np.concatenate(stacked, axis=1) if len(stacked) > 1 else stacked[0]
+    if not flat.size or not np.isfinite(flat).all():
+        return None
+    lowest = float(flat.min())
+    starts = np.cumsum([0, *(x.shape[1] for x in stacked[:-1])])
+    sums = np.add.reduceat(flat, starts, axis=1)
+    if lowest < -NEGATIVE_TOLERANCE or float(np.abs(sums - 1.0).max()) > SUM_TOLERANCE:
+        return None
+    if lowest >= 0 and not (sums != 1.0).any():
+        return stacked
+    out = []
+    for x in stacked:
+        x = np.clip(x, 0.0, None)
+        x /= x.sum(axis=1, keepdims=True)
+        out.append(x)
+    return out
 
 
 def score_profiles(
