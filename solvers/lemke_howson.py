@@ -42,8 +42,13 @@ PIVOT_TOLERANCE = 1e-12
 
 
 @njit(cache=True)
-def _leaving_row(tableau, column, lex_start, lex_count, tolerance):  # pragma: no cover - compiled
-    """The lexicographic minimum-ratio row of ``column`` (-1 if the column has no positive entry)."""
+def leaving_row(tableau, column, lex_start, lex_count, tolerance):  # pragma: no cover - compiled
+    """The lexicographic minimum-ratio row of ``column`` (-1 if the column has no positive entry).
+
+    Ratios of the last column (right-hand side) to ``column``; ties broken by the columns
+    ``lex_start .. lex_start + lex_count - 1`` (the basis inverse's), entries and differences at or below
+    ``tolerance`` counting as zero. Shared with vertex enumeration's walk.
+    """
     rows, width = tableau.shape
     rhs = width - 1
     best = -1
@@ -121,12 +126,12 @@ def _walk(A, B, label, max_pivots, tolerance):  # pragma: no cover - compiled
     while pivots < max_pivots:
         pivots += 1
         if in_p:
-            row = _leaving_row(p_tableau, entering, m, n, tolerance)
+            row = leaving_row(p_tableau, entering, m, n, tolerance)
             if row < 0:
                 return x, y, -1
             leaving = _pivot(p_tableau, p_basis, row, entering)
         else:
-            row = _leaving_row(q_tableau, entering, 0, m, tolerance)
+            row = leaving_row(q_tableau, entering, 0, m, tolerance)
             if row < 0:
                 return x, y, -1
             leaving = _pivot(q_tableau, q_basis, row, entering)

@@ -45,12 +45,13 @@ from egta_core.game import MetaGame
 from egta_core.jit import COMPILED, njit  # noqa: F401 - COMPILED: whether the walk is compiled
 from egta_core.solver import SolverOutput
 
+from .lemke_howson import leaving_row
+
 #: Tightness tolerance on the rescaled polytopes (a label is a constraint within this of tight).
 TOLERANCE = 1e-9
-#: A tableau entry at or below this is no pivot.
+#: A tableau entry at or below this is no pivot, and ratios closer than this are a tie (broken
+#: lexicographically).
 PIVOT = 1e-12
-#: Ratios closer than this are a tie (broken lexicographically).
-TIE = 1e-12
 #: Bases processed per compiled call between two looks at the deadline.
 SLICE = 256
 #: Bases walked per polytope at most (memory: ~(m + n + 2) * 8 bytes each).
@@ -68,32 +69,6 @@ def _rescale(matrix: np.ndarray) -> np.ndarray:
     if high - low <= 1e-15:
         return np.ones_like(matrix)
     return 1.0 + (matrix - low) / (high - low)
-
-
-@njit(cache=True)
-def _leaving_row(tableau: np.ndarray, column: int, k: int, rows: int) -> int:
-    """The row leaving when ``column`` enters: least ratio, ties broken lexicographically by ``B^-1``'s rows."""
-    best = -1
-    for r in range(rows):
-        a = tableau[r, column]
-        if a <= PIVOT:
-            continue
-        if best < 0:
-            best = r
-            continue
-        b = tableau[best, column]
-        mine, theirs = tableau[r, -1] / a, tableau[best, -1] / b
-        if mine < theirs - TIE:
-            best = r
-        elif mine <= theirs + TIE:  # a tie: compare the rows of B^-1 (the slack columns), scaled alike
-            for c in range(k, k + rows):
-                mine, theirs = tableau[r, c] / a, tableau[best, c] / b
-                if mine < theirs - TIE:
-                    best = r
-                    break
-                if mine > theirs + TIE:
-                    break
-    return best
 
 
 @njit(cache=True)
@@ -138,7 +113,7 @@ def _walk(tight, bases, keys, points, table, count, head, steps, max_bases):
         for entering in range(k + rows):
             if in_basis[entering]:
                 continue
-            row = _leaving_row(tableau, entering, k, rows)
+            row = leaving_row(tableau, entering, k, rows, PIVOT)  # ties broken by B^-1's rows
             if row < 0:
                 continue
             key = (keys[head] & ~(np.int64(1) << basis[row])) | (np.int64(1) << entering)
