@@ -113,6 +113,10 @@ def common_path(host, repeats: int) -> None:
     print("| robots | profiles | raw pure-equilibria solve [ms] | run_solver [ms] | run_solver / raw |")
     print("|---:|---:|---:|---:|---:|")
     solver = host.solver("pure-equilibria")
+    from egta_core.pure_scoring import compiled_kernel
+
+    scorer = "compiled (numba loaded)" if compiled_kernel() is not None else "numpy (numba not loaded)"
+    print(f"pure-profile scorer: {scorer}")
     for robots in (2, 3, 4):
         domain = CollaborativeTransport(robots=robots)
         game = build_domain_metagame(domain, domain.initial_state(), k=3, steps_per_role=33)

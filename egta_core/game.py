@@ -23,6 +23,7 @@ import numpy as np
 
 from egta_core.convention import payoffs_from_costs
 from egta_core.errors import IncompleteGameError, InvalidProfileError
+from egta_core.pure_scoring import flat_strides, score_rows
 from egta_core.samples import Samples
 
 MixedProfile = Sequence[np.ndarray]
@@ -116,7 +117,7 @@ class MetaGame:
         self._costs = _readonly(costs)
         self._missing = missing
         self._scale: float | None = None
-        self._deviation_plan: tuple[np.ndarray, ...] | None = None
+        self._strides: np.ndarray | None = None
         self._missing.flags.writeable = False
         self._complete = not bool(missing.any())
         self.players: tuple[str, ...] = players
@@ -361,9 +362,13 @@ class MetaGame:
         -------
         costs, regrets : numpy.ndarray
             Each ``(K, N)``: every player's cost at the profile, and what it saves by its best
-            unilateral deviation (>= 0). The deviations of all players are gathered in one indexing
-            operation over the flat cost tensor, so the cost does not grow with ``N`` beyond the
-            ``sum |S_i|`` deviations per profile.
+            unilateral deviation (>= 0). The ``sum |S_i|`` deviations of each row are gathered from the
+            flat cost tensor in one pass (:func:`egta_core.pure_scoring.score_rows`).
+
+        Raises
+        ------
+        InvalidProfileError
+            When ``rows`` is not ``(K, N)`` integers naming strategies of the game.
 
         Examples
         --------
@@ -374,22 +379,24 @@ class MetaGame:
         [[1.0, 1.0], [0.0, 0.0]]
         """
         self.require_complete("scoring pure profiles")
-        players = self.num_players
-        if self._deviation_plan is None:
-            shape = self.shape
-            strides = np.array([int(np.prod(shape[i + 1 :])) for i in range(players)], dtype=np.int64)
-            owner = np.repeat(np.arange(players), shape)  # which player each deviation column belongs to
-            choice = np.concatenate([np.arange(n) for n in shape])  # the strategy it switches to
-            starts = np.concatenate([[0], np.cumsum(shape)[:-1]]).astype(np.int64)
-            self._deviation_plan = (strides, owner, strides[owner], choice * strides[owner] * players + owner, starts)
-        strides, owner, owner_stride, offset, starts = self._deviation_plan
-        base = rows @ strides  # each profile's flat index
-        flat = self._costs.reshape(-1)
-        # a deviation's flat cost index: the profile with the owner's strategy replaced, times N, plus the owner
-        index = (base * players)[:, None] - rows[:, owner] * (owner_stride * players) + offset
-        best = np.minimum.reduceat(flat[index], starts, axis=1)
-        costs = self._costs.reshape(-1, players)[base]
-        return costs, np.maximum(costs - best, 0.0)
+        rows = np.asarray(rows)
+        if rows.ndim != 2 or rows.shape[1] != self.num_players or (rows.size and rows.dtype.kind not in "iu"):
+            raise InvalidProfileError(
+                f"pure rows must be integers of shape (K, {self.num_players}), not {rows.dtype} {rows.shape}"
+            )
+        if rows.size and (rows.min() < 0 or (rows.max(axis=0) >= self.shape).any()):
+            raise InvalidProfileError(f"a pure row names a strategy outside the game's {list(self.shape)}")
+        costs, regrets, _ = score_rows(self._costs, self.flat_strides, rows)
+        return costs, regrets
+
+    @property
+    def flat_strides(self) -> np.ndarray:
+        """Each player's stride in the raveled (row-major) profile index, read-only (computed once)."""
+        if self._strides is None:
+            strides = flat_strides(self.shape)
+            strides.flags.writeable = False
+            self._strides = strides
+        return self._strides
 
     @property
     def cost_scale(self) -> float:

@@ -26,12 +26,11 @@ so every solver is compared on the same footing.
 from __future__ import annotations
 
 import dataclasses
-import itertools
 import multiprocessing
 import time
 import traceback
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import MISSING, dataclass, field, fields
 from typing import Literal, Protocol, runtime_checkable
 
 import numpy as np
@@ -40,6 +39,7 @@ from egta_core.concepts import NASH
 from egta_core.contracts import DeclaresConcept, Preparable, SolutionConcept, SolvesRoleSymmetric, implements
 from egta_core.errors import EgtaError, InvalidProfileError
 from egta_core.game import MetaGame
+from egta_core.pure_scoring import score_rows
 from egta_core.rsgame import RoleSymmetricGame
 
 #: What :attr:`SolverResult.status` may be.
@@ -445,29 +445,55 @@ def _equilibria(
     else:
         gaps = [float(concept.gap(game, [x[k] for x in owned])) for k in range(len(worst))]
     return [
-        Equilibrium(strategies, cost, regret, largest, gap)
+        _scored(strategies, cost, regret, largest, gap)
         for strategies, cost, regret, largest, gap in zip(
             zip(*owned, strict=True), costs, regrets, worst, gaps, strict=True
         )
     ]
 
 
+_EQUILIBRIUM_DEFAULTS = {f.name: f.default for f in fields(Equilibrium) if f.default is not MISSING}
+
+
+def _scored(
+    strategies: tuple[np.ndarray, ...], costs: np.ndarray, regrets: np.ndarray, regret: float, gap: float
+) -> Equilibrium:
+    """``Equilibrium(strategies, costs, regrets, regret, gap)`` without the frozen dataclass's per-field
+    ``object.__setattr__`` (a quarter of the time; many answers are scored per replan)."""
+    equilibrium = object.__new__(Equilibrium)
+    state = equilibrium.__dict__
+    state.update(_EQUILIBRIUM_DEFAULTS)
+    state["strategies"] = strategies
+    state["costs"] = costs
+    state["player_regrets"] = regrets
+    state["regret"] = regret
+    state["concept_gap"] = gap
+    return equilibrium
+
+
 def _valid_pure(game: MetaGame, pure: np.ndarray | None) -> tuple[np.ndarray, list[str]]:
     """The rows of :attr:`SolverOutput.pure` that name a strategy of every player, and a reason per bad row."""
     players = game.num_players
-    empty = np.empty((0, players), dtype=np.int64)
     if pure is None:
-        return empty, []
-    array = np.asarray(pure)
+        return np.empty((0, players), dtype=np.int64), []
+    array = pure if isinstance(pure, np.ndarray) else np.asarray(pure)
     if array.ndim != 2 or array.shape[1] != players:
-        return empty, [f"the pure answers have shape {array.shape}, not (K, {players})"]
+        return np.empty((0, players), dtype=np.int64), [
+            f"the pure answers have shape {array.shape}, not (K, {players})"
+        ]
     if array.dtype.kind not in "iu":
         if array.dtype.kind != "f" or not np.isfinite(array).all() or (array != np.round(array)).any():
-            return empty, ["the pure answers are not whole strategy indices"]
+            return np.empty((0, players), dtype=np.int64), ["the pure answers are not whole strategy indices"]
         array = array.astype(np.int64)
-    if not len(array) or (array.min() >= 0 and (array < game.shape).all()):  # the usual case: two reductions
+    # the usual case in one comparison: as unsigned integers, negative indices are huge
+    if array.dtype.kind == "u" or array.dtype.itemsize not in (1, 2, 4, 8):
+        within = (array >= 0) & (array < np.asarray(game.shape))
+    else:
+        unsigned = np.dtype(f"u{array.dtype.itemsize}")
+        within = array.view(unsigned) < np.asarray(game.shape, dtype=unsigned)
+    if within.all():
         return array, []
-    bad = ((array < 0) | (array >= np.array(game.shape))).any(axis=1)
+    bad = ~within.all(axis=1)
     reasons = [
         f"pure answer {k}: {array[k].tolist()} names a strategy outside the game's {list(game.shape)}"
         for k in np.flatnonzero(bad)
@@ -476,21 +502,20 @@ def _valid_pure(game: MetaGame, pure: np.ndarray | None) -> tuple[np.ndarray, li
 
 
 def _score_pure_rows(game: MetaGame, rows: np.ndarray, concept: SolutionConcept) -> list[Equilibrium]:
-    """Score validated pure rows: repeated rows merged (the first kept), one-hot strategies built at once."""
-    count = len(rows)
-    if count > 1:
+    """Score validated pure rows: repeated rows merged (the first kept), all scored in one pass."""
+    if len(rows) > 1:
         first: dict[tuple[int, ...], int] = {}
         for k, key in enumerate(map(tuple, rows.tolist())):
             first.setdefault(key, k)
-        if len(first) < count:
+        if len(first) < len(rows):
             rows = rows[list(first.values())]
-            count = len(rows)
-    costs, regrets = game.pure_scores(rows)
-    shape = game.shape
-    starts = [0, *itertools.accumulate(shape[:-1])]
-    hot = np.zeros((count, sum(shape)))
-    hot[np.arange(count)[:, None], rows + starts] = 1.0
-    owned = [hot[:, start : start + n] for start, n in zip(starts, shape, strict=True)]
+    costs, regrets, hot = score_rows(game.costs, game.flat_strides, rows, one_hot=True)
+    assert hot is not None  # asked for
+    start = 0
+    owned = []
+    for n in game.shape:
+        owned.append(hot[:, start : start + n])
+        start += n
     return _equilibria(game, owned, costs, regrets, concept)
 
 

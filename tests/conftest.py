@@ -157,3 +157,4 @@ def pytest_sessionstart(session):
 
     LemkeHowson().prepare()
     VertexEnumeration().prepare()
+    MetaGame(np.zeros((2, 2, 2))).pure_scores(np.zeros((1, 2), dtype=np.int64))  # numba is loaded now

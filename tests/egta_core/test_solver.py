@@ -1,3 +1,4 @@
+import dataclasses
 import time
 
 import numpy as np
@@ -251,3 +252,25 @@ def test_pure_scores_match_player_regrets():
         for k, row in enumerate(rows.tolist()):
             np.testing.assert_allclose(regrets[k], game.player_regrets(tuple(row)), rtol=0, atol=1e-15)
             np.testing.assert_array_equal(costs[k], game.costs[tuple(row)])
+
+
+@pytest.mark.parametrize("dtype", [np.int8, np.int32, np.int64, np.uint8, np.uint64])
+def test_pure_rows_of_any_integer_type_are_range_checked(pd_game, dtype):
+    rows = np.array([[1, 1], [0, 3], [0, 0]], dtype=dtype)
+    if np.dtype(dtype).kind == "i":
+        rows[1, 0] = -1
+    result = run_solver(PureRows(rows), pd_game)
+    assert [e.pure_profile() for e in result.equilibria] == [(1, 1), (0, 0)]
+    dropped = [note for note in result.notes if "invalid profile(s), dropped" in note]
+    assert len(dropped) == 1 and "pure answer 1" in dropped[0] and "outside the game's [2, 2]" in dropped[0]
+
+
+def test_scored_answers_are_ordinary_equilibria(pd_game):
+    answer = run_solver(PureRows([[1, 1]]), pd_game).equilibria[0]
+    built = Equilibrium(answer.strategies, answer.costs, answer.player_regrets, answer.regret, answer.concept_gap)
+    for field in dataclasses.fields(Equilibrium):
+        a, b = getattr(answer, field.name), getattr(built, field.name)
+        assert a is b or (isinstance(a, float) and np.isnan(a) and np.isnan(b)), field.name
+    assert dataclasses.replace(answer, full_regret=1.0).full_regret == 1.0
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        answer.regret = 1.0  # type: ignore[misc]

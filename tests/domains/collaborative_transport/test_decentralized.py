@@ -50,12 +50,16 @@ def _robot(player: int, seed: int, mode: str, solver: str, parameters: dict, sea
 class RemoteRobot:
     """The world's handle on one robot process: ``robot(state, step) -> role`` (what run_episode calls)."""
 
-    def __init__(self, connection) -> None:
+    def __init__(self, connection, process) -> None:
         self.connection = connection
+        self.process = process
         self.log: dict[int, tuple[int, tuple[bool, tuple[int, ...]] | None]] = {}
 
     def __call__(self, state: np.ndarray, step: int) -> int:
         self.connection.send((state.tolist(), step))
+        while not self.connection.poll(1.0):  # a robot that died (e.g. a failed import) fails the test, not hangs it
+            if not self.process.is_alive():
+                raise RuntimeError(f"robot process exited with code {self.process.exitcode} at step {step}")
         role, selected = self.connection.recv()
         self.log[step] = (role, selected)
         return role
@@ -71,14 +75,19 @@ def _run(mode: str, solver: str, seeds: tuple[int, ...], parameters: dict | None
     ]
     for process in processes:
         process.start()
-    robots = [RemoteRobot(parent) for parent, _ in pipes]
+    for _, child in pipes:
+        child.close()  # the robot holds its end; the world keeps only its own
+    robots = [RemoteRobot(parent, process) for (parent, _), process in zip(pipes, processes, strict=True)]
     try:
         episode = run_episode(
             CollaborativeTransport(**parameters), robots, horizon=100, steps_per_role=SETTINGS[mode][1]
         )
     finally:
         for parent, _ in pipes:
-            parent.send(None)
+            try:
+                parent.send(None)
+            except OSError:  # that robot is gone already; the error that ended the run is the one to see
+                pass
         for process in processes:
             process.join(timeout=30)
     return episode, robots
