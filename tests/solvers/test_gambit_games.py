@@ -35,8 +35,16 @@ def test_pure_equilibria_match_gambit_enumpure(name):
     assert len(result.equilibria) == len({tuple(p) for p in map(tuple, points(gambit_answers(name)["enumpure"]))})
 
 
-@pytest.mark.parametrize("name", TWO_PLAYER)
-@pytest.mark.parametrize("solver", ["vertex-enumeration", "nashpy-vertex-enumeration"])
+#: nashpy's own enumerations take ~15 s each on this 8x8 role-sequence game; our adapters to them are
+#: checked on every other game (egtakit's solvers on all of them)
+SLOW_FOR_NASHPY = {"roleseq_8x8"}
+
+
+@pytest.mark.parametrize(
+    ("name", "solver"),
+    [(name, "vertex-enumeration") for name in TWO_PLAYER]
+    + [(name, "nashpy-vertex-enumeration") for name in TWO_PLAYER if name not in SLOW_FOR_NASHPY],
+)
 def test_vertex_enumeration_matches_gambit_enummixed_exactly(name, solver):
     result = run_solver(HOST.solver(solver), load_game(GAMBIT_DIR / f"{name}.nfg"), time_limit=60)
     covered, extra = same_set(found_points(result), points(gambit_answers(name)["enummixed"]))
@@ -45,7 +53,7 @@ def test_vertex_enumeration_matches_gambit_enummixed_exactly(name, solver):
     assert all(e.regret <= 1e-9 for e in result.equilibria)
 
 
-@pytest.mark.parametrize("name", TWO_PLAYER)
+@pytest.mark.parametrize("name", [name for name in TWO_PLAYER if name not in SLOW_FOR_NASHPY])
 def test_nashpy_support_enumeration_is_right_or_says_the_game_is_degenerate(name):
     game = load_game(GAMBIT_DIR / f"{name}.nfg")
     result = run_solver(HOST.solver("nashpy-support-enumeration"), game, time_limit=60)
