@@ -14,7 +14,8 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Sequence
+import time
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -24,7 +25,7 @@ from egta_core.formats import AnyGame, load_game
 from egta_core.game import MetaGame
 from egta_core.plugins import PluginHost, load_plugins
 from egta_core.rsgame import RoleSymmetricGame
-from egta_core.solver import EQUILIBRIUM_TOLERANCE, Solver, SolverResult, run_solver
+from egta_core.solver import EQUILIBRIUM_TOLERANCE, Equilibrium, Solver, SolverResult, run_solver, stream_solver
 
 if TYPE_CHECKING:
     import pandas
@@ -196,8 +197,14 @@ def run_many(
     host: PluginHost | None = None,
     full_game: RoleSymmetricGame | None = None,
     bootstrap: int | None = None,
+    on_answer: Callable[[str, Equilibrium, float], None] | None = None,
 ) -> list[SolverResult]:
-    """Run each solver once (a repeated name runs once); ``None``: every installed solver that supports the game."""
+    """Run each solver once (a repeated name runs once); ``None``: every installed solver that supports the game.
+
+    With ``on_answer``, each answer is passed to ``on_answer(solver name, equilibrium, seconds since that
+    solver started)`` as soon as it is found (:func:`~egta_core.solver.stream_solver`): while the solver
+    runs for those that stream (``vertex-enumeration``), when it returns for the others.
+    """
     host = host or default_host()
     game.require_complete("solving")
     if solvers is None:
@@ -212,12 +219,24 @@ def run_many(
                 continue
             seen.add(key)
             chosen.append(_solver(item, {}, host))
-    return [
-        run_solver(
+    if on_answer is None:
+        return [
+            run_solver(
+                s, game, seed=seed, time_limit=time_limit, tolerance=tolerance, full_game=full_game, bootstrap=bootstrap
+            )
+            for s in chosen
+        ]
+    results = []
+    for s in chosen:
+        stream = stream_solver(
             s, game, seed=seed, time_limit=time_limit, tolerance=tolerance, full_game=full_game, bootstrap=bootstrap
         )
-        for s in chosen
-    ]
+        started = time.perf_counter()
+        for equilibrium in stream:
+            on_answer(s.name, equilibrium, time.perf_counter() - started)
+        assert stream.result is not None  # set when the iteration ends
+        results.append(stream.result)
+    return results
 
 
 #: ``egta solve``'s default for 2-player games: all equilibria only up to this many profiles (12 x 12),

@@ -206,6 +206,12 @@ def _build_parser() -> argparse.ArgumentParser:
         help="refuse a CSV profile given on more than one row (by default repeated rows are samples)",
     )
     solve.add_argument(
+        "--stream",
+        action="store_true",
+        help="print each equilibrium to stderr the moment it is found (vertex-enumeration reports in batches while "
+        "it runs, other solvers when they return), then the usual output",
+    )
+    solve.add_argument(
         "--bootstrap",
         type=_count(0),
         default=None,
@@ -647,6 +653,7 @@ def _command_solve(host: PluginHost, args: argparse.Namespace) -> int:
         host=host,
         full_game=full_game,
         bootstrap=args.bootstrap,
+        on_answer=_answer_printer(game) if args.stream else None,
     )
     status = EXIT_OK if any(r.equilibria for r in results) else EXIT_INCOMPLETE
     if args.format == "json":
@@ -663,6 +670,28 @@ def _command_solve(host: PluginHost, args: argparse.Namespace) -> int:
     if status != EXIT_OK:
         print("egta: no solver produced a profile (see the status and notes above)", file=sys.stderr)
     return status
+
+
+def _answer_printer(game: AnyGame) -> Callable[[str, Any, float], None]:
+    """``egta solve --stream``: one stderr line per answer as it is found."""
+    found: dict[str, int] = {}
+
+    def show(solver: str, equilibrium: Any, seconds: float) -> None:
+        found[solver] = found.get(solver, 0) + 1
+        if equilibrium.counts is not None and isinstance(game, RoleSymmetricGame):
+            shown = [
+                _count_text(equilibrium.counts[game.role_slice(i)], game.strategies[i]) for i in range(game.num_roles)
+            ]
+        else:
+            shown = [_support_text(s, game.strategies[i]) for i, s in enumerate(equilibrium.strategies)]
+        players = " | ".join(f"{p}: {text}" for p, text in zip(game.players, shown, strict=True))
+        print(
+            f"found {solver} #{found[solver]} after {seconds:.3f} s: {players}; max regret {equilibrium.regret:.2e}",
+            file=sys.stderr,
+            flush=True,
+        )
+
+    return show
 
 
 def _load_full_game(path: str, game: AnyGame) -> RoleSymmetricGame:

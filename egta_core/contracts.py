@@ -34,13 +34,14 @@ protocol                    member                               without it
 :class:`Preparable`         ``solver.prepare()``                 nothing is set up before the timed call
 :class:`DeclaresConcept`    ``solver.concept``                   answers are judged as Nash equilibria
 :class:`SolvesRoleSymmetric`  ``solver.solve_role_symmetric(...)``  the solver does not take role-symmetric games
+:class:`StreamsAnswers`     ``solver.solve_stream(...)``         ``stream_solver`` gives its answers at the end
 ==========================  ===================================  ===========================================
 """
 
 from __future__ import annotations
 
 import functools
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal, Protocol, TypeGuard, TypeVar, cast, runtime_checkable
@@ -51,6 +52,7 @@ if TYPE_CHECKING:
     from egta_core.episode import Episode
     from egta_core.game import MetaGame
     from egta_core.rsgame import RoleSymmetricGame
+    from egta_core.solver import SolverOutput
 
 
 @functools.cache
@@ -391,6 +393,23 @@ class DeclaresConcept(Protocol):
 
 
 @runtime_checkable
+class StreamsAnswers(Protocol):
+    """Optional on a solver: it reports its answers in parts while it runs.
+
+    :func:`~egta_core.solver.stream_solver` iterates ``solve_stream`` and scores each part as it
+    comes (the same checks as :func:`~egta_core.solver.run_solver`), so a long enumeration shows
+    its first answers at once. Each part is a :class:`~egta_core.solver.SolverOutput` of *new*
+    answers; every part's ``converged`` must be true for the run to count as converged, and the
+    solver says in the last part's notes why it stopped early. A solver with it must watch
+    ``deadline`` (``checks_deadline = True``): a streamed run is never moved to a child process.
+    """
+
+    def solve_stream(self, game: MetaGame, *, seed: int, deadline: float | None) -> Iterator[SolverOutput]:
+        """Yield the answers in parts as they are found."""
+        ...
+
+
+@runtime_checkable
 class SolvesRoleSymmetric(Protocol):
     """Optional on a solver: it solves :class:`~egta_core.rsgame.RoleSymmetricGame` games too.
 
@@ -445,6 +464,7 @@ __all__ = [
     "SolutionConcept",
     "SolvesRoleSymmetric",
     "Stochastic",
+    "StreamsAnswers",
     "TeamExperiment",
     "TerminalCost",
     "Versioned",

@@ -29,14 +29,21 @@ import dataclasses
 import multiprocessing
 import time
 import traceback
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import MISSING, dataclass, field, fields
 from typing import Literal, Protocol, runtime_checkable
 
 import numpy as np
 
 from egta_core.concepts import NASH
-from egta_core.contracts import DeclaresConcept, Preparable, SolutionConcept, SolvesRoleSymmetric, implements
+from egta_core.contracts import (
+    DeclaresConcept,
+    Preparable,
+    SolutionConcept,
+    SolvesRoleSymmetric,
+    StreamsAnswers,
+    implements,
+)
 from egta_core.errors import EgtaError, InvalidProfileError
 from egta_core.game import MetaGame
 from egta_core.pure_scoring import score_rows
@@ -738,14 +745,62 @@ def run_solver(
     except Exception as error:  # a plugin's bug must not take the other solvers down
         return failed("error", time.perf_counter() - start, f"{type(error).__name__}: {error}".strip().splitlines()[0])
     seconds = time.perf_counter() - start
+    return _judge(
+        solver,
+        game,
+        output,
+        seconds=seconds,
+        start=start,
+        concept=concept,
+        time_limit=time_limit,
+        tolerance=tolerance,
+        full_game=full_game,
+        seed=seed,
+        bootstrap=bootstrap,
+        confidence=confidence,
+    )
+
+
+def _failed(solver: Solver, concept: SolutionConcept, status: Status, seconds: float, message: str) -> SolverResult:
+    return SolverResult(solver.name, [], False, seconds, status=status, concept=concept.name, message=message)
+
+
+def _judge(
+    solver: Solver,
+    game: MetaGame | RoleSymmetricGame,
+    output: SolverOutput,
+    *,
+    seconds: float,
+    start: float,
+    concept: SolutionConcept,
+    time_limit: float | None,
+    tolerance: float,
+    full_game: RoleSymmetricGame | None,
+    seed: int,
+    bootstrap: int | None,
+    confidence: float,
+) -> SolverResult:
+    """Validate, score and de-duplicate one solver output: the core's verdict (see :func:`run_solver`)."""
+
+    role_symmetric = isinstance(game, RoleSymmetricGame)
     invalid: list[str] = []
     stacked: list[np.ndarray] | None = None
     if role_symmetric and output.pure is not None and len(output.pure):
-        return failed("error", seconds, f"{solver.name} returned pure rows for a role-symmetric game (count profiles)")
+        return _failed(
+            solver,
+            concept,
+            "error",
+            seconds,
+            f"{solver.name} returned pure rows for a role-symmetric game (count profiles)",
+        )
     if not role_symmetric:
         if output.count_profiles:
-            return failed(
-                "error", seconds, f"{solver.name} returned count profiles for a game that is not role-symmetric"
+            return _failed(
+                solver,
+                concept,
+                "error",
+                seconds,
+                f"{solver.name} returned count profiles for a game that is not role-symmetric",
             )
         rows, invalid = _valid_pure(game, output.pure)  # type: ignore[arg-type]
         if output.profiles or not len(rows):
@@ -760,7 +815,9 @@ def run_solver(
         joints, bad_joints = _validate_joint(game, output.joint) if output.joint else ([], [])  # type: ignore[arg-type]
         invalid += bad_joints
         if invalid and not len(rows) and not (stacked and len(stacked[0])) and not joints:
-            return failed("error", seconds, f"{solver.name} returned only invalid profiles ({invalid[0]})")
+            return _failed(
+                solver, concept, "error", seconds, f"{solver.name} returned only invalid profiles ({invalid[0]})"
+            )
     # scoring and de-duplication run under the limit too: what is left of it, and at least a
     # quarter of it (a solver that stops at its deadline still gets its answer scored)
     deadline = None if time_limit is None else time.monotonic() + max(time_limit - seconds, 0.25 * time_limit)
@@ -776,13 +833,15 @@ def run_solver(
         if full_game is not None:
             equilibria = [score_in_full_game(e, full_game) for e in equilibria]
     except TimeoutError:
-        return failed(
+        return _failed(
+            solver,
+            concept,
             "timeout",
             time.perf_counter() - start,
             f"scoring {len(output.profiles)} profiles did not finish within the {time_limit:g} s limit",
         )
     except InvalidProfileError as error:
-        return failed("error", seconds, f"{solver.name} returned an invalid profile: {error}")
+        return _failed(solver, concept, "error", seconds, f"{solver.name} returned an invalid profile: {error}")
     converged = bool(output.converged) and all(e.concept_gap <= tolerance for e in equilibria)
     notes = list(output.notes)
     if invalid:
@@ -856,3 +915,146 @@ def run_solvers(
 ) -> list[SolverResult]:
     """:func:`run_solver` for each solver, in order; one solver's failure never stops the rest."""
     return [run_solver(s, game, seed=seed, time_limit=time_limit, tolerance=tolerance) for s in solvers]
+
+
+class SolverStream:
+    """A solver's answers as it finds them, each scored by the core: iterate, then read :attr:`result`.
+
+    Made by :func:`stream_solver`. Iterating yields every new :class:`Equilibrium` as soon as the
+    solver reports it (validated, scored and de-duplicated against those yielded before); when the
+    iteration ends, :attr:`result` holds the :class:`SolverResult` of the whole run — every answer in
+    the order found, ``converged`` False and a note when a time limit cut the solver short.
+    """
+
+    def __init__(
+        self,
+        solver: Solver,
+        game: MetaGame | RoleSymmetricGame,
+        *,
+        seed: int = 0,
+        time_limit: float | None = None,
+        tolerance: float = EQUILIBRIUM_TOLERANCE,
+        full_game: RoleSymmetricGame | None = None,
+        bootstrap: int | None = None,
+    ) -> None:
+        self.solver, self.game = solver, game
+        self.seed, self.time_limit, self.tolerance = seed, time_limit, tolerance
+        self.full_game, self.bootstrap = full_game, bootstrap
+        #: The whole run's verdict once the iteration has ended; None before.
+        self.result: SolverResult | None = None
+
+    @property
+    def streams(self) -> bool:
+        """Whether answers come as found (the solver has ``solve_stream`` and watches its deadline), or at the end."""
+        return (
+            bool(self.solver.checks_deadline)
+            and implements(self.solver, StreamsAnswers)
+            and isinstance(self.game, MetaGame)
+            and self.game.samples is None  # a sampled game's confidence intervals come with run_solver
+            and self.full_game is None
+        )
+
+    def __iter__(self) -> Iterator[Equilibrium]:
+        solver, game = self.solver, self.game
+        if not self.streams:
+            self.result = run_solver(
+                solver,
+                game,
+                seed=self.seed,
+                time_limit=self.time_limit,
+                tolerance=self.tolerance,
+                full_game=self.full_game,
+                bootstrap=self.bootstrap,
+            )
+            yield from self.result.equilibria
+            return
+        assert isinstance(game, MetaGame)  # streamed runs take normal-form games (see streams)
+        game.require_complete(f"solver {solver.name!r}")
+        concept = solution_concept(solver)
+        if not solver.supports(game):
+            self.result = _failed(solver, concept, "unsupported", 0.0, f"{solver.name} does not support this game")
+            return
+        if implements(solver, Preparable):
+            solver.prepare()
+        start = time.perf_counter()
+        deadline = None if self.time_limit is None else time.monotonic() + self.time_limit
+        kept: list[Equilibrium] = []
+        seen = np.zeros((0, sum(game.shape)))
+        notes: list[str] = []
+        converged = True
+        parts = solver.solve_stream(game, seed=self.seed, deadline=deadline)  # type: ignore[attr-defined]
+        while True:
+            try:
+                part = next(parts, None)
+            except Exception as error:  # as run_solver: a plugin's bug is a verdict, not a crash
+                message = str(error) if isinstance(error, EgtaError) else f"{type(error).__name__}: {error}"
+                self.result = _failed(solver, concept, "error", time.perf_counter() - start, message.splitlines()[0])
+                self.result.equilibria = kept
+                return
+            if part is None:
+                break
+            judged = _judge(
+                solver,
+                game,
+                part,
+                seconds=time.perf_counter() - start,
+                start=start,
+                concept=concept,
+                time_limit=self.time_limit,
+                tolerance=self.tolerance,
+                full_game=None,
+                seed=self.seed,
+                bootstrap=None,
+                confidence=0.95,
+            )
+            converged = converged and bool(part.converged)
+            notes += [n for n in (*([judged.message] if judged.message else []), *judged.notes) if n not in notes]
+            for equilibrium in judged.equilibria:
+                flat = np.concatenate(equilibrium.strategies)
+                if len(seen) and np.abs(seen - flat).max(axis=1).min() <= DEDUPLICATION_DISTANCE:
+                    continue
+                seen = np.vstack([seen, flat])
+                kept.append(equilibrium)
+                yield equilibrium
+        seconds = time.perf_counter() - start
+        notes = [n for n in notes if n != "found no equilibrium"] + ([] if kept else ["found no equilibrium"])
+        judged_ok = converged and all(e.concept_gap <= self.tolerance for e in kept)
+        status: Status = "ok" if judged_ok else "not-converged"
+        self.result = SolverResult(
+            solver.name, kept, judged_ok, seconds, status=status, notes=notes, concept=concept.name
+        )
+
+
+def stream_solver(
+    solver: Solver,
+    game: MetaGame | RoleSymmetricGame,
+    *,
+    seed: int = 0,
+    time_limit: float | None = None,
+    tolerance: float = EQUILIBRIUM_TOLERANCE,
+    full_game: RoleSymmetricGame | None = None,
+    bootstrap: int | None = None,
+) -> SolverStream:
+    """Each answer of ``solver`` on ``game`` as soon as it is found, judged as :func:`run_solver` judges it.
+
+    A solver with ``solve_stream`` (:class:`~egta_core.contracts.StreamsAnswers`, e.g.
+    ``vertex-enumeration``) reports batches while it runs, so a long enumeration shows its first
+    equilibria at once and a time limit keeps those found so far; any other solver's answers come when
+    it returns (:func:`run_solver`, which also takes role-symmetric and sampled games and ``full_game``
+    / ``bootstrap``, as its parameters say). Answers are checked, scored and de-duplicated part by part.
+
+    Examples
+    --------
+    >>> from egta_core.plugins import load_plugins
+    >>> from egta_core.game import MetaGame
+    >>> import numpy as np
+    >>> chicken = MetaGame(np.array([[[0, 0], [1, -1]], [[-1, 1], [10, 10]]], dtype=float))
+    >>> stream = stream_solver(load_plugins().solver("vertex-enumeration"), chicken, time_limit=5)
+    >>> sorted(e.pure_profile() for e in stream if e.is_pure)
+    [(0, 1), (1, 0)]
+    >>> stream.result.status, len(stream.result.equilibria)
+    ('ok', 3)
+    """
+    return SolverStream(
+        solver, game, seed=seed, time_limit=time_limit, tolerance=tolerance, full_game=full_game, bootstrap=bootstrap
+    )

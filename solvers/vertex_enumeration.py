@@ -38,6 +38,7 @@ the vertices found so far; ``max_bases`` caps the bases walked per polytope (mem
 from __future__ import annotations
 
 import time
+from collections.abc import Iterator
 
 import numpy as np
 
@@ -175,31 +176,6 @@ class _Walk:
         return points[points.sum(axis=1) > 0]
 
 
-def _distinct_vertices(vertices: np.ndarray) -> np.ndarray:
-    """Indices of the first of each group of equal vertices (several bases of one degenerate vertex)."""
-    if not len(vertices):
-        return np.zeros(0, dtype=np.int64)
-    keys = np.round(vertices / 1e-7).astype(np.int64)
-    _, first = np.unique(keys, axis=0, return_index=True)
-    return np.sort(first)
-
-
-def _labelled(points: np.ndarray, tight: np.ndarray, size: int, zero_first: bool) -> tuple[np.ndarray, ...]:
-    """Distinct vertices, their labels and label counts.
-
-    Only a vertex with more than ``size`` labels can be reached from several bases, so only those are
-    de-duplicated (a nondegenerate game's hundreds of thousands of vertices are never sorted).
-    """
-    labels, count = _label_masks(points, points @ tight, zero_first)
-    rich = np.flatnonzero(count > size)
-    if len(rich) > 1:
-        keep = np.ones(len(points), dtype=bool)
-        keep[rich] = False
-        keep[rich[_distinct_vertices(points[rich])]] = True
-        points, labels, count = points[keep], labels[keep], count[keep]
-    return points, labels, count
-
-
 def _label_masks(points: np.ndarray, slack: np.ndarray, zero_first: bool) -> tuple[np.ndarray, np.ndarray]:
     """Bit masks of labels and the label count of each vertex."""
     zero = points <= TOLERANCE
@@ -208,52 +184,167 @@ def _label_masks(points: np.ndarray, slack: np.ndarray, zero_first: bool) -> tup
     return labels, labels.sum(axis=1)
 
 
+class _Vertices:
+    """One polytope's vertices found so far: the walk, and the distinct vertices with their labels.
+
+    Only a vertex with more than ``size`` labels can be reached from several bases, so only those are
+    de-duplicated (against every such vertex seen before: a nondegenerate game's hundreds of thousands
+    of vertices are never sorted).
+    """
+
+    def __init__(self, tight: np.ndarray, size: int, zero_first: bool, max_bases: int) -> None:
+        self.walk = _Walk(tight, max_bases)
+        self.tight, self.size, self.zero_first = tight, size, zero_first
+        self.taken = 1  # bases whose vertex is in the lists below (the origin is never a vertex)
+        self.points: list[np.ndarray] = []
+        self.labels: list[np.ndarray] = []
+        self.rich_seen: set[bytes] = set()
+        self.degenerate = False
+
+    def take_new(self) -> tuple[np.ndarray, np.ndarray]:
+        """The distinct vertices of the bases processed since the last call, and their labels."""
+        points = self.walk.points[self.taken : self.walk.head]
+        self.taken = self.walk.head
+        points = points[points.sum(axis=1) > 0]
+        labels, count = _label_masks(points, points @ self.tight, self.zero_first)
+        rich = np.flatnonzero(count > self.size)
+        if len(rich):
+            self.degenerate = True
+            keys = np.round(points[rich] / 1e-7).astype(np.int64)
+            keep = np.ones(len(points), dtype=bool)
+            seen = self.rich_seen
+            for k, row in zip(rich.tolist(), keys, strict=True):  # the first basis of each vertex, in any batch
+                signature = row.tobytes()
+                if signature in seen:
+                    keep[k] = False
+                else:
+                    seen.add(signature)
+            points, labels = points[keep], labels[keep]
+        self.points.append(points)
+        self.labels.append(labels)
+        return points, labels
+
+    def all(self) -> tuple[np.ndarray, np.ndarray]:
+        """Every distinct vertex taken so far, and its labels."""
+        if not self.points:
+            k, rows = self.tight.shape
+            return np.zeros((0, k)), np.zeros((0, k + rows), dtype=bool)
+        if len(self.points) > 1:
+            self.points, self.labels = [np.concatenate(self.points)], [np.concatenate(self.labels)]
+        return self.points[0], self.labels[0]
+
+
+class Enumeration:
+    """All extreme equilibria of the bimatrix game ``(A, B)`` of *payoffs*, found batch by batch.
+
+    Iterate :meth:`batches` for the equilibria as they are found (each batch new ones); afterwards
+    ``degenerate`` says whether the game is degenerate (as far as enumerated) and ``complete``
+    whether every vertex was enumerated (False when ``deadline`` passed or a walk reached
+    ``max_bases`` bases: the equilibria found are true ones, not necessarily all).
+
+    Both polytopes are walked in alternating slices. The vertices found since the last batch are
+    matched against all vertices of the other polytope whenever the number of bases walked has
+    doubled or ``every`` seconds have passed, and at the end — so matching costs at most about twice
+    one final matching, and a long enumeration reports what it has at least every ``every`` seconds
+    (``every=None``: one matching, at the end).
+    """
+
+    def __init__(
+        self,
+        payoff_a: np.ndarray,
+        payoff_b: np.ndarray,
+        deadline: float | None = None,
+        max_bases: int = MAX_BASES,
+        *,
+        every: float | None = 0.25,
+    ) -> None:
+        a, b = _rescale(np.asarray(payoff_a, float)), _rescale(np.asarray(payoff_b, float))
+        self.m, self.n = m, n = a.shape
+        if m + n > MAX_LABELS:
+            raise ValueError(f"vertex enumeration takes m + n <= {MAX_LABELS} strategies; got {m} + {n}")
+        self.deadline, self.max_bases, self.every = deadline, int(max_bases), every
+        # x with B^T x <= 1, labels [x_i = 0 | (B^T x)_j = 1]; y with A y <= 1, labels [(A y)_i = 1 | y_j = 0]
+        self.polytopes = (_Vertices(b, m, True, max_bases), _Vertices(a.T, n, False, max_bases))
+        self.degenerate = False
+        self.complete = True
+
+    def batches(self) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+        """Yield ``(xs, ys)``: rows of new equilibrium strategies (probability vectors), once each."""
+        p, q = self.polytopes
+        walks = (p.walk, q.walk)
+        matched_at, last = 1, time.monotonic()
+        while not all(w.done for w in walks):
+            if self.deadline is not None and time.monotonic() > self.deadline:
+                self.complete = False
+                break
+            for w in walks:
+                if not w.done:
+                    w.advance(SLICE)
+            if all(w.done for w in walks):
+                break  # the final matching below takes everything
+            walked = walks[0].count + walks[1].count
+            if self.every is not None and (walked >= 2 * matched_at or time.monotonic() - last >= self.every):
+                found = self._match()
+                matched_at, last = walked, time.monotonic()
+                if len(found[0]):
+                    yield found
+        self.complete = self.complete and all(w.count < self.max_bases for w in walks)
+        found = self._match()
+        self.degenerate = p.degenerate or q.degenerate
+        if len(found[0]):
+            yield found
+
+    def _match(self) -> tuple[np.ndarray, np.ndarray]:
+        """Equilibria among the vertices taken since the last call and all those taken before."""
+        p, q = self.polytopes
+        old_p, old_labels_p = p.all()
+        new_p, new_labels_p = p.take_new()
+        new_q, new_labels_q = q.take_new()
+        all_q, all_labels_q = q.all()
+        xs, ys = [], []
+        if len(new_p) and len(all_q):  # new x with every y (the new ones included)
+            pairs = _matching_pairs(new_labels_p, all_labels_q, self.m, self.n)
+            xs.append(new_p[pairs[:, 0]])
+            ys.append(all_q[pairs[:, 1]])
+        if len(old_p) and len(new_q):  # the x found before with the new y
+            pairs = _matching_pairs(old_labels_p, new_labels_q, self.m, self.n)
+            xs.append(old_p[pairs[:, 0]])
+            ys.append(new_q[pairs[:, 1]])
+        if not xs:
+            return np.zeros((0, self.m)), np.zeros((0, self.n))
+        x, y = np.concatenate(xs), np.concatenate(ys)
+        return x / x.sum(axis=1, keepdims=True), y / y.sum(axis=1, keepdims=True)
+
+
 def extreme_equilibria(
     payoff_a: np.ndarray, payoff_b: np.ndarray, deadline: float | None = None, max_bases: int = MAX_BASES
 ) -> tuple[list[tuple[np.ndarray, np.ndarray]], bool, bool]:
-    """All extreme equilibria of the bimatrix game ``(A, B)`` of *payoffs*.
-
-    Both polytopes are walked in alternating slices; if ``deadline`` (:func:`time.monotonic`) passes
-    or a walk reaches ``max_bases`` bases, the equilibria among the vertices found so far are returned
-    — true equilibria, not necessarily all.
+    """All extreme equilibria of the bimatrix game ``(A, B)`` of *payoffs* (:class:`Enumeration`, collected).
 
     Returns
     -------
     equilibria : list of (x, y)
-        Probability vectors, in a deterministic order.
+        Probability vectors, smallest supports first, then by the supports: an order that does not
+        depend on the walk.
     degenerate : bool
         Whether the game is degenerate (some vertex carries too many labels; as far as enumerated).
     complete : bool
         False when the deadline or ``max_bases`` stopped the enumeration.
     """
-    a, b = _rescale(np.asarray(payoff_a, float)), _rescale(np.asarray(payoff_b, float))
-    m, n = a.shape
-    if m + n > MAX_LABELS:
-        raise ValueError(f"vertex enumeration takes m + n <= {MAX_LABELS} strategies; got {m} + {n}")
-    walks = [_Walk(b, max_bases), _Walk(a.T, max_bases)]  # x with B^T x <= 1; y with A y <= 1
-    complete = True
-    while not all(w.done for w in walks):
-        if deadline is not None and time.monotonic() > deadline:
-            complete = False
-            break
-        for w in walks:
-            if not w.done:
-                w.advance(SLICE)
-    complete = complete and all(w.count < max_bases for w in walks)
-    vertices_p, labels_p, count_p = _labelled(walks[0].vertices(), b, m, zero_first=True)  # [x_i = 0 | (B^T x)_j = 1]
-    vertices_q, labels_q, count_q = _labelled(walks[1].vertices(), a.T, n, zero_first=False)  # [(A y)_i = 1 | y_j = 0]
-    degenerate = bool((count_p > m).any() or (count_q > n).any())
-    if not len(vertices_p) or not len(vertices_q):
-        return [], degenerate, complete
-    pairs = _matching_pairs(labels_p, labels_q, m, n)
-    xs, ys = vertices_p[pairs[:, 0]], vertices_q[pairs[:, 1]]
-    # smallest supports first, then by the supports (as bit masks): an order that does not depend on the walk
+    enumeration = Enumeration(payoff_a, payoff_b, deadline, max_bases)
+    batches = list(enumeration.batches())
+    if not batches:
+        return [], enumeration.degenerate, enumeration.complete
+    xs, ys = np.concatenate([x for x, _ in batches]), np.concatenate([y for _, y in batches])
+    return list(zip(*_by_support(xs, ys), strict=True)), enumeration.degenerate, enumeration.complete
+
+
+def _by_support(xs: np.ndarray, ys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The pairs sorted by total support size, then by the supports as bit masks."""
+    m, n = xs.shape[1], ys.shape[1]
     support_x, support_y = (xs > 0) @ (1 << np.arange(m)), (ys > 0) @ (1 << np.arange(n))
-    sizes = (xs > 0).sum(axis=1) + (ys > 0).sum(axis=1)
-    order = np.lexsort((support_y, support_x, sizes))
-    xs = xs[order] / xs[order].sum(axis=1, keepdims=True)
-    ys = ys[order] / ys[order].sum(axis=1, keepdims=True)
-    return list(zip(xs, ys, strict=True)), degenerate, complete
+    order = np.lexsort((support_y, support_x, (xs > 0).sum(axis=1) + (ys > 0).sum(axis=1)))
+    return xs[order], ys[order]
 
 
 def _matching_pairs(labels_p: np.ndarray, labels_q: np.ndarray, m: int, n: int) -> np.ndarray:
@@ -261,6 +352,8 @@ def _matching_pairs(labels_p: np.ndarray, labels_q: np.ndarray, m: int, n: int) 
     weights = np.int64(1) << np.arange(m + n, dtype=np.int64)
     mask_p, mask_q = labels_p.astype(np.int64) @ weights, labels_q.astype(np.int64) @ weights
     everything = (np.int64(1) << (m + n)) - 1
+    if len(mask_p) * len(mask_q) <= 4096:  # few vertices: test every pair at once (simple and rich alike)
+        return np.stack(np.nonzero((mask_p[:, None] | mask_q[None, :]) == everything), axis=1)
     count_p, count_q = labels_p.sum(axis=1), labels_q.sum(axis=1)
     pairs = []
     # both with exactly m (n) labels: the labels must be complementary, so one sorted lookup per vertex
@@ -328,18 +421,40 @@ class VertexEnumeration:
         """Every extreme equilibrium (``seed`` unused); at the deadline, those found so far, not converged."""
         game.require_complete(f"solver {self.name!r}")
         payoffs = game.payoffs
-        found, degenerate, complete = extreme_equilibria(payoffs[..., 0], payoffs[..., 1], deadline, self.max_bases)
+        enumeration = Enumeration(payoffs[..., 0], payoffs[..., 1], deadline, self.max_bases)
+        batches = list(enumeration.batches())
+        profiles = []
+        if batches:
+            xs, ys = _by_support(np.concatenate([x for x, _ in batches]), np.concatenate([y for _, y in batches]))
+            profiles = [[x, y] for x, y in zip(xs, ys, strict=True)]
+        return SolverOutput(profiles, converged=enumeration.complete, notes=self._notes(enumeration, len(profiles)))
+
+    def solve_stream(self, game: MetaGame, *, seed: int = 0, deadline: float | None = None) -> Iterator[SolverOutput]:
+        """:meth:`solve` in parts: each batch of new equilibria as the walks find them (``StreamsAnswers``).
+
+        The last part holds the verdict: ``converged`` False and a note when the enumeration stopped early.
+        """
+        game.require_complete(f"solver {self.name!r}")
+        payoffs = game.payoffs
+        enumeration = Enumeration(payoffs[..., 0], payoffs[..., 1], deadline, self.max_bases)
+        found = 0
+        for xs, ys in enumeration.batches():
+            found += len(xs)
+            yield SolverOutput([[x, y] for x, y in zip(xs, ys, strict=True)], converged=True)
+        yield SolverOutput([], converged=enumeration.complete, notes=self._notes(enumeration, found))
+
+    def _notes(self, enumeration: Enumeration, found: int) -> list[str]:
         notes = []
-        if not complete:
+        if not enumeration.complete:
+            deadline = enumeration.deadline
             why = (
                 "the time limit passed"
                 if deadline is not None and time.monotonic() > deadline
                 else f"a polytope has more than max_bases = {self.max_bases:,} bases"
             )
             notes.append(
-                f"incomplete: {why}; these {len(found)} equilibria are those among the vertices enumerated "
-                "so far, not all"
+                f"incomplete: {why}; these {found} equilibria are those among the vertices enumerated so far, not all"
             )
-        if degenerate:
+        if enumeration.degenerate:
             notes.append("the game is degenerate: equilibria form connected sets; these are their extreme points")
-        return SolverOutput([[x, y] for x, y in found], converged=complete, notes=notes)
+        return notes

@@ -224,3 +224,14 @@ def test_solve_table_shows_each_concepts_gap_beside_nash_regret(tmp_path):
     assert any(line.startswith("correlated-equilibrium") and " correlated " in line for line in table.splitlines())
     plain = run("solve", str(path), "--solver", "pure-equilibria").stdout
     assert "concept" not in plain.splitlines()[1]  # Nash only: the table as before
+
+
+def test_solve_stream_prints_each_answer_as_found_and_keeps_stdout_as_it_is():
+    plain = run("solve", str(GAMBIT_DIR / "bos_2x2.nfg"), "--format", "json")
+    streamed = run("solve", str(GAMBIT_DIR / "bos_2x2.nfg"), "--format", "json", "--stream")
+    found = [line for line in streamed.stderr.splitlines() if line.startswith("found ")]
+    results = json.loads(streamed.stdout)["results"]
+    assert len(found) == sum(len(r["equilibria"]) for r in results) > 0
+    assert [r["solver"] for r in results] == [r["solver"] for r in json.loads(plain.stdout)["results"]]
+    assert any(line.startswith("found vertex-enumeration #3 after ") and "max regret" in line for line in found)
+    assert "--stream" in run("solve", "--help").stdout
