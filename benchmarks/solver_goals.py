@@ -252,7 +252,8 @@ def all_equilibria(host, games: int) -> None:
     """Every extreme equilibrium of 2-player games: egtakit vertex-enumeration, Gambit enummixed, QuantEcon.
 
     Per size, ``games`` seeded random n x n games (costs normal) and, up to 10 x 10, as many degenerate
-    ones (integer costs 0..2, many ties); median time per game; per contestant the distinct equilibria
+    ones (integer costs 0..2, many ties); median time per game (each the median of 7 calls up to
+    10 x 10, of 3 beyond, one call when it takes over 1 s); per contestant the distinct equilibria
     found in all (within 1e-6; Gambit lists some twice on degenerate games), how many of ours it missed
     and how many of its own we missed. egtakit's time is shown for the solver's call and through
     ``run_solver`` (which validates, scores and de-duplicates).
@@ -287,9 +288,11 @@ def all_equilibria(host, games: int) -> None:
                 tied = rng.integers(0, 3, size=(n, n, 2)).astype(float)
                 game = MetaGame(tied if kind == "tied" else rng.normal(size=(n, n, 2)))
                 A, B = game.payoffs[..., 0], game.payoffs[..., 1]
-                start = time.perf_counter()
+                # small games: the median of several calls (a single one is mostly noise at ~0.5 ms)
+                repeats = 7 if n <= 10 else 3
                 ours = run_solver(solver, game, time_limit=60)
-                times.setdefault("egtakit vertex-enumeration (run_solver)", []).append(time.perf_counter() - start)
+                seconds = median_time(lambda game=game: run_solver(solver, game, time_limit=60), repeats)
+                times.setdefault("egtakit vertex-enumeration (run_solver)", []).append(seconds)
                 points = [np.concatenate(e.strategies) for e in ours.equilibria]
                 judged = "egtakit vertex-enumeration (run_solver)"
                 found[judged] = found.get(judged, 0) + len(points)
@@ -318,9 +321,13 @@ def all_equilibria(host, games: int) -> None:
                     start = time.perf_counter()
                     try:
                         theirs = call()
+                        seconds = time.perf_counter() - start
+                        if repeats > 1 and seconds < 1.0:  # Gambit's seconds-long runs: once is enough
+                            seconds = median_time(call, repeats)
                     except Exception:  # e.g. qhull refusing a degenerate polytope: nothing found
                         theirs = []
-                    times.setdefault(name, []).append(time.perf_counter() - start)
+                        seconds = time.perf_counter() - start
+                    times.setdefault(name, []).append(seconds)
                     theirs = _distinct(theirs)
                     found[name] = found.get(name, 0) + len(theirs)
                     lost = sum(not any(np.abs(p - q).max() <= 1e-6 for q in theirs) for p in points)

@@ -22,8 +22,9 @@ Steps:
    a simple polytope whose graph is connected and each of whose vertices tends to a vertex of ``P``
    (every vertex of ``P`` is reached, in a degenerate game through one or several bases) — the idea of
    lrs's lexicographic reverse search, walked with a hash table of bases instead of the reverse
-   search's parent rule. Each basis's tableau is recomputed from the basis (one solve, no drift);
-   compiled with numba when installed;
+   search's parent rule. A basis's tableau is its parent's after one pivot (kept for the bases waiting
+   in the queue, up to 64 MB), solved afresh from the basis when it was not kept and after every 16
+   pivots (so rounding cannot drift); compiled with numba when installed;
 3. the same for ``Q``;
 4. label every vertex (a bit mask) and keep the pairs whose labels cover all ``m + n``: a vertex with
    exactly ``m`` (``n``) labels pairs only with the vertex carrying the complementary mask (found by
@@ -59,6 +60,12 @@ SLICE = 256
 MAX_BASES = 2_000_000
 #: Labels fit one 64-bit mask.
 MAX_LABELS = 62
+#: Pivots from the last fresh solve after which a basis's tableau is solved anew (bounds rounding drift).
+REFRESH = 16
+#: Memory for the tableaux of bases waiting in the queue (per polytope; the ring starts at 1024 and
+#: grows with the queue), and at most this many of them.
+RING_BYTES = 64 * 2**20
+MAX_RING = 1 << 16
 
 
 def _rescale(matrix: np.ndarray) -> np.ndarray:
@@ -85,15 +92,20 @@ def _slot(table: np.ndarray, key: int) -> int:
 
 
 @njit(cache=True)
-def _walk(tight, bases, keys, points, table, count, head, steps, max_bases):
+def _walk(tight, bases, keys, points, table, count, head, steps, max_bases, ring, owner, depth):
     """Process up to ``steps`` queued bases of ``{z >= 0, tight^T z <= 1}``; returns the grown state.
 
     ``bases[v]`` are basis ``v``'s variables (``z`` is 0..k-1, the slacks k..k+rows-1), ``keys[v]``
     its bit set, ``points[v]`` its vertex, ``table`` the hash set of keys; ``count`` bases found, the
-    first ``head`` processed.
+    first ``head`` processed. ``ring[v % R]`` holds basis ``v``'s tableau when ``owner[v % R] == v``:
+    a child's tableau is its parent's after one pivot (``rows x (k + rows + 1)`` operations instead
+    of a solve), kept while fewer than ``R`` bases wait; ``depth`` counts the pivots since the last
+    fresh solve, which is redone after :data:`REFRESH` pivots so rounding cannot accumulate.
     """
     k, rows = tight.shape
-    full = np.zeros((rows, k + rows + 1))
+    width = k + rows + 1
+    slots = ring.shape[0]
+    full = np.zeros((rows, width))
     full[:, :k] = tight.T
     for r in range(rows):
         full[r, k + r] = 1.0
@@ -103,9 +115,16 @@ def _walk(tight, bases, keys, points, table, count, head, steps, max_bases):
     limit = head + steps
     while head < count and head < limit:
         basis = bases[head]
-        for r in range(rows):
-            matrix[:, r] = full[:, basis[r]]
-        tableau = np.linalg.solve(matrix, full)
+        slot = head % slots
+        if owner[slot] == head and depth[slot] < REFRESH:
+            tableau = ring[slot].copy()
+            level = depth[slot]
+        else:
+            for r in range(rows):
+                matrix[:, r] = full[:, basis[r]]
+            tableau = np.linalg.solve(matrix, full)
+            level = 0
+        owner[slot] = -1
         in_basis[:] = False
         for r in range(rows):
             in_basis[basis[r]] = True
@@ -118,8 +137,8 @@ def _walk(tight, bases, keys, points, table, count, head, steps, max_bases):
             if row < 0:
                 continue
             key = (keys[head] & ~(np.int64(1) << basis[row])) | (np.int64(1) << entering)
-            slot = _slot(table, key)
-            if table[slot] == key or count >= max_bases:
+            place = _slot(table, key)
+            if table[place] == key or count >= max_bases:
                 continue
             if count == len(keys):  # grow the queue
                 grown_bases = np.empty((2 * count, rows), dtype=bases.dtype)
@@ -134,7 +153,20 @@ def _walk(tight, bases, keys, points, table, count, head, steps, max_bases):
             bases[count] = basis
             bases[count, row] = entering
             keys[count] = key
-            table[slot] = key
+            table[place] = key
+            if count - head < slots:  # its ring slot is free: keep its tableau, one pivot away
+                child = count % slots
+                pivot = tableau[row, entering]
+                for c in range(width):
+                    ring[child, row, c] = tableau[row, c] / pivot
+                for r in range(rows):
+                    if r == row:
+                        continue
+                    factor = tableau[r, entering]
+                    for c in range(width):
+                        ring[child, r, c] = tableau[r, c] - factor * ring[child, row, c]
+                owner[child] = count
+                depth[child] = level + 1
             count += 1
             if 2 * count > len(table):  # keep the table at most half full
                 bigger = np.full(2 * len(table), -1, dtype=np.int64)
@@ -160,15 +192,48 @@ class _Walk:
         self.table = np.full(256, -1, dtype=np.int64)
         self.table[_slot(self.table, self.keys[0])] = self.keys[0]
         self.count, self.head = 1, 0
+        # tableaux of waiting bases: a ring grown with the queue, up to RING_BYTES
+        self.max_slots = int(max(64, min(MAX_RING, RING_BYTES // (8 * rows * (k + rows + 1)))))
+        slots = min(1024, self.max_slots)
+        self.ring = np.empty((slots, rows, k + rows + 1))
+        self.owner = np.full(slots, -1, dtype=np.int64)
+        self.depth = np.zeros(slots, dtype=np.int64)
 
     @property
     def done(self) -> bool:
         return self.head >= self.count
 
     def advance(self, steps: int) -> None:
+        slots = len(self.owner)
+        if 2 * (self.count - self.head) > slots and slots < self.max_slots:
+            self._grow_ring(min(4 * slots, self.max_slots))
         self.bases, self.keys, self.points, self.table, self.count, self.head = _walk(
-            self.tight, self.bases, self.keys, self.points, self.table, self.count, self.head, steps, self.max_bases
+            self.tight,
+            self.bases,
+            self.keys,
+            self.points,
+            self.table,
+            self.count,
+            self.head,
+            steps,
+            self.max_bases,
+            self.ring,
+            self.owner,
+            self.depth,
         )
+
+    def _grow_ring(self, slots: int) -> None:
+        """A bigger tableau ring, the tableaux kept so far moved to their new slots."""
+        waiting = np.arange(self.head, self.count)
+        old = waiting % len(self.owner)
+        kept = waiting[self.owner[old] == waiting]
+        ring = np.empty((slots, *self.ring.shape[1:]))
+        owner = np.full(slots, -1, dtype=np.int64)
+        depth = np.zeros(slots, dtype=np.int64)
+        ring[kept % slots] = self.ring[kept % len(self.owner)]
+        owner[kept % slots] = kept
+        depth[kept % slots] = self.depth[kept % len(self.owner)]
+        self.ring, self.owner, self.depth = ring, owner, depth
 
     def vertices(self) -> np.ndarray:
         """The non-zero vertices of the processed bases."""

@@ -157,5 +157,18 @@ def test_the_plain_python_walk_gives_the_same_vertices():
     compiled = ve._Walk(tight, ve.MAX_BASES)
     compiled.advance(10_000)
     plain = ve._Walk(tight, ve.MAX_BASES)
-    state = ve._walk.py_func(plain.tight, plain.bases, plain.keys, plain.points, plain.table, 1, 0, 10_000, 10**6)
+    state = ve._walk.py_func(
+        plain.tight,
+        plain.bases,
+        plain.keys,
+        plain.points,
+        plain.table,
+        1,
+        0,
+        10_000,
+        10**6,
+        plain.ring,
+        plain.owner,
+        plain.depth,
+    )
     assert state[4] == compiled.count and np.array_equal(state[2][: state[5]], compiled.points[: compiled.head])

@@ -66,3 +66,27 @@ def test_sorted_pairing_of_many_vertices_equals_testing_every_pair(tied):
     pairs = ve._matching_pairs(labels_p, labels_q, m, n)
     brute = np.argwhere((labels_p[:, None, :] | labels_q[None, :, :]).all(axis=2))
     assert sorted(map(tuple, pairs.tolist())) == sorted(map(tuple, brute.tolist()))
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_tableaux_by_pivoting_reach_the_bases_fresh_solves_reach(seed):
+    """A waiting basis's tableau is its parent's after one pivot (fresh every REFRESH pivots): on tied-cost
+    (degenerate) and random games the walk visits exactly the bases it visits solving every tableau afresh."""
+    from egtakit_solvers import vertex_enumeration as ve
+
+    rng = np.random.default_rng([52, seed])
+    payoffs = rng.integers(0, 3, size=(8, 9, 2)).astype(float) if seed % 2 else rng.normal(size=(10, 10, 2))
+    tight = ve._rescale(payoffs[..., 1])
+    kept = ve._Walk(tight, ve.MAX_BASES)
+    fresh = ve._Walk(tight, ve.MAX_BASES)
+    fresh.ring, fresh.owner, fresh.depth = fresh.ring[:1], fresh.owner[:1], fresh.depth[:1]  # nothing fits
+    fresh.max_slots = 1
+    kept.ring, kept.owner, kept.depth = kept.ring[:8], kept.owner[:8], kept.depth[:8]  # small, so it must grow
+    for walk in (kept, fresh):
+        while not walk.done:
+            walk.advance(8)
+    assert kept.count == fresh.count > 100
+    assert len(kept.owner) > 8 and len(fresh.owner) == 1  # the ring grew (its tableaux moved) / never held one
+    assert set(kept.keys[: kept.count].tolist()) == set(fresh.keys[: fresh.count].tolist())
+    order_kept, order_fresh = np.argsort(kept.keys[: kept.count]), np.argsort(fresh.keys[: fresh.count])
+    np.testing.assert_allclose(kept.points[order_kept], fresh.points[order_fresh], rtol=0, atol=1e-12)
