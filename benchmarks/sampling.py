@@ -5,7 +5,7 @@ is at most ``epsilon`` with 95 % confidence (variance-based bounds). Reported pe
 median samples each used, their ratio, how often each certified within the budget, and how often
 the profile returned is an ``epsilon``-equilibrium of the noise-free game:
 
-- transport: the collaborative-transport meta-game (8x8, k = 3, 33 steps per role) with
+- transport: the collaborative-transport meta-game (8x8, k = 3, 33 steps per role; ``--robots 3``: 8x8x8) with
   ``human_noise`` > 0 at the start of the paper's scenario and of suite scenarios; its noise-free
   game is the same domain with ``human_noise = 0``;
 - random: 8x8 games with costs uniform in [0, 10] and Gaussian noise (sd 1), seeded; the noise-free
@@ -13,7 +13,7 @@ the profile returned is an ``epsilon``-equilibrium of the noise-free game:
 
 Usage::
 
-    python benchmarks/sampling.py [--trials 40] [--scenarios 6] [--per-run]
+    python benchmarks/sampling.py [--trials 40] [--scenarios 6] [--per-run] [--robots 3 --transport-only]
 """
 
 from __future__ import annotations
@@ -55,7 +55,13 @@ def main() -> int:
     parser.add_argument("--trials", type=int, default=40)
     parser.add_argument("--scenarios", type=int, default=6)
     parser.add_argument("--per-run", action="store_true", help="also print each transport run's sample counts")
+    parser.add_argument(
+        "--robots", type=int, default=2, help="robots of the transport meta-game (8 role sequences each; default 2)"
+    )
+    parser.add_argument("--transport-only", action="store_true", help="skip the random-game rows")
     args = parser.parse_args()
+    players = args.robots
+    shape = (8,) * players
     print(
         "| game | epsilon | runs | adaptive samples (median) | uniform samples (median) | uniform / adaptive (median) "
         "| uniform / adaptive (totals) | runs with ratio >= 5x "
@@ -68,20 +74,21 @@ def main() -> int:
         for epsilon in (2.0, 1.0):
             adaptive, uniform, truths = [], [], []
             for index, layout in enumerate(layouts):
-                noisy = CollaborativeTransport(**{**layout, "human_noise": noise})
-                calm = CollaborativeTransport(**{**layout, "human_noise": 0.0})
+                noisy = CollaborativeTransport(**{**layout, "robots": players, "human_noise": noise})
+                calm = CollaborativeTransport(**{**layout, "robots": players, "human_noise": 0.0})
                 state = noisy.initial_state()
                 truths.append(build_domain_metagame(calm, state, k=3, steps_per_role=33))
                 for sampler, out in ((adaptive_sample, adaptive), (uniform_sample, uniform)):
                     draw = domain_draw(noisy, state, k=3, steps_per_role=33, seed=index)
-                    out.append(sampler(draw, (8, 8), epsilon=epsilon, budget=BUDGET)[1])
-            row(f"transport, human_noise {noise}", adaptive, uniform, truths, epsilon)
+                    out.append(sampler(draw, shape, epsilon=epsilon, budget=BUDGET)[1])
+            game = "transport" if players == 2 else f"transport, {players} robots"
+            row(f"{game}, human_noise {noise}", adaptive, uniform, truths, epsilon)
             if args.per_run:
                 print(
                     f"|   per run: adaptive {[r.samples for r in adaptive]}, uniform {[r.samples for r in uniform]} "
                     f"(uniform certified {[r.certified for r in uniform]}) |"
                 )
-    for epsilon in (1.0, 0.5):
+    for epsilon in () if args.transport_only else (1.0, 0.5):
         adaptive, uniform, truths = [], [], []
         for trial in range(args.trials):
             rng = np.random.default_rng([8, trial])
