@@ -920,10 +920,29 @@ def run_solvers(
 class SolverStream:
     """A solver's answers as it finds them, each scored by the core: iterate, then read :attr:`result`.
 
-    Made by :func:`stream_solver`. Iterating yields every new :class:`Equilibrium` as soon as the
+    ``stream_solver(solver, game, ...)`` (this class under the name that reads as what it does) takes
+    :func:`run_solver`'s parameters. Iterating yields every new :class:`Equilibrium` as soon as the
     solver reports it (validated, scored and de-duplicated against those yielded before); when the
     iteration ends, :attr:`result` holds the :class:`SolverResult` of the whole run — every answer in
     the order found, ``converged`` False and a note when a time limit cut the solver short.
+
+    A solver with ``solve_stream`` (:class:`~egta_core.contracts.StreamsAnswers`, e.g.
+    ``vertex-enumeration``) reports batches while it runs, so a long enumeration shows its first
+    equilibria at once and a time limit keeps those found so far; any other solver's answers come when
+    it returns (:func:`run_solver`, which also takes role-symmetric and sampled games and ``full_game``
+    / ``bootstrap``, as its parameters say). Answers are checked, scored and de-duplicated part by part.
+
+    Examples
+    --------
+    >>> from egta_core.plugins import load_plugins
+    >>> from egta_core.game import MetaGame
+    >>> import numpy as np
+    >>> chicken = MetaGame(np.array([[[0, 0], [1, -1]], [[-1, 1], [10, 10]]], dtype=float))
+    >>> stream = stream_solver(load_plugins().solver("vertex-enumeration"), chicken, time_limit=5)
+    >>> sorted(e.pure_profile() for e in stream if e.is_pure)
+    [(0, 1), (1, 0)]
+    >>> stream.result.status, len(stream.result.equilibria)
+    ('ok', 3)
     """
 
     def __init__(
@@ -1025,36 +1044,5 @@ class SolverStream:
         )
 
 
-def stream_solver(
-    solver: Solver,
-    game: MetaGame | RoleSymmetricGame,
-    *,
-    seed: int = 0,
-    time_limit: float | None = None,
-    tolerance: float = EQUILIBRIUM_TOLERANCE,
-    full_game: RoleSymmetricGame | None = None,
-    bootstrap: int | None = None,
-) -> SolverStream:
-    """Each answer of ``solver`` on ``game`` as soon as it is found, judged as :func:`run_solver` judges it.
-
-    A solver with ``solve_stream`` (:class:`~egta_core.contracts.StreamsAnswers`, e.g.
-    ``vertex-enumeration``) reports batches while it runs, so a long enumeration shows its first
-    equilibria at once and a time limit keeps those found so far; any other solver's answers come when
-    it returns (:func:`run_solver`, which also takes role-symmetric and sampled games and ``full_game``
-    / ``bootstrap``, as its parameters say). Answers are checked, scored and de-duplicated part by part.
-
-    Examples
-    --------
-    >>> from egta_core.plugins import load_plugins
-    >>> from egta_core.game import MetaGame
-    >>> import numpy as np
-    >>> chicken = MetaGame(np.array([[[0, 0], [1, -1]], [[-1, 1], [10, 10]]], dtype=float))
-    >>> stream = stream_solver(load_plugins().solver("vertex-enumeration"), chicken, time_limit=5)
-    >>> sorted(e.pure_profile() for e in stream if e.is_pure)
-    [(0, 1), (1, 0)]
-    >>> stream.result.status, len(stream.result.equilibria)
-    ('ok', 3)
-    """
-    return SolverStream(
-        solver, game, seed=seed, time_limit=time_limit, tolerance=tolerance, full_game=full_game, bootstrap=bootstrap
-    )
+#: Each answer of a solver as soon as it is found, judged as :func:`run_solver` judges it: a :class:`SolverStream`.
+stream_solver = SolverStream
