@@ -30,8 +30,9 @@ from egta_core.solver import EQUILIBRIUM_TOLERANCE, Equilibrium, Solver, SolverR
 if TYPE_CHECKING:
     import pandas
 
-#: The solver :func:`solve` uses when none is named.
-DEFAULT_SOLVER = "pure-then-replicator"
+#: The solver :func:`solve` uses when none is named: every pure equilibrium, else one exact equilibrium
+#: (Lemke-Howson for 2 players, support search beyond), deterministic and in microseconds to milliseconds.
+DEFAULT_SOLVER = "pure-then-exact"
 
 
 @functools.cache
@@ -71,7 +72,8 @@ def solve(
     game : MetaGame, RoleSymmetricGame or path
         The game, or a ``.csv`` / ``.nfg`` / ``.json`` file.
     solver : str or Solver
-        A registered name (``egta solvers``) or a solver object.
+        A registered name (``egta solvers``) or a solver object; default :data:`DEFAULT_SOLVER`
+        (``pure-then-exact``).
     full_game : RoleSymmetricGame or path, optional
         When ``game`` is a reduction of it: each answer's regret there too (``full_regret``).
     bootstrap : int, optional
