@@ -991,14 +991,15 @@ class SolverStream:
         game.require_complete(f"solver {solver.name!r}")
         concept = solution_concept(solver)
         if not solver.supports(game):
-            self.result = _failed(solver, concept, "unsupported", 0.0, f"{solver.name} does not support this game")
+            message = f"{solver.name} does not support this game ({solver.requirement})"
+            self.result = _failed(solver, concept, "unsupported", 0.0, message)
             return
         if implements(solver, Preparable):
             solver.prepare()
         start = time.perf_counter()
         deadline = None if self.time_limit is None else time.monotonic() + self.time_limit
         kept: list[Equilibrium] = []
-        seen = np.zeros((0, sum(game.shape)))
+        seen = np.empty((16, sum(game.shape)))  # the kept answers' joint strategies, grown by doubling
         notes: list[str] = []
         converged = True
         parts = solver.solve_stream(game, seed=self.seed, deadline=deadline)  # type: ignore[attr-defined]
@@ -1030,9 +1031,12 @@ class SolverStream:
             notes += [n for n in (*([judged.message] if judged.message else []), *judged.notes) if n not in notes]
             for equilibrium in judged.equilibria:
                 flat = np.concatenate(equilibrium.strategies)
-                if len(seen) and np.abs(seen - flat).max(axis=1).min() <= DEDUPLICATION_DISTANCE:
-                    continue
-                seen = np.vstack([seen, flat])
+                earlier = seen[: len(kept)]
+                if len(kept) and np.abs(earlier - flat).max(axis=1).min() <= DEDUPLICATION_DISTANCE:
+                    continue  # another part reported it already
+                if len(kept) == len(seen):
+                    seen = np.concatenate([seen, np.empty_like(seen)])
+                seen[len(kept)] = flat
                 kept.append(equilibrium)
                 yield equilibrium
         seconds = time.perf_counter() - start

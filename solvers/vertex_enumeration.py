@@ -309,9 +309,10 @@ class Enumeration:
 
     Both polytopes are walked in alternating slices. The vertices found since the last batch are
     matched against all vertices of the other polytope whenever the number of bases walked has
-    doubled or ``every`` seconds have passed, and at the end — so matching costs at most about twice
-    one final matching, and a long enumeration reports what it has at least every ``every`` seconds
-    (``every=None``: one matching, at the end).
+    doubled, or ``every`` seconds (and later half the time spent so far) have passed, and at the end —
+    so matching runs only logarithmically often, and a long enumeration reports what it has after
+    ``every`` seconds, then at 2, 3, 4.5, ... times that (``every=0``: after every slice;
+    ``every=None``: one matching, at the end).
     """
 
     def __init__(
@@ -337,7 +338,8 @@ class Enumeration:
         """Yield ``(xs, ys)``: rows of new equilibrium strategies (probability vectors), once each."""
         p, q = self.polytopes
         walks = (p.walk, q.walk)
-        matched_at, last = 1, time.monotonic()
+        started = last = time.monotonic()
+        matched_at = 1
         while not all(w.done for w in walks):
             if self.deadline is not None and time.monotonic() > self.deadline:
                 self.complete = False
@@ -348,7 +350,10 @@ class Enumeration:
             if all(w.done for w in walks):
                 break  # the final matching below takes everything
             walked = walks[0].count + walks[1].count
-            if self.every is not None and (walked >= 2 * matched_at or time.monotonic() - last >= self.every):
+            now = time.monotonic()
+            # the interval grows with the time spent (half of it), so long walks match only log-many times
+            due = self.every is not None and now - last >= (self.every and max(self.every, 0.5 * (now - started)))
+            if self.every is not None and (walked >= 2 * matched_at or due):
                 found = self._match()
                 matched_at, last = walked, time.monotonic()
                 if len(found[0]):
