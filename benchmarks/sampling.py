@@ -14,6 +14,9 @@ the profile returned is an ``epsilon``-equilibrium of the noise-free game:
 Usage::
 
     python benchmarks/sampling.py [--trials 40] [--scenarios 6] [--per-run] [--robots 3 --transport-only]
+        [--tuning-set] [--initial N]
+
+Settings are chosen on ``--tuning-set`` (other layouts, other seeds) and reported on the default set.
 """
 
 from __future__ import annotations
@@ -30,6 +33,9 @@ from egtakit_domains.collaborative_transport import CollaborativeTransport
 from egtakit_domains.collaborative_transport.scenarios import suite
 
 BUDGET = 200_000
+#: ``--tuning-set``: the suite seed of its layouts and the offset of its noise seeds and random games
+TUNING_SUITE = 7
+TUNING_SEEDS = 1000
 
 
 def row(label, adaptive, uniform, truths, epsilon):
@@ -59,6 +65,12 @@ def main() -> int:
         "--robots", type=int, default=2, help="robots of the transport meta-game (8 role sequences each; default 2)"
     )
     parser.add_argument("--transport-only", action="store_true", help="skip the random-game rows")
+    parser.add_argument(
+        "--tuning-set",
+        action="store_true",
+        help="layouts of another suite seed and other noise seeds (for choosing settings; report on the default set)",
+    )
+    parser.add_argument("--initial", type=int, default=None, help="the adaptive sampler's initial samples per profile")
     args = parser.parse_args()
     players = args.robots
     shape = (8,) * players
@@ -69,7 +81,12 @@ def main() -> int:
     )
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     base = CollaborativeTransport().parameters
-    layouts = [{}] + [s.parameters(base) for s in suite(args.scenarios - 1)]
+    if args.tuning_set:
+        layouts = [s.parameters(base) for s in suite(args.scenarios, seed=TUNING_SUITE)]
+    else:
+        layouts = [{}] + [s.parameters(base) for s in suite(args.scenarios - 1)]
+    offset = TUNING_SEEDS if args.tuning_set else 0
+    options = {} if args.initial is None else {"initial": args.initial}
     for noise in (0.5, 1.0):
         for epsilon in (2.0, 1.0):
             adaptive, uniform, truths = [], [], []
@@ -78,9 +95,9 @@ def main() -> int:
                 calm = CollaborativeTransport(**{**layout, "robots": players, "human_noise": 0.0})
                 state = noisy.initial_state()
                 truths.append(build_domain_metagame(calm, state, k=3, steps_per_role=33))
-                for sampler, out in ((adaptive_sample, adaptive), (uniform_sample, uniform)):
-                    draw = domain_draw(noisy, state, k=3, steps_per_role=33, seed=index)
-                    out.append(sampler(draw, shape, epsilon=epsilon, budget=BUDGET)[1])
+                for sampler, out, extra in ((adaptive_sample, adaptive, options), (uniform_sample, uniform, {})):
+                    draw = domain_draw(noisy, state, k=3, steps_per_role=33, seed=offset + index)
+                    out.append(sampler(draw, shape, epsilon=epsilon, budget=BUDGET, **extra)[1])
             game = "transport" if players == 2 else f"transport, {players} robots"
             row(f"{game}, human_noise {noise}", adaptive, uniform, truths, epsilon)
             if args.per_run:
@@ -90,7 +107,7 @@ def main() -> int:
                 )
     for epsilon in () if args.transport_only else (1.0, 0.5):
         adaptive, uniform, truths = [], [], []
-        for trial in range(args.trials):
+        for trial in range(offset, offset + args.trials):
             rng = np.random.default_rng([8, trial])
             truth = MetaGame(rng.uniform(0, 10, size=(8, 8, 2)))
 
@@ -102,7 +119,7 @@ def main() -> int:
                 return np.array(out)
 
             truths.append(truth)
-            adaptive.append(adaptive_sample(draw, (8, 8), epsilon=epsilon, budget=BUDGET)[1])
+            adaptive.append(adaptive_sample(draw, (8, 8), epsilon=epsilon, budget=BUDGET, **options)[1])
             uniform.append(uniform_sample(draw, (8, 8), epsilon=epsilon, budget=BUDGET)[1])
         row("random 8x8, noise sd 1", adaptive, uniform, truths, epsilon)
     return 0

@@ -6,15 +6,22 @@ that profile and its unilateral deviations, its *neighbourhood* (``1 + sum_i (|S
 of ``prod |S_i|``). :func:`adaptive_sample` samples neighbourhoods only, by a best-response walk, and
 certifies one of them by **successive elimination**:
 
-1. the neighbourhood of a start profile gets ``initial`` samples each (2: a mean and a spread); a
-   profile whose whole neighbourhood is sampled is *explored*;
-2. each mean gets a confidence interval ``mean ± z sd / sqrt(n)`` (normal quantile ``z`` at
-   ``1 - delta / (2 m)``, a Bonferroni bound over the ``m`` means of a neighbourhood: a
-   variance-based bound, far tighter than Hoeffding's on these costs). A profile's regret's upper
-   bound is ``max_i (upper cost of the profile - min over deviations of the lower cost)``;
-3. the *candidate* is the explored profile that would be cheapest to certify if the current means
-   and spreads held (deviation ``d`` needs ``(z (sd_c + sd_d) / (epsilon + mean_d - mean_c))**2``
-   samples of itself and of the candidate);
+1. the neighbourhood of a start profile gets ``initial`` samples each; a profile whose whole
+   neighbourhood is sampled is *explored*;
+2. **paired differences**: what decides a profile ``c``'s regret is, for each unilateral deviation
+   ``d`` of player ``i``, the difference ``cost_i(c) - cost_i(d)`` (the deviator's gain). Its
+   estimate pairs sample ``s`` of ``c`` with sample ``s`` of ``d`` — with common random numbers (a
+   domain draw seeds sample ``s`` of every profile alike) the noise both share cancels, and the
+   spread of the difference is often a fraction of either cost's (0 where a deviation does not
+   change what happens); with independent draws the pairs are still i.i.d., so the bound holds
+   either way. Each difference gets a Student-t interval ``mean ± t sd / sqrt(n)`` over its ``n``
+   pairs (``n - 1`` degrees of freedom, each side at ``delta / (2 K)``: Bonferroni over the
+   neighbourhood's ``K = sum_i (|S_i| - 1)`` differences). The regret's upper bound is the largest
+   upper end (and at least 0), its lower bound the largest lower end;
+3. the *candidate* is the explored profile that would be cheapest to certify if the current paired
+   means and spreads held (deviation ``d`` needs the least ``n`` with ``t sd / sqrt(n) <=
+   epsilon - mean`` pairs; a difference with fewer than 2 pairs takes the median spread measured so
+   far);
 4. **walk**: if a player would leave the candidate (on the means), that player's best response is
    explored next. **Explore**: while certifying the candidate would cost more samples than all
    exploring so far, the most promising sampled but unexplored profile (least regret over its
@@ -22,10 +29,10 @@ certifies one of them by **successive elimination**:
    of exploring and certifying costs;
 5. otherwise, if the candidate's regret upper bound is at most ``epsilon`` it is an
    ``epsilon``-equilibrium with the stated confidence and sampling stops; if its *lower* bound
-   exceeds ``epsilon`` it is eliminated; else more samples go to the candidate and to every deviation
-   still *in contention* (its lower bound below the candidate's upper bound for that player) — an
-   eighth as many again as each has, so the intervals shrink geometrically — and the loop repeats,
-   until the budget is spent.
+   exceeds ``epsilon`` it is eliminated; else the candidate gets an eighth as many samples again as
+   it has (so the intervals shrink geometrically, with little overshoot) and every deviation still
+   *in contention* (the upper end of its gain above ``epsilon``) as many as the candidate then has,
+   so all their samples pair — and the loop repeats, until the budget is spent.
 
 Why this rule: the planner needs one pure profile it can certify, not every equilibrium, and its
 certificate reads only a neighbourhood; a successive-elimination rule spends samples only on the
@@ -34,7 +41,7 @@ bounds *every* profile's error, which a single certified answer does not need. T
 per neighbourhood: the candidate is chosen from the data, so with several candidates tried the
 stated level is nominal (the benchmark measures how often the answer is right). Profiles never
 sampled are missing from the returned game unless ``complete=True``. :func:`uniform_sample` is the
-baseline: ``initial`` samples of every profile, then one more of every profile per round, with the
+baseline: ``initial`` (at least 2) samples of every profile, then one more of every profile per round, with the
 candidate chosen from the whole mean game (a pure equilibrium of least social cost, else the
 least-regret profile), until the same regret bound holds.
 """
@@ -43,9 +50,10 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence, Set
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
-from scipy.stats import norm
+from scipy.stats import t as student_t
 
 from egta_core.errors import EgtaError
 from egta_core.game import MetaGame
@@ -61,6 +69,8 @@ class SamplingReport:
 
     samples: int
     candidate: tuple[int, ...]
+    #: the candidate's regret estimated from the sample indices it shares with each deviation (with common
+    #: random numbers, a difference over unequal sample sets mixes in noise the pairs cancel)
     regret: float
     regret_upper: float
     certified: bool
@@ -70,7 +80,7 @@ class SamplingReport:
 
 
 class _Pool:
-    """Every sample drawn, with running sums per profile (so a round costs what it samples, not the total)."""
+    """Every sample drawn, in sample-index order per profile, with running sums (a round costs what it samples)."""
 
     def __init__(self, draw: Draw, shape: Sequence[int]) -> None:
         self.draw = draw
@@ -78,27 +88,39 @@ class _Pool:
         size = int(np.prod(self.shape))
         self.count = np.zeros(size, dtype=np.int64)
         self.sums: np.ndarray | None = None
-        self.squares: np.ndarray | None = None
         self.rows: list[np.ndarray] = []
         self.values: list[np.ndarray] = []
+        #: flat profile -> its samples ``(capacity, N)``; row ``s`` is sample index ``s``
+        self.by_profile: dict[int, np.ndarray] = {}
+        self._paired: dict[tuple[int, int, int], tuple[int, float, float]] = {}
 
     def add(self, profiles: Sequence[tuple[int, ...]], times: Sequence[int] | None = None) -> None:
         """``times[j]`` more samples of ``profiles[j]`` (one each by default)."""
         times = [1] * len(profiles) if times is None else list(times)
         requests = []
+        flats = []
         for profile, extra in zip(profiles, times, strict=True):
             flat = int(np.ravel_multi_index(profile, self.shape))
             requests += [(profile, int(self.count[flat]) + j) for j in range(extra)]
-            self.count[flat] += extra
+            flats.append((flat, extra))
         costs = np.asarray(self.draw(requests), dtype=float)
-        flats = np.array([np.ravel_multi_index(p, self.shape) for p, _ in requests], dtype=np.int64)
+        rows = np.repeat(np.array([f for f, _ in flats], dtype=np.int64), [e for _, e in flats])
         if self.sums is None:
             self.sums = np.zeros((len(self.count), costs.shape[1]))
-            self.squares = np.zeros_like(self.sums)
-        assert self.squares is not None
-        np.add.at(self.sums, flats, costs)
-        np.add.at(self.squares, flats, costs**2)
-        self.rows.append(flats)
+        np.add.at(self.sums, rows, costs)
+        start = 0
+        for flat, extra in flats:
+            have = int(self.count[flat])
+            store = self.by_profile.get(flat)
+            if store is None or len(store) < have + extra:
+                grown = np.empty((max(2 * (have + extra), 8), costs.shape[1]))
+                if store is not None:
+                    grown[:have] = store[:have]
+                store = self.by_profile[flat] = grown
+            store[have : have + extra] = costs[start : start + extra]
+            self.count[flat] += extra
+            start += extra
+        self.rows.append(rows)
         self.values.append(costs)
 
     @property
@@ -116,27 +138,36 @@ class _Pool:
         profiles = np.stack(np.unravel_index(rows, self.shape), axis=1)
         return MetaGame.from_samples(self.shape, profiles, np.concatenate(self.values))
 
-    def bounds(self, profile: tuple[int, ...], z: float) -> tuple[np.ndarray, np.ndarray]:
-        assert self.sums is not None and self.squares is not None
-        flat = int(np.ravel_multi_index(profile, self.shape))
-        n = int(self.count[flat])
-        mean = self.sums[flat] / n
-        if n < 2:
-            return mean - np.inf, mean + np.inf
-        variance = np.maximum(self.squares[flat] - n * mean**2, 0.0) / (n - 1)
-        half = z * np.sqrt(variance / n)
-        return mean - half, mean + half
+    def paired(self, profile: tuple[int, ...], other: tuple[int, ...], player: int) -> tuple[int, float, float]:
+        """``(pairs, mean, sd)`` of ``player``'s cost at ``profile`` minus at ``other``, over their common samples.
 
-    def spreads(self) -> np.ndarray:
-        """Sample standard deviation per (profile, player), flat profiles; inf with fewer than 2 samples."""
-        assert self.sums is not None and self.squares is not None
-        n = self.count[:, None].astype(float)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            variance = np.maximum(self.squares - self.sums**2 / n, 0.0) / (n - 1)
-        return np.where(n >= 2, np.sqrt(variance), np.inf)
+        Sample ``s`` of every profile comes from one noise realization when the draw uses common random
+        numbers, so the difference's spread is that of the *difference* (often far below either cost's); with
+        independent draws the pairs are still independent and identically distributed, so the bound holds
+        either way. ``sd`` is inf with fewer than 2 pairs.
+        """
+        a = int(np.ravel_multi_index(profile, self.shape))
+        b = int(np.ravel_multi_index(other, self.shape))
+        pairs = int(min(self.count[a], self.count[b]))
+        key = (a, b, player)
+        known = self._paired.get(key)
+        if known is not None and known[0] == pairs:
+            return known
+        if pairs == 0:
+            return (0, np.nan, np.inf)
+        diff = self.by_profile[a][:pairs, player] - self.by_profile[b][:pairs, player]
+        mean = float(diff.mean())
+        sd = float(diff.std(ddof=1)) if pairs >= 2 else np.inf
+        self._paired[key] = (pairs, mean, sd)
+        return self._paired[key]
 
     def samples_of(self, profile: tuple[int, ...]) -> int:
         return int(self.count[int(np.ravel_multi_index(profile, self.shape))])
+
+    def typical_sd(self) -> float:
+        """The median spread of the differences measured so far (0 before any has two pairs)."""
+        sds = [sd for pairs, _, sd in self._paired.values() if pairs >= 2]
+        return float(np.median(sds)) if sds else 0.0
 
 
 def _deviations(profile: tuple[int, ...], shape: Sequence[int]) -> list[list[tuple[int, ...]]]:
@@ -167,12 +198,10 @@ def _candidate(means: np.ndarray) -> tuple[int, ...]:
     return tuple(int(i) for i in np.unravel_index(int(np.argmin(key)), means.shape[:-1]))
 
 
-def _mean_regret(means: np.ndarray, profile: tuple[int, ...]) -> float:
-    """Regret of ``profile`` on the mean game, over its sampled deviations."""
-    return max(
-        float(means[profile + (i,)] - np.nanmin(means[profile[:i] + (slice(None),) + profile[i + 1 :] + (i,)]))
-        for i in range(means.shape[-1])
-    )
+def _paired_regret(pool: _Pool, profile: tuple[int, ...]) -> float:
+    """Regret of ``profile`` estimated from its paired differences (the mean game's, when counts are equal)."""
+    gains = [mean for _, pairs, mean, _, _ in _differences(pool, profile, 0.5) if pairs]
+    return max(0.0, *gains) if gains else 0.0
 
 
 def _frontier(
@@ -201,55 +230,91 @@ def _best_deviation(means: np.ndarray, profile: tuple[int, ...]) -> tuple[int, .
     return profile[:i] + (best,) + profile[i + 1 :] if gain > 0 else None
 
 
-def _regret_upper(pool: _Pool, candidate: tuple[int, ...], confidence: float):
-    shape = pool.shape
-    groups = _deviations(candidate, shape)
-    z = _z(shape, confidence)
-    low_c, high_c = pool.bounds(candidate, z)
+@lru_cache(maxsize=4096)
+def _quantile(tail: float, pairs: int) -> float:
+    """Student's t quantile at ``1 - tail`` with ``pairs - 1`` degrees of freedom (the sd is estimated)."""
+    return float(student_t.ppf(1 - tail, pairs - 1))
+
+
+def _differences(pool: _Pool, candidate: tuple[int, ...], tail: float):
+    """Per unilateral deviation ``(deviation, pairs, mean, sd, half-width)`` of the deviator's cost difference,
+    candidate minus deviation (positive: the deviator gains by leaving)."""
+    out = []
+    for i, group in enumerate(_deviations(candidate, pool.shape)):
+        for d in group:
+            pairs, mean, sd = pool.paired(candidate, d, i)
+            half = np.inf if pairs < 2 else 0.0 if sd == 0 else _quantile(tail, pairs) * sd / np.sqrt(pairs)
+            out.append((d, pairs, mean, sd, half))
+    return out
+
+
+def _regret_upper(pool: _Pool, candidate: tuple[int, ...], confidence: float, epsilon: float):
+    """``(upper, lower, contenders)``: confidence bounds on the candidate's regret, and the deviations whose
+    upper bound on the gain still exceeds ``epsilon`` (those more samples could still decide)."""
+    tail = _tail(pool.shape, confidence)
     upper = lower = 0.0
     contenders: list[tuple[int, ...]] = []
-    for i, group in enumerate(groups):
-        bounds = [pool.bounds(d, z) for d in group]
-        lows = [b[0][i] for b in bounds]
-        upper = max(upper, float(high_c[i] - min(lows)) if lows else 0.0)
-        lower = max(lower, float(low_c[i] - min(b[1][i] for b in bounds)) if bounds else 0.0)
-        contenders += [d for d, low in zip(group, lows, strict=True) if low < high_c[i]]
+    for d, _, mean, _, half in _differences(pool, candidate, tail):
+        upper = max(upper, mean + half)
+        lower = max(lower, mean - half)
+        if mean + half > epsilon:
+            contenders.append(d)
     return upper, lower, contenders
 
 
-def _z(shape: Sequence[int], confidence: float) -> float:
-    """The normal quantile of the Bonferroni bound over a neighbourhood's means."""
-    means = (1 + sum(int(n) - 1 for n in shape)) * len(shape)
-    return float(norm.ppf(1 - (1 - confidence) / (2 * means)))
+def _tail(shape: Sequence[int], confidence: float) -> float:
+    """Each side's error probability: a two-sided Bonferroni bound over a neighbourhood's ``sum_i (|S_i| - 1)``
+    differences."""
+    return (1 - confidence) / (2 * max(1, sum(int(n) - 1 for n in shape)))
 
 
-def _certification_cost(
-    means: np.ndarray, spreads: np.ndarray, counts: np.ndarray, profile: tuple[int, ...], z: float, epsilon: float
-) -> float:
-    """Samples still needed to certify ``profile``'s regret ``<= epsilon``, if the means and spreads held.
+#: pair counts up to which :func:`_pairs_needed` reads exact t quantiles (beyond: the quantile at this count)
+_EXACT_PAIRS = 1024
 
-    Deviation ``d`` of player ``i`` needs ``n >= (z (sd_c + sd_d) / (epsilon + mean_d - mean_c))**2`` samples,
-    both of it and of the candidate (inf if the candidate's mean is worse by epsilon or more).
+
+@lru_cache(maxsize=64)
+def _reach(tail: float) -> np.ndarray:
+    """``sqrt(n) / t(n)`` for ``n = 0 ... _EXACT_PAIRS`` (0 below 2 pairs): increasing in ``n``."""
+    n = np.arange(_EXACT_PAIRS + 1, dtype=float)
+    out = np.zeros_like(n)
+    out[2:] = np.sqrt(n[2:]) / student_t.ppf(1 - tail, n[2:] - 1)
+    return out
+
+
+def _pairs_needed(tail: float, ratio: float) -> float:
+    """The least ``n >= 2`` with ``t(n) ratio / sqrt(n) <= 1`` (``ratio``: the difference's sd over its room
+    below epsilon; ``t(n)``: the t quantile with ``n - 1`` degrees of freedom)."""
+    reach = _reach(tail)
+    if ratio <= reach[-1]:
+        return float(max(2, int(np.searchsorted(reach, ratio))))
+    return (_EXACT_PAIRS / reach[-1] * ratio) ** 2 / _EXACT_PAIRS
+
+
+def _certification_cost(pool: _Pool, profile: tuple[int, ...], tail: float, epsilon: float, prior: float) -> float:
+    """Samples still needed to certify ``profile``'s regret ``<= epsilon``, if the paired means and spreads held.
+
+    Deviation ``d`` needs ``n >= (z sd / (epsilon - mean))**2`` pairs (``mean``, ``sd``: of the deviator's
+    cost difference, profile minus ``d``), so ``n`` samples both of it and of the profile (inf if the
+    deviator gains epsilon or more on the means).
     """
-    need_candidate = 0.0
+    need_profile = 2.0
     extra = 0.0
-    for i in range(means.shape[-1]):
-        line = profile[:i] + (slice(None),) + profile[i + 1 :]
-        room = epsilon + means[line + (i,)] - means[profile + (i,)]
-        sd = spreads[line + (i,)] + spreads[profile + (i,)]
-        with np.errstate(invalid="ignore", divide="ignore"):
-            need = np.where(room > 0, (z * sd / np.where(room > 0, room, 1.0)) ** 2, np.inf)
-        need[profile[i]] = 0.0
-        need = np.nan_to_num(need, nan=np.inf, posinf=np.inf)
-        need_candidate = max(need_candidate, float(need.max()))
-        extra += float(np.maximum(need - counts[line], 0.0).sum())
-    return extra + max(0.0, need_candidate - float(counts[profile]))
+    for d, pairs, mean, sd, _ in _differences(pool, profile, tail):
+        room = epsilon - mean
+        if not room > 0:
+            return np.inf
+        if pairs < 2:  # no spread yet: the typical one of the differences measured so far
+            sd = prior
+        need = _pairs_needed(tail, sd / room)
+        need_profile = max(need_profile, need)
+        extra += max(need - pool.samples_of(d), 0.0)
+    return extra + max(0.0, need_profile - pool.samples_of(profile))
 
 
 def _finish(pool: _Pool, candidate, upper, epsilon, rounds, fill: int = 0) -> tuple[MetaGame, SamplingReport]:
     """The report; then, with ``fill``, that many samples of every profile never sampled (the completion)."""
     used = pool.total
-    regret = _mean_regret(pool.means(), candidate)
+    regret = _paired_regret(pool, candidate)
     unsampled = [tuple(int(i) for i in p) for p in np.argwhere(pool.count.reshape(pool.shape) == 0)]
     if fill and unsampled:
         pool.add(unsampled, [fill] * len(unsampled))
@@ -258,13 +323,16 @@ def _finish(pool: _Pool, candidate, upper, epsilon, rounds, fill: int = 0) -> tu
     )
 
 
+#: Samples of each profile never sampled that ``complete=True`` adds (a mean and a spread).
+FILL = 2
+
 #: A new candidate replaces the one being certified only if its estimated cost is below this fraction of it.
 HYSTERESIS = 0.5
 
 
-def _check(shape: Sequence[int], *, epsilon: float, budget: int, initial: int, first: int) -> None:
-    if epsilon <= 0 or budget < 1 or initial < 2:
-        raise EgtaError("sampling needs epsilon > 0, a budget >= 1 and at least 2 initial samples")
+def _check(shape: Sequence[int], *, epsilon: float, budget: int, initial: int, first: int, least: int = 1) -> None:
+    if epsilon <= 0 or budget < 1 or initial < least:
+        raise EgtaError(f"sampling needs epsilon > 0, a budget >= 1 and at least {least} initial samples")
     if initial * first > budget:
         raise EgtaError(
             f"the budget of {budget} samples is below the {initial * first} the first round needs "
@@ -279,7 +347,7 @@ def adaptive_sample(
     epsilon: float,
     budget: int,
     confidence: float = 0.95,
-    initial: int = 2,
+    initial: int = 1,
     start: Sequence[int] | None = None,
     complete: bool = False,
 ) -> tuple[MetaGame, SamplingReport]:
@@ -328,7 +396,7 @@ def adaptive_sample(
         return True
 
     enter(current)
-    z = _z(shape, confidence)
+    tail = _tail(shape, confidence)
     explore_spent = pool.total
     held: tuple[int, ...] | None = None
     while True:
@@ -338,10 +406,10 @@ def adaptive_sample(
         explored = _complete(pool.count, shape)
         for profile in eliminated:
             explored[profile] = False
-        spreads = pool.spreads().reshape(means.shape)
         # the candidate: the explored profile cheapest to certify (then least social cost)
         options = [tuple(int(i) for i in p) for p in np.argwhere(explored)]
-        costs = [_certification_cost(means, spreads, counts, p, z, epsilon) for p in options]
+        prior = pool.typical_sd()
+        costs = [_certification_cost(pool, p, tail, epsilon, prior) for p in options]
         candidate = (
             min(zip(costs, [float(means[p].sum()) for p in options], options, strict=True))[2] if options else None
         )
@@ -366,18 +434,23 @@ def adaptive_sample(
                 continue
         if candidate is None:  # every explored profile is surely worse than epsilon: keep the least upper bound
             assert best is not None
-            return _finish(pool, best[0], best[1], epsilon, rounds, initial if complete else 0)
-        upper, lower, contenders = _regret_upper(pool, candidate, confidence)
+            return _finish(pool, best[0], best[1], epsilon, rounds, FILL if complete else 0)
+        upper, lower, contenders = _regret_upper(pool, candidate, confidence, epsilon)
         if best is None or upper < best[1]:
             best = (candidate, upper)
         if lower > epsilon:  # surely not an epsilon-equilibrium: eliminate it, try the next
             eliminated.add(candidate)
             continue
-        wanted = [candidate, *dict.fromkeys(contenders)]
-        # an eighth as many again as each has: the half-widths shrink geometrically, with little overshoot
-        times = [max(1, pool.samples_of(p) // 8) for p in wanted]
-        if upper <= epsilon or pool.total + sum(times) > budget:
-            return _finish(pool, candidate, upper, epsilon, rounds, initial if complete else 0)
+        if upper <= epsilon:
+            return _finish(pool, candidate, upper, epsilon, rounds, FILL if complete else 0)
+        # the candidate gets an eighth as many again as it has (the half-widths shrink geometrically, with
+        # little overshoot) and every deviation still in contention as many as the candidate will have, so
+        # all of their samples pair with the candidate's
+        target = pool.samples_of(candidate) + max(1, pool.samples_of(candidate) // 8)
+        wanted = [p for p in dict.fromkeys([candidate, *contenders]) if pool.samples_of(p) < target]
+        times = [target - pool.samples_of(p) for p in wanted]
+        if pool.total + sum(times) > budget:
+            return _finish(pool, candidate, upper, epsilon, rounds, FILL if complete else 0)
         pool.add(wanted, times)
 
 
@@ -392,14 +465,14 @@ def uniform_sample(
 ) -> tuple[MetaGame, SamplingReport]:
     """The baseline: one more sample of every profile per round, the same stopping rule as :func:`adaptive_sample`."""
     everything = list(np.ndindex(*(int(s) for s in shape)))
-    _check(shape, epsilon=epsilon, budget=budget, initial=initial, first=len(everything))
+    _check(shape, epsilon=epsilon, budget=budget, initial=initial, first=len(everything), least=2)
     pool = _Pool(draw, shape)
     pool.add(everything, [initial] * len(everything))
     rounds = 0
     while True:
         rounds += 1
         candidate = _candidate(pool.means())
-        upper, _, _ = _regret_upper(pool, candidate, confidence)
+        upper, _, _ = _regret_upper(pool, candidate, confidence, epsilon)
         if upper <= epsilon or pool.total + len(everything) > budget:
             return _finish(pool, candidate, upper, epsilon, rounds)
         pool.add(everything)

@@ -17,15 +17,37 @@ def noisy(truth: MetaGame, sd: float, trial: int):
     return draw
 
 
-@pytest.mark.parametrize("trial", range(6))
-def test_adaptive_certifies_with_fewer_samples_and_is_right_in_the_true_game(trial):
-    truth = MetaGame(np.random.default_rng([8, trial]).uniform(0, 10, size=(8, 8, 2)))
-    game, report = adaptive_sample(noisy(truth, 1.0, trial), (8, 8), epsilon=1.0, budget=100_000)
-    _, baseline = uniform_sample(noisy(truth, 1.0, trial), (8, 8), epsilon=1.0, budget=100_000)
-    assert report.certified and report.regret_upper <= 1.0
-    assert truth.regret(report.candidate) <= 1.0  # the certificate holds in the noise-free game
-    assert report.samples < baseline.samples
-    assert game.samples is not None and len(game.samples) == report.samples
+def test_adaptive_certifies_with_fewer_samples_and_is_right_in_the_true_game():
+    used, baseline_used = [], []
+    for trial in range(6):
+        truth = MetaGame(np.random.default_rng([8, trial]).uniform(0, 10, size=(8, 8, 2)))
+        game, report = adaptive_sample(noisy(truth, 1.0, trial), (8, 8), epsilon=1.0, budget=100_000)
+        _, baseline = uniform_sample(noisy(truth, 1.0, trial), (8, 8), epsilon=1.0, budget=100_000)
+        assert report.certified and report.regret <= report.regret_upper <= 1.0
+        assert truth.regret(report.candidate) <= 1.0  # the certificate holds in the noise-free game
+        assert baseline.certified and truth.regret(baseline.candidate) <= 1.0
+        assert game.samples is not None and len(game.samples) == report.samples
+        used.append(report.samples)
+        baseline_used.append(baseline.samples)
+    # not every run (a walk misled by single samples can cost more), but most, and in total
+    assert sum(a < u for a, u in zip(used, baseline_used, strict=True)) >= 5
+    assert sum(used) < 0.75 * sum(baseline_used)
+
+
+def test_common_random_numbers_cancel_in_the_paired_differences():
+    # every profile's sample s shifted by the same noise (sd 3): the deviators' gains are exact in every pair,
+    # so epsilon 0.1 is certified with fewer samples than one of each profile; independent noise of sd 3 would
+    # need thousands
+    truth = MetaGame(np.random.default_rng([8, 4]).uniform(0, 10, size=(8, 8, 2)))
+
+    def common(requests):
+        return np.array([truth.costs[p] + np.random.default_rng([4, i]).normal(0, 3.0, size=2) for p, i in requests])
+
+    _, report = adaptive_sample(common, (8, 8), epsilon=0.1, budget=100_000)
+    assert report.certified and report.regret_upper == 0.0 and report.samples < 64
+    assert truth.regret(report.candidate) == 0.0
+    _, alone = adaptive_sample(noisy(truth, 3.0, 4), (8, 8), epsilon=0.1, budget=2_000)
+    assert not alone.certified
 
 
 def test_a_profile_surely_worse_than_epsilon_is_eliminated():
@@ -39,8 +61,10 @@ def test_the_budget_bounds_the_work_and_is_reported():
     truth = MetaGame(np.random.default_rng(1).uniform(0, 10, size=(4, 4, 2)))
     _, report = adaptive_sample(noisy(truth, 3.0, 1), (4, 4), epsilon=0.01, budget=200)
     assert not report.certified and report.samples <= 200
-    with pytest.raises(EgtaError, match="below the 14"):
-        adaptive_sample(noisy(truth, 1.0, 1), (4, 4), epsilon=1.0, budget=10)
+    with pytest.raises(EgtaError, match="below the 7"):
+        adaptive_sample(noisy(truth, 1.0, 1), (4, 4), epsilon=1.0, budget=5)
+    with pytest.raises(EgtaError, match="at least 2 initial"):
+        uniform_sample(noisy(truth, 1.0, 1), (4, 4), epsilon=1.0, budget=100, initial=1)
 
 
 def test_transport_draws_are_common_random_numbers_by_sample_index():
