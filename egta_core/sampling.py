@@ -211,7 +211,8 @@ def _frontier(
     regrets = np.zeros(means.shape[:-1])
     for i in range(means.shape[-1]):
         own = means[..., i]
-        regrets = np.maximum(regrets, own - np.nanmin(own, axis=i, keepdims=True))
+        # never-sampled profiles (nan) do not count; a line with none sampled has no sampled profile to score
+        regrets = np.maximum(regrets, own - np.where(np.isnan(own), np.inf, own).min(axis=i, keepdims=True))
     key = np.where(sampled & ~explored, regrets * 1e6 + np.nansum(means, axis=-1), np.inf)
     for profile in eliminated:
         key[profile] = np.inf
@@ -319,7 +320,7 @@ def _finish(pool: _Pool, candidate, upper, epsilon, rounds, fill: int = 0) -> tu
     if fill and unsampled:
         pool.add(unsampled, [fill] * len(unsampled))
     return pool.game(), SamplingReport(
-        used, candidate, regret, float(upper), upper <= epsilon, rounds, pool.total - used
+        used, candidate, regret, float(upper), bool(upper <= epsilon), rounds, pool.total - used
     )
 
 

@@ -125,3 +125,16 @@ def test_the_start_profile_is_checked():
         adaptive_sample(noisy(truth, 1.0, 1), (4, 4), epsilon=1.0, budget=100, start=(0, 4))
     _, report = adaptive_sample(noisy(truth, 0.0, 1), (4, 4), epsilon=1.0, budget=100, start=(3, 3))
     assert report.certified and truth.regret(report.candidate) <= 1.0
+
+
+@pytest.mark.filterwarnings("error")
+def test_three_players_certify_without_warnings():
+    # with one sample per profile on entry, lines no profile of which is sampled yet must not warn (all-nan min)
+    truth = MetaGame(np.random.default_rng(3).uniform(0, 10, size=(6, 6, 6, 3)))
+
+    def draw(requests):
+        return np.array([truth.costs[p] + np.random.default_rng([1, *p, i]).normal(0, 1, 3) for p, i in requests])
+
+    _, report = adaptive_sample(draw, (6, 6, 6), epsilon=1.0, budget=100_000)
+    assert report.certified is True and truth.regret(report.candidate) <= 1.0
+    assert report.samples < 2 * 6**3  # below uniform sampling's first round
