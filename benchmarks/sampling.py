@@ -47,9 +47,12 @@ def row(label, adaptive, uniform, truths, epsilon):
     ratio = statistics.median(ratios)
     total = sum(u) / sum(a)
     n = len(a)
+    # 95 % bootstrap interval of the totals' ratio over the runs (seeded: the table is reproducible)
+    picks = np.random.default_rng(0).integers(0, n, size=(2000, n))
+    low, high = np.quantile(np.array(u)[picks].sum(axis=1) / np.array(a)[picks].sum(axis=1), [0.025, 0.975])
     print(
         f"| {label} | {epsilon:g} | {n} | {statistics.median(a):.0f} | {statistics.median(u):.0f} | {ratio:.1f}x "
-        f"| {total:.1f}x | {int((ratios >= 5).sum())}/{len(ratios)} "
+        f"| {total:.1f}x [{low:.1f}, {high:.1f}] | {int((ratios >= 5).sum())}/{len(ratios)} "
         f"| {sum(r.certified for r in adaptive)}/{n} | {sum(r.certified for r in uniform)}/{n} "
         f"| {right_a}/{n} | {right_u}/{n} |",
         flush=True,
@@ -76,7 +79,7 @@ def main() -> int:
     shape = (8,) * players
     print(
         "| game | epsilon | runs | adaptive samples (median) | uniform samples (median) | uniform / adaptive (median) "
-        "| uniform / adaptive (totals) | runs with ratio >= 5x "
+        "| uniform / adaptive (totals) [95 % CI over runs] | runs with ratio >= 5x "
         "| adaptive certified | uniform certified | adaptive answer epsilon-NE of the noise-free game | uniform's |"
     )
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
