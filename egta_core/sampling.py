@@ -294,9 +294,9 @@ def _pairs_needed(tail: float, ratio: float) -> float:
 def _certification_cost(pool: _Pool, profile: tuple[int, ...], tail: float, epsilon: float, prior: float) -> float:
     """Samples still needed to certify ``profile``'s regret ``<= epsilon``, if the paired means and spreads held.
 
-    Deviation ``d`` needs ``n >= (z sd / (epsilon - mean))**2`` pairs (``mean``, ``sd``: of the deviator's
-    cost difference, profile minus ``d``), so ``n`` samples both of it and of the profile (inf if the
-    deviator gains epsilon or more on the means).
+    Deviation ``d`` needs the least ``n`` with ``t sd / sqrt(n) <= epsilon - mean`` pairs (``mean``, ``sd``:
+    of the deviator's cost difference, profile minus ``d``; :func:`_pairs_needed`), so ``n`` samples both of
+    it and of the profile (inf if the deviator gains epsilon or more on the means).
     """
     need_profile = 2.0
     extra = 0.0
