@@ -14,7 +14,7 @@ the profile returned is an ``epsilon``-equilibrium of the noise-free game:
 Usage::
 
     python benchmarks/sampling.py [--trials 40] [--scenarios 6] [--per-run] [--robots 3 --transport-only]
-        [--tuning-set] [--initial N]
+        [--tuning-set] [--initial N] [--expected N]
 
 Settings are chosen on ``--tuning-set`` (other layouts, other seeds) and reported on the default set.
 """
@@ -36,6 +36,19 @@ BUDGET = 200_000
 #: ``--tuning-set``: the suite seed of its layouts and the offset of its noise seeds and random games
 TUNING_SUITE = 7
 TUNING_SEEDS = 1000
+
+
+#: sample indices of the expected-cost estimate (``--expected``): far above any sampler's, so independent of them
+EXPECTED_FROM = 10**6
+
+
+def expected_game(draw, shape, samples: int) -> MetaGame:
+    """The mean game of ``samples`` fresh samples of every profile (indices from :data:`EXPECTED_FROM`)."""
+    profiles = list(np.ndindex(*shape))
+    total = np.zeros((len(profiles), len(shape)))
+    for s in range(EXPECTED_FROM, EXPECTED_FROM + samples):
+        total += draw([(p, s) for p in profiles])
+    return MetaGame((total / samples).reshape(*shape, len(shape)))
 
 
 def row(label, adaptive, uniform, truths, epsilon):
@@ -74,6 +87,14 @@ def main() -> int:
         help="layouts of another suite seed and other noise seeds (for choosing settings; report on the default set)",
     )
     parser.add_argument("--initial", type=int, default=None, help="the adaptive sampler's initial samples per profile")
+    parser.add_argument(
+        "--expected",
+        type=int,
+        default=0,
+        metavar="N",
+        help="also estimate each transport layout's expected-cost game from N fresh samples per profile and "
+        "report how often each answer's regret there is within its certified bound (coverage)",
+    )
     args = parser.parse_args()
     players = args.robots
     shape = (8,) * players
@@ -90,7 +111,9 @@ def main() -> int:
         layouts = [{}] + [s.parameters(base) for s in suite(args.scenarios - 1)]
     offset = TUNING_SEEDS if args.tuning_set else 0
     options = {} if args.initial is None else {"initial": args.initial}
+    coverage = []
     for noise in (0.5, 1.0):
+        expected: dict[int, MetaGame] = {}
         for epsilon in (2.0, 1.0):
             adaptive, uniform, truths = [], [], []
             for index, layout in enumerate(layouts):
@@ -101,13 +124,34 @@ def main() -> int:
                 for sampler, out, extra in ((adaptive_sample, adaptive, options), (uniform_sample, uniform, {})):
                     draw = domain_draw(noisy, state, k=3, steps_per_role=33, seed=offset + index)
                     out.append(sampler(draw, shape, epsilon=epsilon, budget=BUDGET, **extra)[1])
+                if args.expected and index not in expected:
+                    expected[index] = expected_game(draw, shape, args.expected)
             game = "transport" if players == 2 else f"transport, {players} robots"
             row(f"{game}, human_noise {noise}", adaptive, uniform, truths, epsilon)
+            if args.expected:
+                games = [expected[i] for i in range(len(layouts))]
+                coverage.append((f"{game}, human_noise {noise}", epsilon, adaptive, uniform, games))
             if args.per_run:
                 print(
                     f"|   per run: adaptive {[r.samples for r in adaptive]}, uniform {[r.samples for r in uniform]} "
                     f"(uniform certified {[r.certified for r in uniform]}) |"
                 )
+    if coverage:
+        print()
+        print(
+            f"| game | epsilon | runs | adaptive: regret in the expected game ({args.expected} samples) <= its bound "
+            "| <= epsilon | uniform: <= its bound | <= epsilon |"
+        )
+        print("|---|---:|---:|---:|---:|---:|---:|")
+        for label, epsilon, adaptive, uniform, games in coverage:
+            cells = []
+            for runs in (adaptive, uniform):
+                regrets = [g.regret(r.candidate) for r, g in zip(runs, games, strict=True)]
+                cells += [
+                    sum(x <= r.regret_upper for x, r in zip(regrets, runs, strict=True)),
+                    sum(x <= epsilon for x in regrets),
+                ]
+            print(f"| {label} | {epsilon:g} | {len(games)} | " + " | ".join(f"{c}/{len(games)}" for c in cells) + " |")
     for epsilon in () if args.transport_only else (1.0, 0.5):
         adaptive, uniform, truths = [], [], []
         for trial in range(offset, offset + args.trials):

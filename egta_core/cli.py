@@ -308,8 +308,8 @@ def _build_parser() -> argparse.ArgumentParser:
         metavar="N|auto",
         help="a noisy domain: simulate every profile N times, each sample one seeded noise realization shared by "
         "all profiles (common random numbers); the game holds the means and every sample (default: 1). auto: "
-        "sample adaptively until the selected pure profile's regret is certified <= --epsilon (95 %%) or --budget "
-        "samples are spent",
+        "sample adaptively until the selected pure profile's regret is certified <= --epsilon (95 %%, t-intervals on "
+        "each deviator's gain over paired samples, in which the shared noise cancels) or --budget samples are spent",
     )
     game.add_argument(
         "--epsilon",

@@ -363,12 +363,13 @@ def adaptive_sample(
     budget
         At most this many samples (the first neighbourhood must fit).
     initial
-        Samples of a profile when it first enters (at least 2: a mean and a spread).
+        Samples of a profile when it first enters its neighbourhood (default 1: the walk reads means;
+        certifying brings the candidate and its deviations to the pairs they need, at least 2).
     start
         The profile the best-response walk starts from (the first strategy of each player by default;
         a planner passes its last equilibrium).
     complete
-        Afterwards give every profile never sampled ``initial`` samples, so the returned game is
+        Afterwards give every profile never sampled :data:`FILL` (2) samples, so the returned game is
         complete (solvers refuse a game with missing profiles); these samples are counted apart in
         the report (``completion``), not in ``samples``.
 
