@@ -1,9 +1,12 @@
 """Adaptive against uniform sampling: samples to certify the same epsilon, and whether the answer is right.
 
 Both samplers (``egta_core.sampling``) stop at the same rule: the selected pure profile's regret
-is at most ``epsilon`` with 95 % confidence (variance-based bounds). Reported per setting: the
-median samples each used, their ratio, how often each certified within the budget, and how often
-the profile returned is an ``epsilon``-equilibrium of the noise-free game:
+is at most ``epsilon`` with 95 % confidence (Student-t intervals on each deviator's gain over paired
+samples). Reported per setting: the median samples each used, their ratio (and a seeded bootstrap
+interval on the totals' ratio over the runs), how often each certified within the budget, and how
+often the profile returned is an ``epsilon``-equilibrium of the noise-free game; with ``--expected
+N``, a second table: how often it is within its certified bound in the expected-cost game estimated
+from N fresh samples:
 
 - transport: the collaborative-transport meta-game (8x8, k = 3, 33 steps per role; ``--robots 3``: 8x8x8) with
   ``human_noise`` > 0 at the start of the paper's scenario and of suite scenarios; its noise-free
