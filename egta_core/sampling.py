@@ -341,6 +341,19 @@ def _check(shape: Sequence[int], *, epsilon: float, budget: int, initial: int, f
         )
 
 
+def _within(room: int, times: list[int]) -> list[int]:
+    """``times`` scaled down to fit ``room`` samples (at least one each), so the last round spends what is left
+    of the budget; empty when not even one each fits."""
+    if sum(times) <= room:
+        return times
+    if room < len(times):
+        return []
+    scaled = [max(1, t * room // sum(times)) for t in times]
+    while sum(scaled) > room:  # the at-least-one floors can overshoot: trim the largest
+        scaled[scaled.index(max(scaled))] -= 1
+    return scaled
+
+
 def adaptive_sample(
     draw: Draw,
     shape: Sequence[int],
@@ -450,8 +463,8 @@ def adaptive_sample(
         # all of their samples pair with the candidate's
         target = pool.samples_of(candidate) + max(1, pool.samples_of(candidate) // 8)
         wanted = [p for p in dict.fromkeys([candidate, *contenders]) if pool.samples_of(p) < target]
-        times = [target - pool.samples_of(p) for p in wanted]
-        if pool.total + sum(times) > budget:
+        times = _within(budget - pool.total, [target - pool.samples_of(p) for p in wanted])
+        if not times:
             return _finish(pool, candidate, upper, epsilon, rounds, FILL if complete else 0)
         pool.add(wanted, times)
 

@@ -138,3 +138,12 @@ def test_three_players_certify_without_warnings():
     _, report = adaptive_sample(draw, (6, 6, 6), epsilon=1.0, budget=100_000)
     assert report.certified is True and truth.regret(report.candidate) <= 1.0
     assert report.samples < 2 * 6**3  # below uniform sampling's first round
+
+
+def test_the_last_round_is_scaled_to_what_is_left_of_the_budget():
+    from egta_core.sampling import _within
+
+    assert _within(10, [3, 3]) == [3, 3]  # fits: unchanged
+    assert _within(7, [100, 1, 1]) == [5, 1, 1]  # scaled, at least one each, all of the room
+    assert sum(_within(5, [10, 10, 10])) <= 5 and min(_within(5, [10, 10, 10])) >= 1
+    assert _within(2, [5, 5, 5]) == []  # not one each: the run ends
