@@ -77,8 +77,10 @@ def implements(obj: object, protocol: type[_P]) -> TypeGuard[_P]:
     Like ``isinstance`` on a ``runtime_checkable`` protocol, it checks that every declared
     member is present (not its signature); used on hot paths such as every replan's build.
     """
-    members: tuple[str, ...] = protocol_members(cast(Any, protocol))
-    return all(hasattr(obj, name) for name in members)
+    for name in protocol_members(cast(Any, protocol)):
+        if not hasattr(obj, name):
+            return False
+    return True
 
 
 #: The planner's modes.

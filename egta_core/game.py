@@ -384,9 +384,9 @@ class MetaGame:
             raise InvalidProfileError(
                 f"pure rows must be integers of shape (K, {self.num_players}), not {rows.dtype} {rows.shape}"
             )
-        if rows.size and (rows.min() < 0 or (rows.max(axis=0) >= self.shape).any()):
+        status, costs, regrets, _ = score_rows(self._costs, self.flat_strides, rows)
+        if status.any():
             raise InvalidProfileError(f"a pure row names a strategy outside the game's {list(self.shape)}")
-        costs, regrets, _ = score_rows(self._costs, self.flat_strides, rows)
         return costs, regrets
 
     @property

@@ -1,4 +1,4 @@
-"""Scoring pure profiles: each row's costs, best-deviation regrets and one-hot strategies in one pass.
+"""Scoring pure profiles: each row checked in range, repeats merged, costs and best-deviation regrets, in one pass.
 
 A pure profile's regrets need, for every player, the costs of its ``|S_i|`` unilateral deviations:
 one gather over the flat cost tensor. numpy does it in about a dozen array operations (~30 µs on the
@@ -13,6 +13,9 @@ import sys
 from collections.abc import Callable, Sequence
 
 import numpy as np
+
+#: :func:`score_rows`'s verdict on each row: scored, a repeat of an earlier row, or out of range.
+SCORED, REPEAT, OUT_OF_RANGE = 0, 1, 2
 
 #: The compiled kernel once numba is seen loaded; ``False`` when numba is disabled (``EGTA_NO_NUMBA``).
 _kernel: Callable | bool | None = None
@@ -38,9 +41,9 @@ def compiled_kernel() -> Callable | None:
 
 
 def score_rows(
-    costs: np.ndarray, strides: np.ndarray, rows: np.ndarray, *, one_hot: bool = False, compiled: bool | None = None
-) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
-    """Costs, regrets and one-hot strategies of pure profiles.
+    costs: np.ndarray, strides: np.ndarray, rows: np.ndarray, *, merge: bool = False, compiled: bool | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Range check, repeat merging and scoring of pure profiles, in one pass.
 
     Parameters
     ----------
@@ -49,21 +52,24 @@ def score_rows(
     strides : numpy.ndarray
         :func:`flat_strides` of its profile shape.
     rows : numpy.ndarray
-        Integer array ``(K, N)`` of in-range strategy indices (the caller checks the range).
-    one_hot : bool
-        Also return the strategies as one ``(K, sum |S_i|)`` array of 0/1 (player ``i``'s
-        columns follow player ``i - 1``'s).
+        Integer array ``(K, N)``: row ``k`` holds each player's strategy index.
+    merge : bool
+        Score a row that repeats an earlier one only once (the first).
     compiled : bool, optional
         Force the compiled kernel (True; an error without numba) or the numpy path (False);
         default: compiled when numba is loaded.
 
     Returns
     -------
+    status : numpy.ndarray
+        ``(K,)`` int8 per row: :data:`SCORED` (0), :data:`REPEAT` (1, only with ``merge``) or
+        :data:`OUT_OF_RANGE` (2: a strategy index outside the game).
     costs, regrets : numpy.ndarray
-        Each ``(K, N)``: every player's cost at the profile and what its best unilateral
-        deviation saves (>= 0).
-    hot : numpy.ndarray or None
-        The one-hot strategies with ``one_hot``, else None.
+        ``(K_scored, N)`` for the scored rows, in order: every player's cost at the profile and
+        what its best unilateral deviation saves (>= 0; NaN for an infinite cost whose best
+        deviation is infinite too).
+    worst : numpy.ndarray
+        ``(K_scored,)``: each scored row's largest regret.
     """
     shape = costs.shape[:-1]
     rows = np.ascontiguousarray(rows, dtype=np.int64)
@@ -72,9 +78,21 @@ def score_rows(
         flat = costs.reshape(-1)
         if not flat.flags.c_contiguous or flat.dtype != np.float64:
             flat = np.ascontiguousarray(flat, dtype=np.float64)
-        own, regrets, hot = kernel(flat, np.array(shape, dtype=np.int64), strides, rows, one_hot)
-        return own, regrets, (hot if one_hot else None)
-    return _score_rows_numpy(costs, strides, rows, one_hot)
+        return kernel(flat, _shape_array(shape), strides, rows, merge)
+    return _score_rows_numpy(costs, strides, rows, merge)
+
+
+#: Read-only int64 arrays of the profile shapes seen (the kernel takes the shape as an array).
+_SHAPES: dict[tuple[int, ...], np.ndarray] = {}
+
+
+def _shape_array(shape: tuple[int, ...]) -> np.ndarray:
+    array = _SHAPES.get(shape)
+    if array is None:
+        array = np.array(shape, dtype=np.int64)
+        array.flags.writeable = False
+        _SHAPES[shape] = array
+    return array
 
 
 def _require_kernel() -> Callable:
@@ -86,25 +104,53 @@ def _require_kernel() -> Callable:
     return kernel
 
 
+def _layout(shape: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The numpy path's index arrays for a profile shape (made once per shape): the shape as
+    unsigned integers; each deviation column's owner, the strategy it switches to and the owner's
+    flat cost stride; and where each player's columns start."""
+    layout = _LAYOUTS.get(shape)
+    if layout is None:
+        players = len(shape)
+        owner = np.repeat(np.arange(players), shape)
+        choice = np.concatenate([np.arange(n) for n in shape])
+        starts = np.concatenate([[0], np.cumsum(shape)[:-1]]).astype(np.int64)
+        layout = (np.asarray(shape, dtype=np.uint64), owner, choice, flat_strides(shape)[owner] * players, starts)
+        for array in layout:
+            array.flags.writeable = False
+        _LAYOUTS[shape] = layout
+    return layout
+
+
+_LAYOUTS: dict[tuple[int, ...], tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = {}
+
+
 def _score_rows_numpy(
-    costs: np.ndarray, strides: np.ndarray, rows: np.ndarray, one_hot: bool
-) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    costs: np.ndarray, strides: np.ndarray, rows: np.ndarray, merge: bool
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """:func:`score_rows` in numpy: every player's deviations gathered in one indexing."""
     shape = costs.shape[:-1]
     players = len(shape)
-    owner = np.repeat(np.arange(players), shape)  # which player each deviation column belongs to
-    choice = np.concatenate([np.arange(n) for n in shape])  # the strategy it switches to
-    starts = np.concatenate([[0], np.cumsum(shape)[:-1]]).astype(np.int64)
-    owner_stride = strides[owner] * players
+    unsigned, owner, choice, owner_stride, starts = _layout(shape)
+    # as unsigned integers, negative indices are huge: one comparison checks both ends
+    within = np.asarray((rows.view(np.uint64) < unsigned).all(axis=1))
+    status = np.zeros(len(rows), dtype=np.int8)
     base = rows @ strides  # each profile's flat index
+    if not within.all():
+        status[~within] = OUT_OF_RANGE
+    if merge and len(rows) > 1:
+        first: dict[int, int] = {}
+        for k, (key, ok) in enumerate(zip(base.tolist(), within.tolist(), strict=True)):
+            if ok and first.setdefault(key, k) != k:
+                status[k] = REPEAT
+    if status.any():
+        keep = status == SCORED
+        rows, base = rows[keep], base[keep]
+    if not len(rows):
+        return status, np.empty((0, players)), np.empty((0, players)), np.empty(0)
     # a deviation's flat cost index: the profile with the owner's strategy replaced, times N, plus the owner
     index = (base * players)[:, None] + (choice - rows[:, owner]) * owner_stride + owner
     best = np.minimum.reduceat(costs.reshape(-1)[index], starts, axis=1)
     own = costs.reshape(-1, players)[base]
-    hot = None
-    if one_hot:
-        hot = np.zeros((len(rows), int(sum(shape))))
-        hot[np.arange(len(rows))[:, None], rows + starts] = 1.0
     with np.errstate(invalid="ignore"):  # an infinite cost and an infinite best deviation: NaN, as compiled
         regrets = np.maximum(own - best, 0.0)
-    return own, regrets, hot
+    return status, own, regrets, regrets.max(axis=1)

@@ -46,7 +46,7 @@ from egta_core.contracts import (
 )
 from egta_core.errors import EgtaError, InvalidProfileError
 from egta_core.game import MetaGame
-from egta_core.pure_scoring import score_rows
+from egta_core.pure_scoring import OUT_OF_RANGE, SCORED, score_rows
 from egta_core.rsgame import RoleSymmetricGame
 
 #: What :attr:`SolverResult.status` may be.
@@ -478,12 +478,16 @@ def _scored(
     return equilibrium
 
 
-def _valid_pure(game: MetaGame, pure: np.ndarray | None) -> tuple[np.ndarray, list[str]]:
-    """The rows of :attr:`SolverOutput.pure` that name a strategy of every player, and a reason per bad row."""
+def _pure_rows(game: MetaGame, pure: np.ndarray | None) -> tuple[np.ndarray, list[str]]:
+    """:attr:`SolverOutput.pure` as a C-contiguous int64 ``(K, N)`` array, or no rows and the reason.
+
+    Only the form is checked here; the range (every index names a strategy) is checked where the
+    rows are scored (:func:`egta_core.pure_scoring.score_rows`) or by :func:`_in_range`.
+    """
     players = game.num_players
     if pure is None:
         return np.empty((0, players), dtype=np.int64), []
-    array = pure if isinstance(pure, np.ndarray) else np.asarray(pure)
+    array = pure if type(pure) is np.ndarray else np.asarray(pure)
     if array.ndim != 2 or array.shape[1] != players:
         return np.empty((0, players), dtype=np.int64), [
             f"the pure answers have shape {array.shape}, not (K, {players})"
@@ -491,39 +495,73 @@ def _valid_pure(game: MetaGame, pure: np.ndarray | None) -> tuple[np.ndarray, li
     if array.dtype.kind not in "iu":
         if array.dtype.kind != "f" or not np.isfinite(array).all() or (array != np.round(array)).any():
             return np.empty((0, players), dtype=np.int64), ["the pure answers are not whole strategy indices"]
-        array = array.astype(np.int64)
-    # the usual case in one comparison: as unsigned integers, negative indices are huge
-    if array.dtype.kind == "u" or array.dtype.itemsize not in (1, 2, 4, 8):
-        within = (array >= 0) & (array < np.asarray(game.shape))
-    else:
-        unsigned = np.dtype(f"u{array.dtype.itemsize}")
-        within = array.view(unsigned) < np.asarray(game.shape, dtype=unsigned)
-    if within.all():
-        return array, []
-    bad = ~within.all(axis=1)
-    reasons = [
-        f"pure answer {k}: {array[k].tolist()} names a strategy outside the game's {list(game.shape)}"
+    if array.dtype != np.int64 or not array.flags.c_contiguous:
+        array = np.ascontiguousarray(array, dtype=np.int64)  # huge unsigned indices turn negative: out of range
+    return array, []
+
+
+def _out_of_range(game: MetaGame, rows: np.ndarray, bad: np.ndarray) -> list[str]:
+    """A reason for each row marked in ``bad``."""
+    return [
+        f"pure answer {k}: {rows[k].tolist()} names a strategy outside the game's {list(game.shape)}"
         for k in np.flatnonzero(bad)
     ]
-    return array[~bad], reasons
 
 
-def _score_pure_rows(game: MetaGame, rows: np.ndarray, concept: SolutionConcept) -> list[Equilibrium]:
-    """Score validated pure rows: repeated rows merged (the first kept), all scored in one pass."""
-    if len(rows) > 1:
-        first: dict[tuple[int, ...], int] = {}
-        for k, key in enumerate(map(tuple, rows.tolist())):
-            first.setdefault(key, k)
-        if len(first) < len(rows):
-            rows = rows[list(first.values())]
-    costs, regrets, hot = score_rows(game.costs, game.flat_strides, rows, one_hot=True)
-    assert hot is not None  # asked for
-    start = 0
-    owned = []
-    for n in game.shape:
-        owned.append(hot[:, start : start + n])
-        start += n
-    return _equilibria(game, owned, costs, regrets, concept)
+def _in_range(game: MetaGame, rows: np.ndarray) -> tuple[np.ndarray, list[str]]:
+    """The rows that name a strategy of every player, and a reason for each other row."""
+    within = np.asarray((rows.view(np.uint64) < np.asarray(game.shape, dtype=np.uint64)).all(axis=1))
+    if within.all():
+        return rows, []
+    return rows[within], _out_of_range(game, rows, ~within)
+
+
+#: Read-only one-hot vectors by game shape: a pure answer's strategies (shared, never copied per answer).
+_UNIT_VECTORS: dict[tuple[int, ...], list[list[np.ndarray]]] = {}
+
+
+def _units(shape: tuple[int, ...]) -> list[list[np.ndarray]]:
+    """Per player, its ``|S_i|`` one-hot vectors, read-only (made once per shape)."""
+    units = _UNIT_VECTORS.get(shape)
+    if units is None:
+        units = []
+        for n in shape:
+            eye = np.eye(n)
+            eye.flags.writeable = False
+            units.append(list(eye))
+        _UNIT_VECTORS[shape] = units
+    return units
+
+
+def _score_pure_rows(game: MetaGame, rows: np.ndarray, concept: SolutionConcept) -> tuple[list[Equilibrium], list[str]]:
+    """Score pure rows (:func:`_pure_rows`) in one pass: out-of-range rows dropped with a reason each,
+    repeated rows merged (the first kept); an :class:`Equilibrium` per remaining row."""
+    status, costs, regrets, worst = score_rows(game.costs, game.flat_strides, rows, merge=True)
+    reasons: list[str] = []
+    if len(costs) < len(rows):  # some row out of range or repeated
+        reasons = _out_of_range(game, rows, status == OUT_OF_RANGE)
+        rows = rows[status == SCORED]
+    if not len(rows):
+        return [], reasons
+    costs.flags.writeable = False  # its rows are views: read-only too
+    regrets.flags.writeable = False
+    largest = worst.tolist()
+    units = _units(game.shape)
+    strategies: list[tuple[np.ndarray, ...]]
+    if len(units) == 2:  # the common case without the generic loop's tuple building
+        first, second = units
+        strategies = [(first[a], second[b]) for a, b in rows.tolist()]
+    else:
+        strategies = [tuple(map(list.__getitem__, units, row)) for row in rows.tolist()]
+    if concept is NASH or concept.name == "nash":
+        scale = game.cost_scale
+        gaps = [regret / scale for regret in largest]
+    else:
+        gaps = [float(concept.gap(game, list(profile))) for profile in strategies]
+    return [
+        _scored(profile, cost, regret, top, gap)
+        for profile, cost, regret, top, gap in zip(strategies, costs, regrets, largest, gaps, strict=True)
+    ], reasons
 
 
 def _distinct(equilibria: list[Equilibrium], distance: float = DEDUPLICATION_DISTANCE) -> list[Equilibrium]:
@@ -802,10 +840,12 @@ def _judge(
                 seconds,
                 f"{solver.name} returned count profiles for a game that is not role-symmetric",
             )
-        rows, invalid = _valid_pure(game, output.pure)  # type: ignore[arg-type]
+        rows, invalid = _pure_rows(game, output.pure)  # type: ignore[arg-type]
         if output.profiles or not len(rows):
             stacked, bad_profiles = _stack_valid(game, output.profiles)  # type: ignore[arg-type]
             invalid += bad_profiles
+            rows, bad_rows = _in_range(game, rows)  # type: ignore[arg-type]
+            invalid += bad_rows
             if len(rows):  # pure rows beside mixtures: one batch, so one de-duplication over both
                 stacked = [
                     np.vstack([x, np.eye(n)[rows[:, i]]])
@@ -823,7 +863,19 @@ def _judge(
     deadline = None if time_limit is None else time.monotonic() + max(time_limit - seconds, 0.25 * time_limit)
     try:
         if not role_symmetric:
-            equilibria = _score_pure_rows(game, rows, concept) if len(rows) else []  # type: ignore[arg-type]
+            equilibria: list[Equilibrium] = []
+            if len(rows):
+                equilibria, bad_rows = _score_pure_rows(game, rows, concept)  # type: ignore[arg-type]
+                if bad_rows:
+                    invalid += bad_rows
+                    if not equilibria and not (stacked and len(stacked[0])) and not joints:
+                        return _failed(
+                            solver,
+                            concept,
+                            "error",
+                            seconds,
+                            f"{solver.name} returned only invalid profiles ({invalid[0]})",
+                        )
             if stacked is not None:
                 equilibria += _merge_stacked(game, stacked, concept, deadline)  # type: ignore[arg-type]
             if joints:

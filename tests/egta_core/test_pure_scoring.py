@@ -30,12 +30,12 @@ def test_numpy_path_matches_the_definition(shape):
     costs = rng.integers(0, 4, size=(*shape, len(shape))).astype(float)  # many ties
     game = MetaGame(costs)
     rows = _rows(rng, shape, 20)
-    own, regrets, hot = score_rows(game.costs, game.flat_strides, rows, one_hot=True, compiled=False)
+    status, own, regrets, worst = score_rows(game.costs, game.flat_strides, rows, compiled=False)
+    assert status.tolist() == [0] * len(rows)
     for k, row in enumerate(rows.tolist()):
         np.testing.assert_array_equal(own[k], costs[tuple(row)])
         np.testing.assert_allclose(regrets[k], game.player_regrets(tuple(row)), rtol=0, atol=0)
-        columns = np.flatnonzero(hot[k])
-        assert columns.tolist() == [sum(shape[:i]) + s for i, s in enumerate(row)]
+        assert worst[k] == regrets[k].max()
 
 
 @pytest.mark.skipif(not COMPILED, reason="numba is not installed")
@@ -48,10 +48,29 @@ def test_compiled_kernel_equals_numpy_path(shape):
         np.where(rng.random((*shape, len(shape))) < 0.2, np.inf, rng.normal(size=(*shape, len(shape)))),
     ):
         rows = _rows(rng, shape, 30)
-        plain = score_rows(costs, flat_strides(shape), rows, one_hot=True, compiled=False)
-        fast = score_rows(costs, flat_strides(shape), rows, one_hot=True, compiled=True)
-        for a, b in zip(plain, fast, strict=True):
-            np.testing.assert_array_equal(a, b)  # identical, infinities and their NaN regrets included
+        rows[::7, 0] = [-1, shape[0], 10**12, -(10**12), 0][: len(rows[::7])]  # some out of range
+        rows[-3:] = rows[:3]  # some repeats
+        for merge in (False, True):
+            plain = score_rows(costs, flat_strides(shape), rows, merge=merge, compiled=False)
+            fast = score_rows(costs, flat_strides(shape), rows, merge=merge, compiled=True)
+            for a, b in zip(plain, fast, strict=True):
+                assert a.dtype == b.dtype
+                np.testing.assert_array_equal(a, b)  # identical, infinities and their NaN regrets included
+
+
+NUMBA = pytest.mark.skipif(not COMPILED, reason="numba is not installed")
+
+
+@pytest.mark.parametrize("compiled", [False, pytest.param(True, marks=NUMBA)])
+def test_status_marks_out_of_range_and_repeated_rows(compiled):
+    game = MetaGame(np.arange(2 * 3 * 2, dtype=float).reshape(2, 3, 2))
+    rows = np.array([[0, 1], [2, 0], [0, 1], [1, -1], [1, 2], [1, 2], [0, 1]])
+    status, own, regrets, worst = score_rows(game.costs, game.flat_strides, rows, merge=True, compiled=compiled)
+    assert status.tolist() == [0, 2, 1, 2, 0, 1, 1]
+    np.testing.assert_array_equal(own, game.costs[[0, 1], [1, 2]])
+    assert worst.tolist() == regrets.max(axis=1).tolist()
+    status, own, _, _ = score_rows(game.costs, game.flat_strides, rows, compiled=compiled)
+    assert status.tolist() == [0, 2, 0, 2, 0, 0, 0] and len(own) == 5
 
 
 @pytest.mark.skipif(not COMPILED, reason="numba is not installed")
@@ -61,11 +80,14 @@ def test_compiled_kernel_is_used_once_numba_is_loaded():
     assert compiled_kernel() is not None
 
 
-def test_no_rows_and_no_one_hot():
+def test_no_rows():
     game = MetaGame(np.zeros((2, 3, 2)))
     for compiled in (False, None):
-        own, regrets, hot = score_rows(game.costs, game.flat_strides, np.empty((0, 2), dtype=int), compiled=compiled)
-        assert own.shape == regrets.shape == (0, 2) and hot is None
+        for merge in (False, True):
+            status, own, regrets, worst = score_rows(
+                game.costs, game.flat_strides, np.empty((0, 2), dtype=int), merge=merge, compiled=compiled
+            )
+            assert status.shape == worst.shape == (0,) and own.shape == regrets.shape == (0, 2)
 
 
 def test_pure_scores_refuses_bad_rows_by_name():

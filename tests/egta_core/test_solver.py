@@ -230,6 +230,7 @@ def test_pure_rows_repeated_or_beside_mixtures_are_merged(pd_game):
     [
         ([[0, 2], [1, 1]], "pure answer 0: [0, 2] names a strategy outside the game's [2, 2]"),
         ([[-1, 0], [1, 1]], "pure answer 0: [-1, 0] names a strategy outside"),
+        ([[0, 5], [9, 0]], "pure answer 0: [0, 5] names a strategy outside"),
         ([[0.5, 1.0]], "not whole strategy indices"),
         ([[1, 1, 1]], "shape (1, 3), not (K, 2)"),
     ],
