@@ -8,7 +8,9 @@
    Lemke–Howson. The ratio is against Gambit ``lcp`` (else QuantEcon). nashpy's Lemke–Howson is
    left out: it cycles forever on some of these games (it has no lexicographic rule).
 2. **The common path**: ``run_solver(pure-equilibria)`` against the raw ``solve`` call on the
-   collaborative-transport role-sequence games with 2, 3 and 4 robots (k = 3: 8^N profiles).
+   collaborative-transport role-sequence games with 2, 3 and 4 robots (k = 3: 8^N profiles); and
+   the core's work alone (``run_solver`` on a solver replaying a stored answer), so the sum of the
+   parts timed alone can be set against the whole.
 3. **N-player contractions**: one ``deviation_costs`` call (the work of a replicator step) on a random
    4-player 6^4 and 3-player 8^3 game, against the einsum that re-planned its contraction on every
    call (the code before issue 13), in the same process.
@@ -108,10 +110,30 @@ def one_equilibrium(host, games: int, repeats: int) -> None:
             print(f"| {n} | {name} | {median * 1e3:.4f} | {worst:.1e} | {median / base:.3f} |", flush=True)
 
 
+class Replay:
+    """A solver that returns a stored output: ``run_solver`` on it times the core's work alone."""
+
+    name = "replay"
+    summary = requirement = "a stored answer"
+    checks_deadline = True
+
+    def __init__(self, output) -> None:
+        self.output = output
+
+    def supports(self, game) -> bool:
+        return True
+
+    def solve(self, game, *, seed: int = 0, deadline=None):
+        return self.output
+
+
 def common_path(host, repeats: int) -> None:
     print()
-    print("| robots | profiles | raw pure-equilibria solve [ms] | run_solver [ms] | run_solver / raw |")
-    print("|---:|---:|---:|---:|---:|")
+    print(
+        "| robots | profiles | raw pure-equilibria solve [ms] | run_solver [ms] | run_solver / raw "
+        "| the core alone [ms] | raw + core alone [ms] |"
+    )
+    print("|---:|---:|---:|---:|---:|---:|---:|")
     solver = host.solver("pure-equilibria")
     from egta_core.pure_scoring import compiled_kernel
 
@@ -122,7 +144,13 @@ def common_path(host, repeats: int) -> None:
         game = build_domain_metagame(domain, domain.initial_state(), k=3, steps_per_role=33)
         raw = median_time(lambda game=game: solver.solve(game, seed=0, deadline=None), max(repeats, 25))
         full = median_time(lambda game=game: run_solver(solver, game), max(repeats, 25))
-        print(f"| {robots} | {game.num_profiles} | {raw * 1e3:.4f} | {full * 1e3:.4f} | {full / raw:.2f} |", flush=True)
+        replay = Replay(solver.solve(game, seed=0, deadline=None))
+        core = median_time(lambda game=game, replay=replay: run_solver(replay, game), max(repeats, 25))
+        print(
+            f"| {robots} | {game.num_profiles} | {raw * 1e3:.4f} | {full * 1e3:.4f} | {full / raw:.2f} "
+            f"| {core * 1e3:.4f} | {(raw + core) * 1e3:.4f} |",
+            flush=True,
+        )
 
 
 def replanned_einsum(costs: np.ndarray, mixed) -> list[np.ndarray]:
