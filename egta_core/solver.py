@@ -392,16 +392,22 @@ def _stack_valid(game: MetaGame, profiles: Sequence[Sequence[np.ndarray]]) -> tu
 
 
 def _all_valid(stacked: list[np.ndarray]) -> list[np.ndarray] | None:
-    """The arrays, clipped and renormalised, if every row of every player is valid; else None."""
+    """The arrays, clipped and renormalised, if every row of every player is valid; else None.
+
+    A handful of calls for all players at once: a NaN makes the least entry NaN and an infinity
+    makes a sum infinite, so both fail the two comparisons without a separate finiteness check.
+    """
     flat = np.concatenate(stacked, axis=1) if len(stacked) > 1 else stacked[0]
-    if not flat.size or not np.isfinite(flat).all():
+    if not flat.size:
         return None
+    starts = [0]
+    for x in stacked[:-1]:
+        starts.append(starts[-1] + x.shape[1])
     lowest = float(flat.min())
-    starts = np.cumsum([0, *(x.shape[1] for x in stacked[:-1])])
-    sums = np.add.reduceat(flat, starts, axis=1)
-    if lowest < -NEGATIVE_TOLERANCE or float(np.abs(sums - 1.0).max()) > SUM_TOLERANCE:
+    error = float(np.abs(np.add.reduceat(flat, starts, axis=1) - 1.0).max())
+    if not (lowest >= -NEGATIVE_TOLERANCE and error <= SUM_TOLERANCE):
         return None
-    if lowest >= 0 and not (sums != 1.0).any():
+    if lowest >= 0 and error == 0:
         return stacked
     out = []
     for x in stacked:
@@ -418,6 +424,7 @@ def score_profiles(
     batched contraction per player (see :func:`score_profile` for one profile)."""
     if not profiles:
         return []
+    game.require_complete("scoring profiles")
     stacked = [np.array([p[i] for p in profiles], dtype=float) for i in range(game.num_players)]
     return _score_stacked(game, stacked, concept)
 
@@ -427,25 +434,37 @@ def _score_stacked(game: MetaGame, stacked: list[np.ndarray], concept: SolutionC
     count = len(stacked[0])
     if not count:
         return []
-    pure = np.logical_and.reduce([x.max(axis=1) == 1.0 for x in stacked])
-    if pure.all():
-        costs, regrets = game.pure_scores(np.stack([np.argmax(x, axis=1) for x in stacked], axis=1))
-        return _equilibria(game, [np.array(x) for x in stacked], costs, regrets, concept)
+    owned = [np.array(x) for x in stacked]
+    if all(float(x.max(axis=1).min()) == 1.0 for x in stacked):  # every profile pure: scored by indexing
+        rows = np.stack([np.argmax(x, axis=1) for x in stacked], axis=1)
+        _, costs, regrets, worst = score_rows(game.costs, game.flat_strides, rows)
+        return _equilibria(game, owned, costs, regrets, concept, worst)
     from egta_core.game import deviation_costs
 
-    deviations = deviation_costs(game.costs, stacked)
-    costs = np.stack([(d * x).sum(axis=1) for d, x in zip(deviations, stacked, strict=True)], axis=1)
-    regrets = np.maximum(costs - np.stack([d.min(axis=1) for d in deviations], axis=1), 0.0)
-    return _equilibria(game, [np.array(x) for x in stacked], costs, regrets, concept)
+    players = len(stacked)
+    costs = np.empty((count, players))
+    regrets = np.empty((count, players))
+    for i, (d, x) in enumerate(zip(deviation_costs(game.costs, stacked), stacked, strict=True)):
+        costs[:, i] = (d * x).sum(axis=1)
+        regrets[:, i] = d.min(axis=1)
+    np.subtract(costs, regrets, out=regrets)
+    np.maximum(regrets, 0.0, out=regrets)
+    return _equilibria(game, owned, costs, regrets, concept)
 
 
 def _equilibria(
-    game: MetaGame, owned: list[np.ndarray], costs: np.ndarray, regrets: np.ndarray, concept: SolutionConcept
+    game: MetaGame,
+    owned: list[np.ndarray],
+    costs: np.ndarray,
+    regrets: np.ndarray,
+    concept: SolutionConcept,
+    largest: np.ndarray | None = None,
 ) -> list[Equilibrium]:
-    """One :class:`Equilibrium` per row, sharing read-only arrays (rows are views: no copy per profile)."""
+    """One :class:`Equilibrium` per row, sharing read-only arrays (rows are views: no copy per profile);
+    ``largest``: each row's largest regret, if known."""
     for array in (*owned, costs, regrets):
         array.flags.writeable = False  # a view of a read-only array stays read-only
-    worst = regrets.max(axis=1).tolist()
+    worst = (regrets.max(axis=1) if largest is None else largest).tolist()
     if concept is NASH or concept.name == "nash":
         scale = game.cost_scale
         gaps = [regret / scale for regret in worst]
@@ -844,9 +863,9 @@ def _judge(
         if output.profiles or not len(rows):
             stacked, bad_profiles = _stack_valid(game, output.profiles)  # type: ignore[arg-type]
             invalid += bad_profiles
-            rows, bad_rows = _in_range(game, rows)  # type: ignore[arg-type]
-            invalid += bad_rows
             if len(rows):  # pure rows beside mixtures: one batch, so one de-duplication over both
+                rows, bad_rows = _in_range(game, rows)  # type: ignore[arg-type]
+                invalid += bad_rows
                 stacked = [
                     np.vstack([x, np.eye(n)[rows[:, i]]])
                     for i, (x, n) in enumerate(zip(stacked, game.shape, strict=True))

@@ -222,6 +222,10 @@ def lemke_howson(game: MetaGame, label: int = 0) -> tuple[list[np.ndarray], int]
     return [x, y], int(pivots)
 
 
+#: Whether :meth:`LemkeHowson.prepare` has run the compiled loop once in this process.
+_prepared = False
+
+
 class LemkeHowson:
     """One exact equilibrium of a 2-player game by Lemke–Howson with lexicographic pivoting."""
 
@@ -240,8 +244,11 @@ class LemkeHowson:
         return game.num_players == 2
 
     def prepare(self) -> None:
-        """Compile (or load the compiled) pivoting loop before the timed call."""
-        _solve_from(np.ones((1, 1, 2)), 0, 4, PIVOT_TOLERANCE)
+        """Compile (or load the compiled) pivoting loop before the timed call (once per process)."""
+        global _prepared
+        if not _prepared:
+            _solve_from(np.ones((1, 1, 2)), 0, 4, PIVOT_TOLERANCE)
+            _prepared = True
 
     def solve(self, game: MetaGame, *, seed: int = 0, deadline: float | None = None) -> SolverOutput:
         """The equilibrium from label 0 (``labels="first"``) or from every label (``"all"``); ``seed`` unused."""

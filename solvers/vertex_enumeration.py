@@ -464,6 +464,10 @@ def is_degenerate(game: MetaGame) -> bool:
     return extreme_equilibria(payoffs[..., 0], payoffs[..., 1])[1]
 
 
+#: Whether :meth:`VertexEnumeration.prepare` has run the compiled walk once in this process.
+_prepared = False
+
+
 class VertexEnumeration:
     """All extreme equilibria of a 2-player game, degenerate games included (exact up to floating point)."""
 
@@ -484,8 +488,11 @@ class VertexEnumeration:
         return game.num_players == 2 and sum(game.shape) <= MAX_LABELS
 
     def prepare(self) -> None:
-        """Compile (or load the compiled) walk before the timed call."""
-        _Walk(np.ones((1, 1)), 2).advance(1)
+        """Compile (or load the compiled) walk before the timed call (once per process)."""
+        global _prepared
+        if not _prepared:
+            _Walk(np.ones((1, 1)), 2).advance(1)
+            _prepared = True
 
     def solve(self, game: MetaGame, *, seed: int = 0, deadline: float | None = None) -> SolverOutput:
         """Every extreme equilibrium (``seed`` unused); at the deadline, those found so far, not converged."""
