@@ -9,7 +9,7 @@ from egta_core.api import compare, solve
 from egta_core.errors import GameFormatError, InvalidProfileError
 from egta_core.formats import dumps_json, from_dataframe, load_game, loads_csv, loads_json, save_game, to_dataframe
 from egta_core.game import MetaGame
-from egta_core.samples import bootstrap_regret, hoeffding_epsilon, resampled_means
+from egta_core.samples import bootstrap_regret, hoeffding_epsilon, is_balanced, resampled_means
 
 HEADER = "strategy:A,strategy:B,cost:A,cost:B\n"
 PD = [[[1, 1], [3, 0]], [[0, 3], [2, 2]]]  # a prisoner's dilemma in costs: (1, 1) is the equilibrium
@@ -106,6 +106,41 @@ def test_resampling_is_seeded_and_keeps_single_samples():
     assert np.array_equal(a, resampled_means(game.samples, 4, 50, seed=9))
     single = MetaGame.from_samples((1, 1), [[0, 0]], [[2.0, 3.0]])
     assert (resampled_means(single.samples, 1, 5, seed=0) == [2.0, 3.0]).all()
+
+
+def common_noise_game(true_costs, samples, noise, seed):
+    """Sample ``k`` of every profile moved by the same draw ``z_k`` per player (common random numbers, nothing else)."""
+    true_costs = np.asarray(true_costs, dtype=float)
+    shape = true_costs.shape[:-1]
+    shared = np.random.default_rng(seed).normal(0.0, noise, size=(samples, len(shape)))
+    profiles = np.repeat(np.array(list(np.ndindex(*shape))), samples, axis=0)
+    costs = true_costs[tuple(profiles.T)] + np.tile(shared, (int(np.prod(shape)), 1))
+    return MetaGame.from_samples(shape, profiles, costs)
+
+
+def test_joint_resampling_keeps_what_every_profile_shares():
+    """With noise common to every profile's k-th sample, no difference between profiles varies, so the
+    regret of a profile is the same in every joint resample; resampled alone, it is not."""
+    game = common_noise_game(PD, 12, 1.0, seed=6)
+    profile = [np.array([0.7, 0.3]), np.array([0.4, 0.6])]
+    assert is_balanced(game.samples, 4)
+    low, high = bootstrap_regret(game, profile, draws=300, seed=1)  # default: joint
+    assert low == pytest.approx(high, abs=1e-9) and low == pytest.approx(game.regret(profile), abs=1e-9)
+    alone = bootstrap_regret(game, profile, draws=300, seed=1, joint=False)
+    assert alone[1] - alone[0] > 0.5
+    joint = resampled_means(game.samples, 4, 40, seed=2, joint=True)
+    gaps = joint - joint[:, :1, :]  # every profile minus profile 0, per resample
+    assert np.allclose(gaps, gaps[:1], atol=1e-12)
+
+
+def test_joint_resampling_needs_balanced_samples():
+    uneven = MetaGame.from_samples((2, 1), [[0, 0], [0, 0], [1, 0], [1, 0], [1, 0]], np.arange(10.0).reshape(5, 2))
+    assert not is_balanced(uneven.samples, 2)
+    assert not is_balanced(noisy_game(PD, 1, 0.1, seed=0).samples, 4)  # one sample each: nothing to resample
+    with pytest.raises(InvalidProfileError, match="same number of samples of every sampled profile; these have 2 to 3"):
+        resampled_means(uneven.samples, 2, 5, seed=0, joint=True)
+    by_profile = resampled_means(uneven.samples, 2, 30, seed=0)  # default: each profile alone
+    assert np.array_equal(by_profile, resampled_means(uneven.samples, 2, 30, seed=0, joint=False))
 
 
 def test_every_answer_gets_an_interval_and_a_certified_bound():
