@@ -104,6 +104,12 @@ def _require_kernel() -> Callable:
     return kernel
 
 
+def in_range(rows: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+    """Whether each row of a C-contiguous int64 ``(K, N)`` array names a strategy of every player, ``(K,)``."""
+    # as unsigned integers, negative indices are huge: one comparison checks both ends
+    return np.asarray((rows.view(np.uint64) < _layout(shape)[0]).all(axis=1))
+
+
 def _layout(shape: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The numpy path's index arrays for a profile shape (made once per shape): the shape as
     unsigned integers; each deviation column's owner, the strategy it switches to and the owner's
@@ -130,9 +136,8 @@ def _score_rows_numpy(
     """:func:`score_rows` in numpy: every player's deviations gathered in one indexing."""
     shape = costs.shape[:-1]
     players = len(shape)
-    unsigned, owner, choice, owner_stride, starts = _layout(shape)
-    # as unsigned integers, negative indices are huge: one comparison checks both ends
-    within = np.asarray((rows.view(np.uint64) < unsigned).all(axis=1))
+    _, owner, choice, owner_stride, starts = _layout(shape)
+    within = in_range(rows, shape)
     status = np.zeros(len(rows), dtype=np.int8)
     base = rows @ strides  # each profile's flat index
     if not within.all():

@@ -46,7 +46,7 @@ from egta_core.contracts import (
 )
 from egta_core.errors import EgtaError, InvalidProfileError
 from egta_core.game import MetaGame
-from egta_core.pure_scoring import OUT_OF_RANGE, SCORED, score_rows
+from egta_core.pure_scoring import OUT_OF_RANGE, SCORED, in_range, score_rows
 from egta_core.rsgame import RoleSymmetricGame
 
 #: What :attr:`SolverResult.status` may be.
@@ -529,7 +529,7 @@ def _out_of_range(game: MetaGame, rows: np.ndarray, bad: np.ndarray) -> list[str
 
 def _in_range(game: MetaGame, rows: np.ndarray) -> tuple[np.ndarray, list[str]]:
     """The rows that name a strategy of every player, and a reason for each other row."""
-    within = np.asarray((rows.view(np.uint64) < np.asarray(game.shape, dtype=np.uint64)).all(axis=1))
+    within = in_range(rows, game.shape)
     if within.all():
         return rows, []
     return rows[within], _out_of_range(game, rows, ~within)
