@@ -7,7 +7,7 @@ way a seeded simulator's shared randomness moves every profile's cost together).
 game is estimated from ``n`` samples per profile, solved with ``pure-or-least-regret`` (the
 planner's default) and with replicator dynamics, and each returned profile's regret in the
 noise-free game is compared with (a) the 95 % bootstrap interval (200 resamples) — resampling the
-samples of all profiles jointly, as one draw each (the default for such balanced data), and each
+samples of all profiles jointly, as one draw each (the default), and each
 profile's alone — and (b) the certified bound regret + 2 epsilon (Hoeffding over the observed sample
 range, 95 %).
 

@@ -218,8 +218,8 @@ def _build_parser() -> argparse.ArgumentParser:
         metavar="B",
         help="a game with several samples per profile (repeated CSV rows): bootstrap resamples for each answer's "
         "95 %% regret interval, seeded by --seed (default: 200; 0: only the certified bound regret + 2 epsilon); "
-        "when every profile has the same number of samples, the k-th samples of all profiles are resampled "
-        "together, as one draw of the simulator (common random numbers stay shared), else each profile's alone",
+        "the k-th samples of all profiles with the same number of samples are resampled together, as one draw "
+        "of the simulator (common random numbers stay shared)",
     )
     solve.add_argument(
         "--full",

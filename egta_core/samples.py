@@ -10,11 +10,10 @@ How sure is a regret measured on the mean game?
 
 - :func:`bootstrap_regret` — resample the samples with replacement (seeded), rebuild the mean
   game ``B`` times, and take the percentiles of the profile's regret there (as gameanalysis'
-  ``bootstrap.mixture_regret`` does): an interval for the regret in the true game. When every
-  profile has the same number of samples, the ``k``-th samples of all profiles are resampled
-  together, as one draw of the simulator (with common random numbers they share one noise
-  realization, and resampling each profile alone would forget it); otherwise each profile's
-  samples are resampled on their own;
+  ``bootstrap.mixture_regret`` does): an interval for the regret in the true game. The ``k``-th
+  samples of all profiles with the same number of samples are resampled together, as one draw of
+  the simulator (with common random numbers they share one noise realization, and resampling each
+  profile alone would forget it; ``joint=False`` does that);
 - :func:`hoeffding_epsilon` — if every sample of player ``i`` lies in a range of width ``R_i``
   (by default the range observed in the samples: an assumption, said so), Hoeffding's inequality
   with a union bound over all profiles and players bounds every mean's error by ``epsilon`` with
@@ -93,56 +92,38 @@ class Samples:
         return Samples(remap[self.profiles[chosen]], self.costs[chosen])
 
 
-def is_balanced(samples: Samples, size: int) -> bool:
-    """Whether every sampled profile has the same number (at least 2) of samples: then the ``k``-th
-    samples of all profiles form one draw of the simulator, and :func:`resampled_means` resamples the
-    draws jointly."""
-    counts = samples.counts(size)
-    present = counts[counts > 0]
-    return bool(len(present)) and int(present.min()) == int(present.max()) >= 2
-
-
-def resampled_means(samples: Samples, size: int, draws: int, seed: int, *, joint: bool | None = None) -> np.ndarray:
+def resampled_means(samples: Samples, size: int, draws: int, seed: int, *, joint: bool = True) -> np.ndarray:
     """``draws`` bootstrap mean games ``(draws, size, N)``, seeded by ``seed`` alone (NaN: a profile without samples).
 
-    ``joint=False``: each profile's samples are resampled with replacement on their own (a profile
-    with one sample keeps it). ``joint=True``: the samples are *draws* — the ``k``-th sample of every
-    profile (in the order given) the ``k``-th draw — and each resample picks ``n`` draws with
-    replacement for the whole game. With common random numbers (sample ``k`` of every profile shares
-    one noise realization, as the transport domain draws them) that keeps what the profiles share,
-    so the differences a regret is made of vary as little as they do in the data; with independent
-    samples it is as valid as resampling each profile alone. Needs every sampled profile to have the
-    same number of samples. Default (None): joint when :func:`is_balanced`.
+    ``joint=True`` (default): the samples are *draws* — among the profiles with the same number of
+    samples, the ``k``-th sample of each (in the order given) the ``k``-th draw — and each resample
+    picks that many draws with replacement for all of them at once. With common random numbers
+    (sample ``k`` of every profile shares one noise realization, as the transport domain and the
+    adaptive sampler draw them) that keeps what the profiles share, so the differences a regret is
+    made of vary as little as they do in the data; profiles with different numbers of samples are
+    resampled independently of each other, which forgets what they share (wider, not narrower).
+    With independent samples it is as valid as resampling each profile alone. ``joint=False``:
+    each profile's samples are resampled on their own (as gameanalysis does). Either way a profile
+    with one sample keeps it.
     """
     rng = np.random.default_rng(seed)
     order = np.argsort(samples.profiles, kind="stable")  # by profile, each profile's samples in order
     sorted_profiles = samples.profiles[order]
     sorted_costs = samples.costs[order]
     counts = np.bincount(sorted_profiles, minlength=size)
+    starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
     n = samples.costs.shape[1]
     out = np.full((draws, size, n), np.nan)
-    if joint is None:
-        joint = is_balanced(samples, size)
-    if joint:
-        present = np.flatnonzero(counts > 0)
-        per = counts[present]
-        if not len(present) or per.min() != per.max():
-            raise InvalidProfileError(
-                "joint resampling needs the same number of samples of every sampled profile; "
-                f"these have {int(per.min()) if len(per) else 0} to {int(per.max()) if len(per) else 0}"
-            )
-        k = int(per[0])
-        picks = rng.integers(0, k, size=(draws, k))
-        weights = np.zeros((draws, k))
-        np.add.at(weights, (np.arange(draws)[:, None], picks), 1.0)
-        block = sorted_costs.reshape(len(present), k, n)
-        out[:, present, :] = np.einsum("dj,pjc->dpc", weights, block) / k
-        return out
-    starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
     for count in np.unique(counts[counts > 0]):
         group = np.flatnonzero(counts == count)  # profiles with this many samples, resampled together
-        picks = rng.integers(0, count, size=(draws, len(group), count)) + starts[group][None, :, None]
-        out[:, group, :] = sorted_costs[picks].mean(axis=2)
+        if joint:  # one pick of draws for the whole group
+            weights = np.zeros((draws, count))
+            np.add.at(weights, (np.arange(draws)[:, None], rng.integers(0, count, size=(draws, count))), 1.0)
+            block = sorted_costs[starts[group][:, None] + np.arange(count)]  # (profiles, count, N)
+            out[:, group, :] = np.einsum("dj,pjc->dpc", weights, block) / count
+        else:
+            picks = rng.integers(0, count, size=(draws, len(group), count)) + starts[group][None, :, None]
+            out[:, group, :] = sorted_costs[picks].mean(axis=2)
     return out
 
 
@@ -153,7 +134,7 @@ def bootstrap_regret(
     draws: int = DEFAULT_BOOTSTRAP,
     seed: int = 0,
     confidence: float = DEFAULT_CONFIDENCE,
-    joint: bool | None = None,
+    joint: bool = True,
 ) -> tuple[float, float]:
     """Percentile interval of ``profile``'s regret over ``draws`` bootstrap resamples of ``game``'s samples
     (:func:`resampled_means`; ``joint`` chooses how they are resampled)."""

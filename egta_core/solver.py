@@ -759,7 +759,7 @@ def run_solver(
     bootstrap : int, optional
         A sampled game: bootstrap resamples for each answer's regret interval, seeded by ``seed``
         (default :data:`egta_core.samples.DEFAULT_BOOTSTRAP`; 0 skips the intervals but keeps the
-        Hoeffding bound); balanced samples are resampled jointly as draws
+        Hoeffding bound); samples are resampled jointly as draws among profiles with as many
         (:func:`egta_core.samples.resampled_means`). Ignored for a game without samples.
     confidence : float
         Level of the intervals and of the certified bound (default 0.95).

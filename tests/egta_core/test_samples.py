@@ -9,7 +9,7 @@ from egta_core.api import compare, solve
 from egta_core.errors import GameFormatError, InvalidProfileError
 from egta_core.formats import dumps_json, from_dataframe, load_game, loads_csv, loads_json, save_game, to_dataframe
 from egta_core.game import MetaGame
-from egta_core.samples import bootstrap_regret, hoeffding_epsilon, is_balanced, resampled_means
+from egta_core.samples import bootstrap_regret, hoeffding_epsilon, resampled_means
 
 HEADER = "strategy:A,strategy:B,cost:A,cost:B\n"
 PD = [[[1, 1], [3, 0]], [[0, 3], [2, 2]]]  # a prisoner's dilemma in costs: (1, 1) is the equilibrium
@@ -123,7 +123,6 @@ def test_joint_resampling_keeps_what_every_profile_shares():
     regret of a profile is the same in every joint resample; resampled alone, it is not."""
     game = common_noise_game(PD, 12, 1.0, seed=6)
     profile = [np.array([0.7, 0.3]), np.array([0.4, 0.6])]
-    assert is_balanced(game.samples, 4)
     low, high = bootstrap_regret(game, profile, draws=300, seed=1)  # default: joint
     assert low == pytest.approx(high, abs=1e-9) and low == pytest.approx(game.regret(profile), abs=1e-9)
     alone = bootstrap_regret(game, profile, draws=300, seed=1, joint=False)
@@ -133,14 +132,21 @@ def test_joint_resampling_keeps_what_every_profile_shares():
     assert np.allclose(gaps, gaps[:1], atol=1e-12)
 
 
-def test_joint_resampling_needs_balanced_samples():
-    uneven = MetaGame.from_samples((2, 1), [[0, 0], [0, 0], [1, 0], [1, 0], [1, 0]], np.arange(10.0).reshape(5, 2))
-    assert not is_balanced(uneven.samples, 2)
-    assert not is_balanced(noisy_game(PD, 1, 0.1, seed=0).samples, 4)  # one sample each: nothing to resample
-    with pytest.raises(InvalidProfileError, match="same number of samples of every sampled profile; these have 2 to 3"):
-        resampled_means(uneven.samples, 2, 5, seed=0, joint=True)
-    by_profile = resampled_means(uneven.samples, 2, 30, seed=0)  # default: each profile alone
-    assert np.array_equal(by_profile, resampled_means(uneven.samples, 2, 30, seed=0, joint=False))
+def test_joint_resampling_goes_by_profiles_with_as_many_samples():
+    # profiles 0 and 1 have 2 samples each, 2 and 3 have 3: within each pair the k-th samples are one draw
+    profiles = [[0, 0], [0, 0], [0, 1], [0, 1], [1, 0], [1, 0], [1, 0], [1, 1], [1, 1], [1, 1]]
+    shifts = np.array([0.0, 5.0, 0.0, 5.0, 0.0, 7.0, -3.0, 0.0, 7.0, -3.0])  # the shared draws
+    costs = np.stack([shifts + 1.0, shifts + 2.0], axis=1) + np.repeat([0.0, 10.0, 20.0, 30.0], [2, 2, 3, 3])[:, None]
+    game = MetaGame.from_samples((2, 2), profiles, costs)
+    means = resampled_means(game.samples, 4, 60, seed=3)
+    np.testing.assert_allclose(means[:, 1] - means[:, 0], 10.0)  # the shared draws cancel within a group
+    np.testing.assert_allclose(means[:, 3] - means[:, 2], 10.0)
+    assert np.ptp(means[:, 2] - means[:, 0], axis=0).max() > 1.0  # across groups they do not
+    alone = resampled_means(game.samples, 4, 60, seed=3, joint=False)
+    assert np.ptp(alone[:, 1] - alone[:, 0], axis=0).max() > 1.0
+    single = noisy_game(PD, 1, 0.1, seed=0)  # one sample each: every resample keeps it
+    for joint in (True, False):
+        assert (resampled_means(single.samples, 4, 5, seed=0, joint=joint) == single.costs.reshape(1, 4, 2)).all()
 
 
 def test_every_answer_gets_an_interval_and_a_certified_bound():
