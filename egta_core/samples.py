@@ -101,7 +101,8 @@ def resampled_means(samples: Samples, size: int, draws: int, seed: int, *, joint
     (sample ``k`` of every profile shares one noise realization, as the transport domain and the
     adaptive sampler draw them) that keeps what the profiles share, so the differences a regret is
     made of vary as little as they do in the data; profiles with different numbers of samples are
-    resampled independently of each other, which forgets what they share (wider, not narrower).
+    resampled independently of each other, which forgets what they share (where common random
+    numbers move their costs together, as usual, that widens an interval).
     With independent samples it is as valid as resampling each profile alone. ``joint=False``:
     each profile's samples are resampled on their own (as gameanalysis does). Either way a profile
     with one sample keeps it.
