@@ -78,21 +78,8 @@ def score_rows(
         flat = costs.reshape(-1)
         if not flat.flags.c_contiguous or flat.dtype != np.float64:
             flat = np.ascontiguousarray(flat, dtype=np.float64)
-        return kernel(flat, _shape_array(shape), strides, rows, merge)
+        return kernel(flat, _layout(shape)[0], strides, rows, merge)
     return _score_rows_numpy(costs, strides, rows, merge)
-
-
-#: Read-only int64 arrays of the profile shapes seen (the kernel takes the shape as an array).
-_SHAPES: dict[tuple[int, ...], np.ndarray] = {}
-
-
-def _shape_array(shape: tuple[int, ...]) -> np.ndarray:
-    array = _SHAPES.get(shape)
-    if array is None:
-        array = np.array(shape, dtype=np.int64)
-        array.flags.writeable = False
-        _SHAPES[shape] = array
-    return array
 
 
 def _require_kernel() -> Callable:
@@ -107,27 +94,35 @@ def _require_kernel() -> Callable:
 def in_range(rows: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
     """Whether each row of a C-contiguous int64 ``(K, N)`` array names a strategy of every player, ``(K,)``."""
     # as unsigned integers, negative indices are huge: one comparison checks both ends
-    return np.asarray((rows.view(np.uint64) < _layout(shape)[0]).all(axis=1))
+    return np.asarray((rows.view(np.uint64) < _layout(shape)[1]).all(axis=1))
 
 
-def _layout(shape: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """The numpy path's index arrays for a profile shape (made once per shape): the shape as
-    unsigned integers; each deviation column's owner, the strategy it switches to and the owner's
-    flat cost stride; and where each player's columns start."""
+def _layout(shape: tuple[int, ...]) -> tuple[np.ndarray, ...]:
+    """The index arrays for a profile shape, read-only and made once per shape: the shape as int64 (the
+    compiled kernel's) and as unsigned integers (:func:`in_range`); for the numpy path, each deviation
+    column's owner, the strategy it switches to and the owner's flat cost stride, and where each
+    player's columns start."""
     layout = _LAYOUTS.get(shape)
     if layout is None:
         players = len(shape)
         owner = np.repeat(np.arange(players), shape)
         choice = np.concatenate([np.arange(n) for n in shape])
         starts = np.concatenate([[0], np.cumsum(shape)[:-1]]).astype(np.int64)
-        layout = (np.asarray(shape, dtype=np.uint64), owner, choice, flat_strides(shape)[owner] * players, starts)
+        layout = (
+            np.asarray(shape, dtype=np.int64),
+            np.asarray(shape, dtype=np.uint64),
+            owner,
+            choice,
+            flat_strides(shape)[owner] * players,
+            starts,
+        )
         for array in layout:
             array.flags.writeable = False
         _LAYOUTS[shape] = layout
     return layout
 
 
-_LAYOUTS: dict[tuple[int, ...], tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = {}
+_LAYOUTS: dict[tuple[int, ...], tuple[np.ndarray, ...]] = {}
 
 
 def _score_rows_numpy(
@@ -136,7 +131,7 @@ def _score_rows_numpy(
     """:func:`score_rows` in numpy: every player's deviations gathered in one indexing."""
     shape = costs.shape[:-1]
     players = len(shape)
-    _, owner, choice, owner_stride, starts = _layout(shape)
+    _, _, owner, choice, owner_stride, starts = _layout(shape)
     within = in_range(rows, shape)
     status = np.zeros(len(rows), dtype=np.int8)
     base = rows @ strides  # each profile's flat index
