@@ -17,7 +17,7 @@ from N fresh samples:
 Usage::
 
     python benchmarks/sampling.py [--trials 40] [--scenarios 6] [--per-run] [--robots 3 --transport-only]
-        [--tuning-set] [--initial N] [--expected N]
+        [--tuning-set] [--initial N] [--one-sample-doubt K] [--expected N]
 
 Settings are chosen on ``--tuning-set`` (other layouts, other seeds) and reported on the default set.
 """
@@ -29,6 +29,7 @@ import statistics
 
 import numpy as np
 
+from egta_core import sampling
 from egta_core.builder import build_domain_metagame
 from egta_core.game import MetaGame
 from egta_core.sampling import adaptive_sample, domain_draw, uniform_sample
@@ -91,6 +92,13 @@ def main() -> int:
     )
     parser.add_argument("--initial", type=int, default=None, help="the adaptive sampler's initial samples per profile")
     parser.add_argument(
+        "--one-sample-doubt",
+        type=float,
+        default=None,
+        metavar="K",
+        help=f"the adaptive sampler's sampling.ONE_SAMPLE_DOUBT (default {sampling.ONE_SAMPLE_DOUBT:g})",
+    )
+    parser.add_argument(
         "--expected",
         type=int,
         default=0,
@@ -99,6 +107,8 @@ def main() -> int:
         "report how often each answer's regret there is within its certified bound (coverage)",
     )
     args = parser.parse_args()
+    if args.one_sample_doubt is not None:
+        sampling.ONE_SAMPLE_DOUBT = args.one_sample_doubt
     players = args.robots
     shape = (8,) * players
     print(

@@ -21,7 +21,13 @@ certifies one of them by **successive elimination**:
 3. the *candidate* is the explored profile that would be cheapest to certify if the current paired
    means and spreads held (deviation ``d`` needs the least ``n`` with ``t sd / sqrt(n) <=
    epsilon - mean`` pairs; a difference with fewer than 2 pairs takes the median spread measured so
-   far);
+   far, and its one gain counts :data:`ONE_SAMPLE_DOUBT` such spreads less, so a single heavy-tailed
+   draw does not write a profile off for good). Where no profile can be certified on the current
+   means, the candidate is the one of least *optimistic* regret (each gain at the low end of its
+   interval). The candidate is kept until another would cost less than half as much, or, while
+   neither can be certified on the means, has a lower optimistic regret: a candidate whose regret
+   sits within the noise of ``epsilon`` cannot keep the budget from one that only looked worse on
+   few samples, because its optimistic regret rises to its true regret as it is sampled;
 4. **walk**: if a player would leave the candidate (on the means), that player's best response is
    explored next. **Explore**: while certifying the candidate would cost more samples than all
    exploring so far, the most promising sampled but unexplored profile (least regret over its
@@ -53,6 +59,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+from scipy.stats import norm
 from scipy.stats import t as student_t
 
 from egta_core.errors import EgtaError
@@ -301,15 +308,31 @@ def _certification_cost(pool: _Pool, profile: tuple[int, ...], tail: float, epsi
     need_profile = 2.0
     extra = 0.0
     for d, pairs, mean, sd, _ in _differences(pool, profile, tail):
+        if pairs < 2:  # no spread yet: the typical one of the differences measured so far, and one sample's
+            sd = prior  # gain counts that many spreads less (one heavy-tailed draw must not write a profile off)
+            mean -= ONE_SAMPLE_DOUBT * prior
         room = epsilon - mean
         if not room > 0:
             return np.inf
-        if pairs < 2:  # no spread yet: the typical one of the differences measured so far
-            sd = prior
         need = _pairs_needed(tail, sd / room)
         need_profile = max(need_profile, need)
         extra += max(need - pool.samples_of(d), 0.0)
     return extra + max(0.0, need_profile - pool.samples_of(profile))
+
+
+def _optimistic_regret(pool: _Pool, profile: tuple[int, ...], tail: float, z: float, prior: float) -> float:
+    """``profile``'s regret if every deviator's gain were at the low end of its interval (at least 0).
+
+    A difference with one pair has no spread of its own: its interval is ``z`` (the normal quantile at
+    ``1 - tail``) typical spreads ``prior`` wide. A profile sampled a lot has an optimistic regret close to
+    its true regret; one seen on single samples keeps room for doubt.
+    """
+    worst = 0.0
+    for _, pairs, mean, _, half in _differences(pool, profile, tail):
+        if pairs < 2:
+            half = z * prior
+        worst = max(worst, mean - half)
+    return worst
 
 
 def _finish(pool: _Pool, candidate, upper, epsilon, rounds, fill: int = 0) -> tuple[MetaGame, SamplingReport]:
@@ -323,6 +346,12 @@ def _finish(pool: _Pool, candidate, upper, epsilon, rounds, fill: int = 0) -> tu
         used, candidate, regret, float(upper), bool(upper <= epsilon), rounds, pool.total - used
     )
 
+
+#: When pricing a profile's certification, a deviation measured on one pair counts its gain this many typical
+#: spreads (:meth:`_Pool.typical_sd`) less. Taken at face value, one heavy-tailed draw makes a profile's cost
+#: infinite and it is never sampled again, while the sampler sinks its budget into candidates whose regret sits
+#: within the noise of epsilon. Chosen on ``benchmarks/sampling.py --tuning-set`` (docs/performance.md).
+ONE_SAMPLE_DOUBT = 1.5
 
 #: Samples of each profile never sampled that ``complete=True`` adds (a mean and a spread).
 FILL = 2
@@ -412,6 +441,7 @@ def adaptive_sample(
 
     enter(current)
     tail = _tail(shape, confidence)
+    z = float(norm.ppf(1 - tail))
     explore_spent = pool.total
     held: tuple[int, ...] | None = None
     while True:
@@ -421,17 +451,24 @@ def adaptive_sample(
         explored = _complete(pool.count, shape)
         for profile in eliminated:
             explored[profile] = False
-        # the candidate: the explored profile cheapest to certify (then least social cost)
+        # the candidate: the explored profile cheapest to certify; among those none of which can be certified
+        # on the current means, the one of least optimistic regret
         options = [tuple(int(i) for i in p) for p in np.argwhere(explored)]
         prior = pool.typical_sd()
         costs = [_certification_cost(pool, p, tail, epsilon, prior) for p in options]
-        candidate = (
-            min(zip(costs, [float(means[p].sum()) for p in options], options, strict=True))[2] if options else None
-        )
+        hopes = [_optimistic_regret(pool, p, tail, z, prior) for p in options]
+        candidate = min(zip(costs, hopes, options, strict=True))[2] if options else None
         # hysteresis: keep the profile being certified unless another would cost less than half as much more
-        # (noisy cost estimates would otherwise switch between near-tied candidates, wasting each one's samples)
+        # (noisy cost estimates would otherwise switch between near-tied candidates, wasting each one's samples);
+        # when neither can be certified on the means, unless another's optimistic regret is lower (the held one's
+        # rises to its true regret as it is sampled, so a candidate whose regret sits near epsilon cannot keep
+        # the budget from one that only looked worse on few samples)
         if held is not None and held in options and candidate is not None:
-            if costs[options.index(candidate)] >= HYSTERESIS * costs[options.index(held)]:
+            h, c = options.index(held), options.index(candidate)
+            if costs[h] == np.inf and costs[c] == np.inf:
+                if hopes[c] >= hopes[h]:
+                    candidate = held
+            elif costs[c] >= HYSTERESIS * costs[h]:
                 candidate = held
         held = candidate
         # the walk: a player who would leave the candidate (on the means) sends the search to that player's

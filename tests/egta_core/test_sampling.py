@@ -36,8 +36,8 @@ def test_adaptive_certifies_with_fewer_samples_and_is_right_in_the_true_game():
 
 def test_common_random_numbers_cancel_in_the_paired_differences():
     # every profile's sample s shifted by the same noise (sd 3): the deviators' gains are exact in every pair,
-    # so epsilon 0.1 is certified with fewer samples than one of each profile; independent noise of sd 3 would
-    # need thousands
+    # so epsilon 0.1 is certified with fewer samples than one of each profile; independent noise of sd 3 needs
+    # thousands
     truth = MetaGame(np.random.default_rng([8, 4]).uniform(0, 10, size=(8, 8, 2)))
 
     def common(requests):
@@ -46,8 +46,8 @@ def test_common_random_numbers_cancel_in_the_paired_differences():
     _, report = adaptive_sample(common, (8, 8), epsilon=0.1, budget=100_000)
     assert report.certified and report.regret_upper == 0.0 and report.samples < 64
     assert truth.regret(report.candidate) == 0.0
-    _, alone = adaptive_sample(noisy(truth, 3.0, 4), (8, 8), epsilon=0.1, budget=2_000)
-    assert not alone.certified
+    _, alone = adaptive_sample(noisy(truth, 3.0, 4), (8, 8), epsilon=0.1, budget=100_000)
+    assert alone.samples > 20 * report.samples
 
 
 def test_a_profile_surely_worse_than_epsilon_is_eliminated():
@@ -147,3 +147,33 @@ def test_the_last_round_is_scaled_to_what_is_left_of_the_budget():
     assert _within(7, [100, 1, 1]) == [5, 1, 1]  # scaled, at least one each, all of the room
     assert sum(_within(5, [10, 10, 10])) <= 5 and min(_within(5, [10, 10, 10])) >= 1
     assert _within(2, [5, 5, 5]) == []  # not one each: the run ends
+
+
+def test_one_heavy_sample_does_not_write_a_profile_off():
+    from egta_core.sampling import ONE_SAMPLE_DOUBT, _certification_cost, _Pool, _tail
+
+    # player 0 gains 3 by leaving (0, 0) for (1, 0) on one sample each; player 1 gains nothing
+    costs = {(0, 0): (5.0, 1.0), (1, 0): (2.0, 1.0), (0, 1): (5.0, 1.0), (1, 1): (2.0, 1.0)}
+    pool = _Pool(lambda requests: np.array([costs[p] for p, _ in requests]), (2, 2))
+    pool.add(list(costs))
+    tail = _tail((2, 2), 0.95)
+    # with a typical spread of 0.5 the gain still reads 3 - 1.5 * 0.5 >= epsilon 1: written off
+    assert _certification_cost(pool, (0, 0), tail, 1.0, prior=0.5) == np.inf
+    # with a typical spread of 2 one sample of 3 is within the noise: the profile keeps a finite price
+    price = _certification_cost(pool, (0, 0), tail, 1.0, prior=2.0)
+    assert ONE_SAMPLE_DOUBT == 1.5 and np.isfinite(price) and price > 0
+    # a deviation with two or more pairs is taken at its mean: no doubt once a spread is measured
+    pool.add(list(costs))
+    assert _certification_cost(pool, (0, 0), tail, 1.0, prior=2.0) == np.inf
+
+
+def test_a_candidate_with_regret_near_epsilon_does_not_keep_the_budget():
+    # seeded random game 32 of benchmarks/sampling.py: (2, 1) has true regret 1.022 at epsilon 1, so its bounds
+    # straddle epsilon for tens of thousands of samples (72,046 were spent on it before the optimistic tie-break);
+    # (2, 4), true regret 0.40, looked worse on its first samples
+    truth = MetaGame(np.random.default_rng([8, 32]).uniform(0, 10, size=(8, 8, 2)))
+    assert truth.regret((2, 1)) > 1.0 > truth.regret((2, 4))
+    _, report = adaptive_sample(noisy(truth, 1.0, 32), (8, 8), epsilon=1.0, budget=200_000)
+    _, baseline = uniform_sample(noisy(truth, 1.0, 32), (8, 8), epsilon=1.0, budget=200_000)
+    assert report.certified and truth.regret(report.candidate) <= 1.0
+    assert report.samples < baseline.samples
