@@ -80,7 +80,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trials", type=int, default=40)
     parser.add_argument("--scenarios", type=int, default=6)
-    parser.add_argument("--per-run", action="store_true", help="also print each transport run's sample counts")
+    parser.add_argument("--per-run", action="store_true", help="also print each run's sample counts")
     parser.add_argument(
         "--robots", type=int, default=2, help="robots of the transport meta-game (8 role sequences each; default 2)"
     )
@@ -182,6 +182,8 @@ def main() -> int:
             adaptive.append(adaptive_sample(draw, (8, 8), epsilon=epsilon, budget=BUDGET, **options)[1])
             uniform.append(uniform_sample(draw, (8, 8), epsilon=epsilon, budget=BUDGET)[1])
         row("random 8x8, noise sd 1", adaptive, uniform, truths, epsilon)
+        if args.per_run:
+            print(f"|   per run: adaptive {[r.samples for r in adaptive]}, uniform {[r.samples for r in uniform]} |")
     return 0
 
 
