@@ -17,9 +17,10 @@ from N fresh samples:
 Usage::
 
     python benchmarks/sampling.py [--trials 40] [--scenarios 6] [--per-run] [--robots 3 --transport-only]
-        [--tuning-set] [--initial N] [--one-sample-doubt K] [--expected N]
+        [--tuning-set | --validation-set] [--initial N] [--one-sample-doubt K] [--expected N]
 
-Settings are chosen on ``--tuning-set`` (other layouts, other seeds) and reported on the default set.
+Settings are chosen on ``--tuning-set`` (other layouts, other seeds) and reported on the default set;
+``--validation-set`` is a third set for checking a change on games that took no part in choosing it.
 """
 
 from __future__ import annotations
@@ -40,6 +41,9 @@ BUDGET = 200_000
 #: ``--tuning-set``: the suite seed of its layouts and the offset of its noise seeds and random games
 TUNING_SUITE = 7
 TUNING_SEEDS = 1000
+#: ``--validation-set``: the same for a third set, used neither to choose settings nor for the report
+VALIDATION_SUITE = 11
+VALIDATION_SEEDS = 2000
 
 
 #: sample indices of the expected-cost estimate (``--expected``): far above any sampler's, so independent of them
@@ -90,6 +94,12 @@ def main() -> int:
         action="store_true",
         help="layouts of another suite seed and other noise seeds (for choosing settings; report on the default set)",
     )
+    parser.add_argument(
+        "--validation-set",
+        action="store_true",
+        help="a third set of layouts, noise seeds and random games, for checking a change chosen on the tuning set "
+        "on games that took no part in choosing it",
+    )
     parser.add_argument("--initial", type=int, default=None, help="the adaptive sampler's initial samples per profile")
     parser.add_argument(
         "--one-sample-doubt",
@@ -118,11 +128,14 @@ def main() -> int:
     )
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     base = CollaborativeTransport().parameters
-    if args.tuning_set:
-        layouts = [s.parameters(base) for s in suite(args.scenarios, seed=TUNING_SUITE)]
+    if args.tuning_set and args.validation_set:
+        parser.error("--tuning-set and --validation-set are different sets: choose one")
+    if args.tuning_set or args.validation_set:
+        suite_seed = TUNING_SUITE if args.tuning_set else VALIDATION_SUITE
+        layouts = [s.parameters(base) for s in suite(args.scenarios, seed=suite_seed)]
     else:
         layouts = [{}] + [s.parameters(base) for s in suite(args.scenarios - 1)]
-    offset = TUNING_SEEDS if args.tuning_set else 0
+    offset = TUNING_SEEDS if args.tuning_set else VALIDATION_SEEDS if args.validation_set else 0
     options = {} if args.initial is None else {"initial": args.initial}
     coverage = []
     for noise in (0.5, 1.0):
