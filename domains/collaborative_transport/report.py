@@ -199,9 +199,14 @@ def _draw_roles(ax, domain, episode: Episode, steps_per_role: int | None = None)
 
     team = len(domain.players)
     for i in range(team):
-        for t in range(episode.steps):
-            role = domain.roles[i][episode.roles[t, i]]
-            ax.barh(i, 1, left=t, color=ROLE_COLOURS[role], edgecolor="none")
+        # one bar per run of steps in one role (a bar per step made this figure take a second to draw)
+        held = np.asarray(episode.roles[: episode.steps, i])
+        starts = np.concatenate([[0], np.flatnonzero(np.diff(held)) + 1]) if episode.steps else np.array([], int)
+        ends = np.append(starts[1:], episode.steps)
+        for index in np.unique(held):
+            runs = [(int(a), int(b - a)) for a, b in zip(starts, ends, strict=True) if held[a] == index]
+            colour = ROLE_COLOURS[domain.roles[i][int(index)]]
+            ax.broken_barh(runs, (i - 0.4, 0.8), facecolors=colour, edgecolor="none")
     for switch in episode.switches:
         ax.axvline(switch["step"], color="black", lw=0.5, alpha=0.5)
     ax.set_yticks(list(range(team)), list(domain.players), fontsize=8 if team > 4 else None)
