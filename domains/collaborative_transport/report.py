@@ -201,8 +201,10 @@ def _draw_roles(ax, domain, episode: Episode, steps_per_role: int | None = None)
     for i in range(team):
         # one bar per run of steps in one role (a bar per step made this figure take a second to draw)
         held = np.asarray(episode.roles[: episode.steps, i])
-        starts = np.concatenate([[0], np.flatnonzero(np.diff(held)) + 1]) if episode.steps else np.array([], int)
-        ends = np.append(starts[1:], episode.steps)
+        if not len(held):
+            continue
+        starts = np.flatnonzero(np.r_[True, held[1:] != held[:-1]])
+        ends = np.r_[starts[1:], len(held)]
         for index in np.unique(held):
             runs = [(int(a), int(b - a)) for a, b in zip(starts, ends, strict=True) if held[a] == index]
             colour = ROLE_COLOURS[domain.roles[i][int(index)]]
