@@ -61,9 +61,8 @@ def test_plan_writes_trajectory_summary_and_figures(tmp_path):
     assert (out / "trajectory.gif").read_bytes()[:3] == b"GIF"
 
 
-def test_reproduce_writes_the_cost_table(tmp_path):
-    out = tmp_path / "results"
-    completed = run("reproduce", "--out", str(out), "--seeds", "2", "--scenarios", "0", "--no-gif")
+def test_reproduce_writes_the_cost_table(case_study_without_suite):
+    out, completed = case_study_without_suite
     table = (out / "costs.csv").read_text().splitlines()
     assert table[0].startswith("method,player_1_cost,player_2_cost,team_cost")
     assert [row[0] for row in csv.reader(table[1:])] == [

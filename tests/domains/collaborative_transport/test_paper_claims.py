@@ -60,24 +60,10 @@ def test_open_loop_equilibrium_is_pure():
     assert record.game.regret(record.selected.pure_profile()) == 0.0  # RD converged to a pure equilibrium
 
 
-def test_reproduce_writes_claims_with_evidence_for_every_claim(tmp_path):
-    import io
-
-    from egta_core.api import default_host
+def test_reproduce_writes_claims_with_evidence_for_every_claim(case_study_without_suite):
     from egtakit_domains.collaborative_transport.claims import CLAIMS
-    from egtakit_domains.collaborative_transport.reproduce import reproduce
 
-    reproduce(
-        CollaborativeTransport,
-        CollaborativeTransport().parameters,
-        lambda: default_host().solver("pure-or-least-regret"),
-        tmp_path,
-        seeds=2,
-        scenarios=0,
-        sensitivity=False,
-        gif=False,
-        log=io.StringIO(),
-    )
+    tmp_path, _ = case_study_without_suite  # egta reproduce --seeds 2 --scenarios 0 --no-gif
     text = (tmp_path / "claims.md").read_text()
     rows = [
         line for line in text.splitlines() if line.startswith("| ") and ("| holds |" in line or "| fails |" in line)
