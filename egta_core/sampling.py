@@ -298,16 +298,19 @@ def _pairs_needed(tail: float, ratio: float) -> float:
     return (_EXACT_PAIRS / reach[-1] * ratio) ** 2 / _EXACT_PAIRS
 
 
-def _certification_cost(pool: _Pool, profile: tuple[int, ...], tail: float, epsilon: float, prior: float) -> float:
+def _certification_cost(
+    pool: _Pool, profile: tuple[int, ...], tail: float, epsilon: float, prior: float, differences=None
+) -> float:
     """Samples still needed to certify ``profile``'s regret ``<= epsilon``, if the paired means and spreads held.
 
     Deviation ``d`` needs the least ``n`` with ``t sd / sqrt(n) <= epsilon - mean`` pairs (``mean``, ``sd``:
     of the deviator's cost difference, profile minus ``d``; :func:`_pairs_needed`), so ``n`` samples both of
-    it and of the profile (inf if the deviator gains epsilon or more on the means).
+    it and of the profile (inf if the deviator gains epsilon or more on the means). ``differences``:
+    :func:`_differences` of ``profile``, when the caller has them already.
     """
     need_profile = 2.0
     extra = 0.0
-    for d, pairs, mean, sd, _ in _differences(pool, profile, tail):
+    for d, pairs, mean, sd, _ in _differences(pool, profile, tail) if differences is None else differences:
         if pairs < 2:  # no spread yet: the typical one of the differences measured so far, and one sample's
             sd = prior  # gain counts that many spreads less (one heavy-tailed draw must not write a profile off)
             mean -= ONE_SAMPLE_DOUBT * prior
@@ -320,15 +323,18 @@ def _certification_cost(pool: _Pool, profile: tuple[int, ...], tail: float, epsi
     return extra + max(0.0, need_profile - pool.samples_of(profile))
 
 
-def _optimistic_regret(pool: _Pool, profile: tuple[int, ...], tail: float, z: float, prior: float) -> float:
+def _optimistic_regret(
+    pool: _Pool, profile: tuple[int, ...], tail: float, z: float, prior: float, differences=None
+) -> float:
     """``profile``'s regret if every deviator's gain were at the low end of its interval (at least 0).
 
     A difference with one pair has no spread of its own: its interval is ``z`` (the normal quantile at
     ``1 - tail``) typical spreads ``prior`` wide. A profile sampled a lot has an optimistic regret close to
-    its true regret; one seen on single samples keeps room for doubt.
+    its true regret; one seen on single samples keeps room for doubt. ``differences``: as for
+    :func:`_certification_cost`.
     """
     worst = 0.0
-    for _, pairs, mean, _, half in _differences(pool, profile, tail):
+    for _, pairs, mean, _, half in _differences(pool, profile, tail) if differences is None else differences:
         if pairs < 2:
             half = z * prior
         worst = max(worst, mean - half)
@@ -455,8 +461,9 @@ def adaptive_sample(
         # on the current means, the one of least optimistic regret
         options = [tuple(int(i) for i in p) for p in np.argwhere(explored)]
         prior = pool.typical_sd()
-        costs = [_certification_cost(pool, p, tail, epsilon, prior) for p in options]
-        hopes = [_optimistic_regret(pool, p, tail, z, prior) for p in options]
+        walks = [_differences(pool, p, tail) for p in options]  # each option's deviations, read once for both
+        costs = [_certification_cost(pool, p, tail, epsilon, prior, w) for p, w in zip(options, walks, strict=True)]
+        hopes = [_optimistic_regret(pool, p, tail, z, prior, w) for p, w in zip(options, walks, strict=True)]
         candidate = min(zip(costs, hopes, options, strict=True))[2] if options else None
         # hysteresis: keep the profile being certified unless another would cost less than half as much more
         # (noisy cost estimates would otherwise switch between near-tied candidates, wasting each one's samples);
