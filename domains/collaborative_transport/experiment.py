@@ -56,31 +56,30 @@ def run_method(domain_factory, mode: Mode, solver_factory, *, seed: int = 0, hor
     return domain, episode
 
 
-def coordination_rows(domain_factory, solvers: dict, *, seeds: int) -> list[dict]:
-    """Miscoordination of independent robots: for each solver and planning mode, over ``seeds`` seed pairs.
+def coordination_count(domain_factory, mode: Mode, solver_factory, *, seed: int) -> tuple[int, int]:
+    """``(switches, miscoordinated)`` of one seed pair: robot 1 plans with ``seed``, robot 2 with
+    ``seed + ROBOT_SEED_OFFSET``."""
+    _, _, planners = run_planners(domain_factory, mode, solver_factory, seed=seed)
+    return miscoordinated_switches(planners)
 
-    Robot 1 plans with seed ``s``, robot 2 with ``s + ROBOT_SEED_OFFSET``, for ``s`` in ``range(seeds)``.
-    """
-    rows = []
-    for label, factory in solvers.items():
-        for mode in ("open-loop", "closed-loop"):
-            switches = bad = 0
-            for s in range(seeds):
-                _, _, planners = run_planners(domain_factory, mode, factory, seed=s)
-                planned, missed = miscoordinated_switches(planners)
-                switches += planned
-                bad += missed
-            rows.append(
-                {
-                    "solver": label,
-                    "mode": mode,
-                    "seed_pairs": seeds,
-                    "switches": switches,
-                    "miscoordinated": bad,
-                    "rate": bad / switches if switches else 0.0,
-                }
-            )
-    return rows
+
+def coordination_row(solver: str, mode: str, counts: list[tuple[int, int]]) -> dict:
+    """Miscoordination of independent robots for one solver and planning mode: ``counts`` holds each seed
+    pair's :func:`coordination_count`."""
+    switches = sum(planned for planned, _ in counts)
+    bad = sum(missed for _, missed in counts)
+    return {
+        "solver": solver,
+        "mode": mode,
+        "seed_pairs": len(counts),
+        "switches": switches,
+        "miscoordinated": bad,
+        "rate": bad / switches if switches else 0.0,
+    }
+
+
+#: The planning modes whose coordination ``egta reproduce`` counts on the paper's scenario.
+COORDINATION_MODES: tuple[Mode, ...] = ("open-loop", "closed-loop")
 
 
 #: The static-role baselines: each fixed role pair held for the whole run.

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import sys
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -27,7 +27,16 @@ import numpy as np
 from egta_core.atomic import write_text_atomic
 
 from .claims import CLAIMS, claims_markdown, selection_margin
-from .experiment import PAPER_TABLE, ROBOT_SEED_OFFSET, aggregate, coordination_rows, csv_text, markdown_table
+from .experiment import (
+    COORDINATION_MODES,
+    PAPER_TABLE,
+    ROBOT_SEED_OFFSET,
+    aggregate,
+    coordination_count,
+    coordination_row,
+    csv_text,
+    markdown_table,
+)
 from .scenarios import PAPER, Scenario, suite
 from .suite import (
     PAPER_SOLVER,
@@ -127,40 +136,47 @@ def reproduce(
     log : file
         Where progress lines go.
     """
-    from .report import write_episode
-
     out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     notes: set[str] = set()
     probe = solver_factory()
     paper_factory = None if probe.name == PAPER_SOLVER else paper_solver
 
-    # 1. the paper's scenario: Table 1, every run's files
+    # 1. the paper's scenario: Table 1; 2. independent robots on it, seed pair by seed pair. Every run's files
+    # and every seed pair are tasks, run in the workers (the figures are most of this part's time)
     paper = run_scenario(PAPER, domain_class, base, solver_factory, paper_factory, random_seeds=seeds, keep=True)
-    for (method, seed), (domain, episode) in paper.episodes.items():
-        folder = out / _folder(method, seed)
-        single = sum(1 for m, _ in paper.episodes if m == method) == 1
-        summary = write_episode(
-            domain,
-            episode,
-            folder,
-            title=f"{method}" + ("" if single else f" (seed {seed})"),
-            gif=gif and seed == 0 and method in ANIMATED,
-        )
-        notes.update(summary.get("notes", []))
-        if single or seed == 0:
-            print(f"{method}: {_run_line(summary)}; wrote {folder}/", file=log, flush=True)
-    rows = [_with_paper(row) for row in paper.table.values()]
-    write_text_atomic(out / "costs.csv", csv_text(rows))
-
-    # 2. independent robots on the paper's scenario, seed pair by seed pair
     solvers = {f"{PAPER_SOLVER} (the paper's)": paper_solver, f"{probe.name} (this run's)": solver_factory}
     if paper_factory is None:
         solvers = {f"{PAPER_SOLVER} (this run's)": solver_factory}
-    coordination = [
-        {"scope": f"paper's scenario, {seeds} seed pairs", **row}
-        for row in coordination_rows(lambda: domain_class(**base), solvers, seeds=seeds)
-    ]
+    files: list[tuple] = []
+    for method, seed in paper.episodes:
+        single = sum(1 for m, _ in paper.episodes if m == method) == 1
+        title = f"{method}" + ("" if single else f" (seed {seed})")
+        files.append(
+            ("files", (method, seed), out / _folder(method, seed), title, gif and seed == 0 and method in ANIMATED)
+        )
+    pairs = [("pair", label, mode, s) for label in solvers for mode in COORDINATION_MODES for s in range(seeds)]
+    _PAPER_JOB.update(episodes=paper.episodes, domain_factory=lambda: domain_class(**base), solvers=solvers)
+    counts: list[tuple[int, int]] = []
+    try:
+        for n, result in enumerate(_run_tasks([*files, *pairs], workers)):
+            if n >= len(files):
+                counts.append(result)
+                continue
+            notes.update(result.get("notes", []))
+            (method, seed), folder = files[n][1], files[n][2]
+            if sum(1 for m, _ in paper.episodes if m == method) == 1 or seed == 0:
+                print(f"{method}: {_run_line(result)}; wrote {folder}/", file=log, flush=True)
+    finally:
+        _PAPER_JOB.clear()
+    rows = [_with_paper(row) for row in paper.table.values()]
+    write_text_atomic(out / "costs.csv", csv_text(rows))
+    coordination = []
+    for label in solvers:
+        for planning in COORDINATION_MODES:
+            mine = [count for task, count in zip(pairs, counts, strict=True) if task[1:3] == (label, planning)]
+            row = coordination_row(label, planning, mine)
+            coordination.append({"scope": f"paper's scenario, {seeds} seed pairs", **row})
 
     # 3. the suite
     results: list[ScenarioResult] = []
@@ -254,6 +270,38 @@ def reproduce(
         print(f"note: {note}", file=log)
     print(f"wrote {out}/costs.md, claims.md, suite.md and the rest in {time.perf_counter() - start:.1f} s", file=log)
     return rows
+
+
+#: What the paper-scenario tasks read in a forked worker (set by :func:`reproduce` around :func:`_run_tasks`).
+_PAPER_JOB: dict[str, Any] = {}
+
+
+def _paper_task(task: tuple) -> Any:
+    """One task of the paper's scenario: ``("files", key, folder, title, gif)`` writes a run's files and returns
+    its summary; ``("pair", solver, mode, seed)`` plans one seed pair and returns its coordination count."""
+    from .report import write_episode
+
+    if task[0] == "files":
+        _, key, folder, title, gif = task
+        domain, episode = _PAPER_JOB["episodes"][key]
+        return write_episode(domain, episode, folder, title=title, gif=gif)
+    _, label, mode, seed = task
+    return coordination_count(_PAPER_JOB["domain_factory"], mode, _PAPER_JOB["solvers"][label], seed=seed)
+
+
+def _run_tasks(tasks: Sequence[tuple], workers: int) -> Iterator[Any]:
+    """:func:`_paper_task` on each task, results in the tasks' order as they finish; in ``workers`` forked
+    processes (they inherit :data:`_PAPER_JOB`), or in this one where fork is unsafe or ``workers`` is 1."""
+    from egta_core.executors import local_pool, start_method
+
+    if workers < 2 or len(tasks) < 2 or start_method() != "fork":
+        yield from map(_paper_task, tasks)
+        return
+    pool = local_pool(min(workers, len(tasks)))
+    try:
+        yield from pool.map(_paper_task, tasks)
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _folder(method: str, seed: int) -> str:

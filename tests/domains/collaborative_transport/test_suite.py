@@ -74,3 +74,24 @@ def test_sensitivity_changes_one_parameter_by_20_percent_each():
     lowered = changes[2].parameters(base)
     assert lowered["robot1_control_cost"] == lowered["robot2_control_cost"] == pytest.approx(0.8 * 1.41)
     assert all(c.seeds_from == 0 for c in changes)  # the paper's scenario's seeds
+
+
+def test_the_papers_scenario_tasks_give_the_same_answers_in_workers_as_in_this_process(tmp_path):
+    from egtakit_domains.collaborative_transport import reproduce
+    from egtakit_domains.collaborative_transport.experiment import coordination_count, run_static
+
+    domain, episode = run_static(CollaborativeTransport, (0, 1))
+    tasks = [("pair", "this run's", "closed-loop", s) for s in range(3)]
+    tasks.insert(1, ("files", "static", tmp_path / "static", "static L/F", False))
+    reproduce._PAPER_JOB.update(
+        episodes={"static": (domain, episode)}, domain_factory=CollaborativeTransport, solvers={"this run's": solver}
+    )
+    try:
+        forked = list(reproduce._run_tasks(tasks, 2))
+        here = list(reproduce._run_tasks(tasks, 1))
+    finally:
+        reproduce._PAPER_JOB.clear()
+    assert forked == here  # in the tasks' order, whoever ran them
+    assert forked[0] == coordination_count(CollaborativeTransport, "closed-loop", solver, seed=0)
+    assert forked[1]["scored_team_cost"] == pytest.approx(100.2, abs=0.05)  # static L/F's Table 1 row
+    assert (tmp_path / "static" / "trajectory.png").exists()
