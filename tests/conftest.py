@@ -37,11 +37,13 @@ def run_egta(*args: str, check: bool = True) -> subprocess.CompletedProcess:
 
 
 @pytest.fixture(scope="session")
-def case_study_without_suite(tmp_path_factory) -> tuple[Path, subprocess.CompletedProcess]:
-    """One ``egta reproduce --seeds 2 --scenarios 0 --no-gif`` run (about 20 s), shared by the tests that read
-    its files: its output folder and the completed process."""
+def small_case_study(tmp_path_factory) -> tuple[Path, subprocess.CompletedProcess]:
+    """One ``egta reproduce --seeds 2 --scenarios 2 --workers 2 --no-gif`` run (about 20 s), shared by the tests
+    that read its files: its output folder and the completed process."""
     out = tmp_path_factory.mktemp("case-study") / "results"
-    completed = run_egta("reproduce", "--out", str(out), "--seeds", "2", "--scenarios", "0", "--no-gif")
+    completed = run_egta(
+        "reproduce", "--out", str(out), "--seeds", "2", "--scenarios", "2", "--workers", "2", "--no-gif"
+    )
     return out, completed
 
 

@@ -61,8 +61,8 @@ def test_plan_writes_trajectory_summary_and_figures(tmp_path):
     assert (out / "trajectory.gif").read_bytes()[:3] == b"GIF"
 
 
-def test_reproduce_writes_the_cost_table(case_study_without_suite):
-    out, completed = case_study_without_suite
+def test_reproduce_writes_the_cost_table(small_case_study):
+    out, completed = small_case_study
     table = (out / "costs.csv").read_text().splitlines()
     assert table[0].startswith("method,player_1_cost,player_2_cost,team_cost")
     assert [row[0] for row in csv.reader(table[1:])] == [

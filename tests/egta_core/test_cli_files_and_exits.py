@@ -118,12 +118,10 @@ def test_progress_lines_end_with_a_newline_in_a_log(tmp_path):
     assert progress[0].endswith("0/16 profiles") and progress[-1].endswith("16/16 profiles")
 
 
-def test_reproduce_writes_every_runs_files_the_suite_and_the_claims(tmp_path):
+def test_reproduce_writes_every_runs_files_the_suite_and_the_claims(small_case_study):
     import csv
 
-    completed = run_egta(
-        "reproduce", "--seeds", "2", "--scenarios", "2", "--workers", "2", "--no-gif", "--out", str(tmp_path)
-    )
+    tmp_path, completed = small_case_study  # egta reproduce --seeds 2 --scenarios 2 --workers 2 --no-gif
     folders = ["random-seed0", "random-seed1", "random33-seed0", "random33-seed1", "static-LL", "static-FF"]
     for folder in [*folders, "open-loop", "closed-loop", "open-loop-no-cost-to-go", "closed-loop-replicator-dynamics"]:
         names = {p.name for p in (tmp_path / folder).iterdir()}

@@ -60,16 +60,24 @@ def test_open_loop_equilibrium_is_pure():
     assert record.game.regret(record.selected.pure_profile()) == 0.0  # RD converged to a pure equilibrium
 
 
-def test_reproduce_writes_claims_with_evidence_for_every_claim(case_study_without_suite):
+def test_reproduce_writes_claims_with_evidence_for_every_claim(small_case_study):
     from egtakit_domains.collaborative_transport.claims import CLAIMS
 
-    tmp_path, _ = case_study_without_suite  # egta reproduce --seeds 2 --scenarios 0 --no-gif
+    tmp_path, _ = small_case_study  # egta reproduce --seeds 2 --scenarios 2 --no-gif
     text = (tmp_path / "claims.md").read_text()
     rows = [
         line for line in text.splitlines() if line.startswith("| ") and ("| holds |" in line or "| fails |" in line)
     ]
     assert len(rows) == len(CLAIMS)
-    assert "No scenario suite was run" in text
+    assert "in how many of the 2 seeded scenarios it holds" in text
     assert "runner-up's social cost exceeds" in text
     assert (tmp_path / "coordination.csv").exists() and (tmp_path / "static-FF" / "summary.json").exists()
-    assert not (tmp_path / "suite.csv").exists()
+
+
+def test_claims_without_a_suite_say_so_and_leave_its_column_empty():
+    from egtakit_domains.collaborative_transport.claims import claims_markdown
+
+    claims = [{"claim": "a claim", "holds": True, "applies": True, "evidence": "why"}]
+    text = claims_markdown(claims, (0.5, 3))  # egta reproduce --scenarios 0: no fractions, no survival
+    assert "No scenario suite was run" in text
+    assert "| a claim | holds | – | – | why |" in text
