@@ -33,7 +33,6 @@ import math
 from collections.abc import Mapping, Sequence
 
 import numpy as np
-from scipy.special import gammaln
 
 from egta_core.errors import IncompleteGameError, InvalidProfileError
 from egta_core.game import DEFAULT_TOLERANCE, PROFILE_SUM_TOLERANCE, MetaGame, cost_scale
@@ -80,8 +79,16 @@ def count_profiles(players: Sequence[int], strategies: Sequence[int]) -> np.ndar
 
 
 def _log_multinomial(counts: np.ndarray) -> np.ndarray:
-    """``log(n! / prod c!)`` of count rows (the last axis), ``n`` their sum."""
-    return gammaln(counts.sum(axis=-1) + 1) - gammaln(counts + 1).sum(axis=-1)
+    """``log(n! / prod c!)`` of count rows (the last axis), ``n`` their sum (whole, non-negative counts).
+
+    From a table of ``log k!`` (``math.lgamma``): scipy.special, for ``gammaln`` alone, took 0.37 s of
+    every ``egta`` command's start-up.
+    """
+    whole = np.asarray(counts).astype(np.int64)
+    totals = whole.sum(axis=-1)
+    top = int(totals.max()) if totals.size else 0
+    log_factorial = np.array([math.lgamma(k + 1.0) for k in range(top + 1)])
+    return log_factorial[totals] - log_factorial[whole].sum(axis=-1)
 
 
 class RoleSymmetricGame:
