@@ -149,12 +149,14 @@ def reproduce(
     if paper_factory is None:
         solvers = {f"{PAPER_SOLVER} (this run's)": solver_factory}
     files: list[tuple] = []
+    announced: list[bool] = []  # a progress line for each method's single or first run
     for method, seed in paper.episodes:
         single = sum(1 for m, _ in paper.episodes if m == method) == 1
         title = f"{method}" + ("" if single else f" (seed {seed})")
         files.append(
             ("files", (method, seed), out / _folder(method, seed), title, gif and seed == 0 and method in ANIMATED)
         )
+        announced.append(single or seed == 0)
     pairs = [("pair", label, mode, s) for label in solvers for mode in COORDINATION_MODES for s in range(seeds)]
     _PAPER_JOB.update(episodes=paper.episodes, domain_factory=lambda: domain_class(**base), solvers=solvers)
     counts: list[tuple[int, int]] = []
@@ -164,8 +166,8 @@ def reproduce(
                 counts.append(result)
                 continue
             notes.update(result.get("notes", []))
-            (method, seed), folder = files[n][1], files[n][2]
-            if sum(1 for m, _ in paper.episodes if m == method) == 1 or seed == 0:
+            if announced[n]:
+                (method, _), folder = files[n][1], files[n][2]
                 print(f"{method}: {_run_line(result)}; wrote {folder}/", file=log, flush=True)
     finally:
         _PAPER_JOB.clear()
