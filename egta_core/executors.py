@@ -18,6 +18,7 @@ import ctypes
 import multiprocessing
 import os
 import signal
+import socket
 import sys
 import threading
 import time
@@ -54,6 +55,24 @@ def start_method() -> str:
     if sys.platform.startswith("linux") and threading.active_count() == 1:
         return "fork"
     return "spawn"
+
+
+def _refused(address: str) -> str | None:
+    """Why a ``tcp://host:port`` scheduler address refuses connections, or None (also for other schemes,
+    and when the probe is merely slow: the client then tries, and reports, itself)."""
+    scheme, _, rest = address.partition("://")
+    if scheme != "tcp" or not rest:
+        return None
+    host, _, port = rest.rpartition(":")
+    if not host or not port.isdigit():
+        return None
+    try:
+        with socket.create_connection((host.strip("[]"), int(port)), timeout=2):
+            return None
+    except ConnectionRefusedError:
+        return f"connection refused: nothing listens at {host}:{port}"
+    except OSError:
+        return None
 
 
 def local_pool(workers: int) -> concurrent.futures.ProcessPoolExecutor:
@@ -123,6 +142,9 @@ def open_executor(
                 cluster.close()
 
             return OpenExecutor(client.get_executor(), dask_local, close)
+        refused = _refused(scheduler or "")
+        if refused:  # nothing listens there: say so now, rather than after the client's 10 s of retries
+            raise EgtaError(f"--scheduler {scheduler}: cannot connect ({refused})")
         try:
             client = Client(scheduler, timeout=10)
         except OSError as error:

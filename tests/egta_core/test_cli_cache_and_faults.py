@@ -176,6 +176,21 @@ def test_unreachable_scheduler_is_a_clear_error(tmp_path):
         check=False,
     )
     assert completed.returncode == 2 and "cannot connect" in completed.stderr
+    assert "connection refused: nothing listens at 127.0.0.1:9" in completed.stderr  # at once, not after 10 s
+
+
+def test_the_scheduler_probe_speaks_only_for_a_refused_tcp_address():
+    import socket
+
+    from egta_core.executors import _refused
+
+    with socket.socket() as listening:
+        listening.bind(("127.0.0.1", 0))
+        listening.listen()
+        port = listening.getsockname()[1]
+        assert _refused(f"tcp://127.0.0.1:{port}") is None  # something listens: the client takes over
+    assert _refused(f"tcp://127.0.0.1:{port}").startswith("connection refused")  # closed now
+    assert _refused("tls://127.0.0.1:9") is None and _refused("inproc://x") is None and _refused("tcp://host") is None
 
 
 def test_with_default_options_a_build_killed_half_way_loses_at_most_the_profile_in_flight(tmp_path):
