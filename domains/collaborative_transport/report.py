@@ -259,31 +259,41 @@ def plot_trajectory(domain, episode: Episode, path: Path, title: str = "") -> No
 
 
 def animate_trajectory(domain, episode: Episode, path: Path, title: str = "", frame_every: int = 4) -> None:
-    """An animated GIF of the episode: a frame every ``frame_every`` steps, 5 frames a second."""
+    """An animated GIF of the episode: a frame every ``frame_every`` steps, 5 frames a second.
+
+    Each frame is drawn once and read from the canvas (matplotlib's ``FuncAnimation.save`` drew every
+    frame three times), and the layout is computed on the first frame and kept: later frames differ only
+    in what the axes show and the step in the title.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
-    import tempfile
+    import io
 
     import matplotlib.pyplot as plt
-    from matplotlib.animation import FuncAnimation, PillowWriter
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
 
     fig, ax = plt.subplots(figsize=(6.8, 4.6), dpi=80, constrained_layout=True)  # room for the legend
-    frames = list(range(0, episode.steps + 1, frame_every))
-    if frames[-1] != episode.steps:
-        frames.append(episode.steps)
-
-    def update(t):
-        ax.clear()
-        _draw(ax, domain, episode, t, f"{title} step {t}".strip())
-
-    animation = FuncAnimation(fig, update, frames=frames)
-    with tempfile.TemporaryDirectory() as folder:
-        temporary = Path(folder) / "animation.gif"
-        animation.save(temporary, writer=PillowWriter(fps=5))
-        data = temporary.read_bytes()
-    plt.close(fig)
-    write_bytes_atomic(path, data)
+    canvas = FigureCanvasAgg(fig)  # drawn and read as pixels, whatever backend pyplot has
+    steps = list(range(0, episode.steps + 1, frame_every))
+    if steps[-1] != episode.steps:
+        steps.append(episode.steps)
+    frames = []
+    try:
+        for t in steps:
+            ax.clear()
+            _draw(ax, domain, episode, t, f"{title} step {t}".strip())
+            canvas.draw()
+            if t == steps[0]:
+                fig.set_layout_engine("none")  # keep the first frame's layout for the rest
+            pixels = Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
+            frames.append(pixels.convert("RGB"))  # opaque: RGB quantises to the GIF palette better
+    finally:
+        plt.close(fig)
+    data = io.BytesIO()
+    frames[0].save(data, format="GIF", save_all=True, append_images=frames[1:], duration=200, loop=0)
+    write_bytes_atomic(path, data.getvalue())
 
 
 def write_episode(domain, episode: Episode, out: Path, title: str = "", gif: bool = True) -> dict:
