@@ -78,7 +78,7 @@ SENSITIVITY = (
     "cost_to_go",
 )
 SENSITIVITY_FACTORS = (0.8, 1.2)
-#: Methods whose run on the paper's scenario gets an animation (random roles: seed 0); ~6 s each.
+#: Methods whose run on the paper's scenario gets an animation (random roles: seed 0); 2–5 s each.
 ANIMATED = ("random", "random every 33", "open-loop", "closed-loop")
 
 
