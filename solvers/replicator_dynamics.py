@@ -81,19 +81,14 @@ class ReplicatorDynamics(IterativeSolver):
             rs_game, bounds = payoffs
             deviations = rs_game.deviation_costs_batch(mixes)
             fitness = [(high - d) / span + self.margin for d, (high, span) in zip(deviations, bounds, strict=True)]
-        elif payoffs.ndim == 3:  # two players: deviation_costs' two products, without its dispatch
-            x, y = mixes
-            fitness = [y @ payoffs[..., 0].T, x @ payoffs[..., 1]]
         else:
             fitness = deviation_costs(payoffs, mixes)
-        # the step runs tens of thousands of times per solve: add.reduce rather than the sum method's wrapper
-        total = np.add.reduce
         updated = []
         for mix, fit in zip(mixes, fitness, strict=True):
             weights = mix * fit
             if self.floor:
                 np.maximum(weights, self.floor, out=weights)
-            weights /= total(weights, 1, keepdims=True)
+            weights /= weights.sum(axis=1, keepdims=True)
             updated.append(weights)
         return payoffs, updated
 
