@@ -58,9 +58,12 @@ def start_method() -> str:
 
 
 def _refused(address: str) -> str | None:
-    """Why a ``tcp://host:port`` scheduler address refuses connections, or None (also for other schemes,
-    and when the probe is merely slow: the client then tries, and reports, itself)."""
-    scheme, _, rest = address.partition("://")
+    """Why a ``tcp://host:port`` (or ``host:port``, dask's default scheme being tcp) scheduler address refuses
+    connections, or None (also for other schemes, and when the probe is merely slow: the client then tries,
+    and reports, itself)."""
+    scheme, separator, rest = address.partition("://")
+    if not separator:
+        scheme, rest = "tcp", address
     if scheme != "tcp" or not rest:
         return None
     host, _, port = rest.rpartition(":")

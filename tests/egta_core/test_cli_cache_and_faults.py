@@ -190,6 +190,7 @@ def test_the_scheduler_probe_speaks_only_for_a_refused_tcp_address():
         port = listening.getsockname()[1]
         assert _refused(f"tcp://127.0.0.1:{port}") is None  # something listens: the client takes over
     assert _refused(f"tcp://127.0.0.1:{port}").startswith("connection refused")  # closed now
+    assert _refused(f"127.0.0.1:{port}").startswith("connection refused")  # no scheme: dask's default, tcp
     assert _refused("tls://127.0.0.1:9") is None and _refused("inproc://x") is None and _refused("tcp://host") is None
 
 
