@@ -22,8 +22,9 @@ import socket
 import sys
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
+from typing import Any
 
 from egta_core.errors import EgtaError
 
@@ -88,6 +89,32 @@ def local_pool(workers: int) -> concurrent.futures.ProcessPoolExecutor:
         initializer=_die_with_parent,
         initargs=(os.getpid(),),
     )
+
+
+def forked_map(
+    function: Callable[[Any], Any], items: Iterable[Any], workers: int, *, ordered: bool = True
+) -> Iterator[Any]:
+    """``function`` on each item, in ``workers`` forked processes (they inherit this process's modules and
+    module-level state, so ``function`` may read what the caller set up; only items and results are pickled),
+    or in this process where fork is unsafe (:func:`start_method`), ``workers`` is below 2 or there are
+    fewer than two items.
+
+    Results come as they finish: in the items' order when ``ordered``, else in the order they complete.
+    """
+    items = list(items)
+    if workers < 2 or len(items) < 2 or start_method() != "fork":
+        yield from map(function, items)
+        return
+    pool = local_pool(min(workers, len(items)))
+    try:
+        if ordered:
+            yield from pool.map(function, items)
+        else:
+            futures = [pool.submit(function, item) for item in items]
+            for future in concurrent.futures.as_completed(futures):
+                yield future.result()
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 @dataclass

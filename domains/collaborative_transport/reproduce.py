@@ -18,13 +18,14 @@ from __future__ import annotations
 
 import sys
 import time
-from collections.abc import Callable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from egta_core.atomic import write_text_atomic
+from egta_core.executors import forked_map
 
 from .claims import CLAIMS, claims_markdown, selection_margin
 from .experiment import (
@@ -161,7 +162,7 @@ def reproduce(
     _PAPER_JOB.update(episodes=paper.episodes, domain_factory=lambda: domain_class(**base), solvers=solvers)
     counts: list[tuple[int, int]] = []
     try:
-        for n, result in enumerate(_run_tasks([*files, *pairs], workers)):
+        for n, result in enumerate(forked_map(_paper_task, [*files, *pairs], workers)):
             if n >= len(files):
                 counts.append(result)
                 continue
@@ -274,7 +275,7 @@ def reproduce(
     return rows
 
 
-#: What the paper-scenario tasks read in a forked worker (set by :func:`reproduce` around :func:`_run_tasks`).
+#: What the paper-scenario tasks read in a forked worker (set by :func:`reproduce` around its ``forked_map``).
 _PAPER_JOB: dict[str, Any] = {}
 
 
@@ -289,21 +290,6 @@ def _paper_task(task: tuple) -> Any:
         return write_episode(domain, episode, folder, title=title, gif=gif)
     _, label, mode, seed = task
     return coordination_count(_PAPER_JOB["domain_factory"], mode, _PAPER_JOB["solvers"][label], seed=seed)
-
-
-def _run_tasks(tasks: Sequence[tuple], workers: int) -> Iterator[Any]:
-    """:func:`_paper_task` on each task, results in the tasks' order as they finish; in ``workers`` forked
-    processes (they inherit :data:`_PAPER_JOB`), or in this one where fork is unsafe or ``workers`` is 1."""
-    from egta_core.executors import local_pool, start_method
-
-    if workers < 2 or len(tasks) < 2 or start_method() != "fork":
-        yield from map(_paper_task, tasks)
-        return
-    pool = local_pool(min(workers, len(tasks)))
-    try:
-        yield from pool.map(_paper_task, tasks)
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _folder(method: str, seed: int) -> str:

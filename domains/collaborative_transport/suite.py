@@ -201,7 +201,7 @@ def run_suite(
     and their results); where fork is unsafe (a threaded process, not Linux) the suite runs
     in this process. The results are in the order of ``scenarios`` whatever the workers do.
     """
-    from egta_core.executors import local_pool, start_method
+    from egta_core.executors import forked_map
 
     start = time.perf_counter()
     _JOB.clear()
@@ -226,19 +226,8 @@ def run_suite(
         )
 
     try:
-        if workers > 1 and len(scenarios) > 1 and start_method() == "fork":
-            import concurrent.futures
-
-            pool = local_pool(min(workers, len(scenarios)))
-            try:
-                futures = [pool.submit(_run_job, scenario) for scenario in scenarios]
-                for future in concurrent.futures.as_completed(futures):
-                    report(future.result())
-            finally:
-                pool.shutdown(wait=True, cancel_futures=True)
-        else:
-            for scenario in scenarios:
-                report(_run_job(scenario))
+        for result in forked_map(_run_job, scenarios, workers, ordered=False):
+            report(result)
     finally:
         _JOB.clear()
     order = {scenario.index: n for n, scenario in enumerate(scenarios)}

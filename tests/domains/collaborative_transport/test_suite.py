@@ -77,6 +77,7 @@ def test_sensitivity_changes_one_parameter_by_20_percent_each():
 
 
 def test_the_papers_scenario_tasks_give_the_same_answers_in_workers_as_in_this_process(tmp_path):
+    from egta_core.executors import forked_map
     from egtakit_domains.collaborative_transport import reproduce
     from egtakit_domains.collaborative_transport.experiment import coordination_count, run_static
 
@@ -87,8 +88,8 @@ def test_the_papers_scenario_tasks_give_the_same_answers_in_workers_as_in_this_p
         episodes={"static": (domain, episode)}, domain_factory=CollaborativeTransport, solvers={"this run's": solver}
     )
     try:
-        forked = list(reproduce._run_tasks(tasks, 2))
-        here = list(reproduce._run_tasks(tasks, 1))
+        forked = list(forked_map(reproduce._paper_task, tasks, 2))
+        here = list(forked_map(reproduce._paper_task, tasks, 1))
     finally:
         reproduce._PAPER_JOB.clear()
     assert forked == here  # in the tasks' order, whoever ran them
