@@ -43,6 +43,7 @@ from timing import median_time
 from egta_core.builder import build_domain_metagame
 from egta_core.errors import EgtaError
 from egta_core.game import MetaGame, deviation_costs
+from egta_core.jit import activate
 from egta_core.plugins import load_plugins
 from egta_core.solver import run_solver
 from egtakit_domains.collaborative_transport import CollaborativeTransport
@@ -375,6 +376,7 @@ def all_equilibria(host, games: int) -> None:
 
 
 def main() -> int:
+    activate()  # the compiled kernels are what these tables time (egta_core.jit: plain Python until asked)
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--games", type=int, default=20)
     parser.add_argument("--repeats", type=int, default=7)

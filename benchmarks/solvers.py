@@ -28,6 +28,7 @@ import numpy as np
 
 from egta_core.formats import load_game
 from egta_core.game import MetaGame
+from egta_core.jit import activate
 from egta_core.plugins import load_plugins
 from egta_core.solver import deduplicate, score_profile
 
@@ -171,6 +172,7 @@ def fmt_seconds(seconds: float) -> str:
 
 
 def main() -> int:
+    activate()  # the compiled kernels are what these tables time (egta_core.jit: plain Python until asked)
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument("--time-limit", type=float, default=20.0)

@@ -1,8 +1,11 @@
-"""Start-up time of the ``egta`` command: median wall time of ``egta --version`` and ``egta solvers``.
+"""Start-up time of the ``egta`` command: median wall time of ``egta --version``, ``egta solvers``, ...
 
-Runs each command ``--repeats`` times from an empty temporary folder (so nothing in the
-repository is on the path) and prints the median and the fastest run. Point ``--egta``
-at another installation's script to compare two installs in one run.
+Runs each command ``--repeats`` times from a temporary folder (so nothing in the repository is on
+the path) and prints the median and the fastest run. The last command, ``egta solve paper.csv``, is
+issue 13's "the default suite on the paper's 8x8 game": the folder gets the paper's role-sequence
+game first (``egta game collaborative-transport``, not timed). Point ``--egta`` at other
+installations' scripts to compare them in one run: the runs of each command alternate between the
+scripts, so a slow spell of the machine falls on all of them.
 
 Usage::
 
@@ -20,7 +23,7 @@ import tempfile
 import time
 from pathlib import Path
 
-COMMANDS = (("--version",), ("solvers",), ("domains",), ("plugins",))
+COMMANDS = (("--version",), ("solvers",), ("domains",), ("plugins",), ("solve", "paper.csv"))
 
 
 def measure(egta: str, arguments: tuple[str, ...], repeats: int, folder: str) -> list[float]:
@@ -41,13 +44,19 @@ def main() -> int:
     args = parser.parse_args()
     scripts = args.egta or [default]
     with tempfile.TemporaryDirectory() as folder:
+        measure(scripts[0], ("game", "collaborative-transport", "-o", "paper.csv", "--no-cache"), 1, folder)
         print("| script | command | median s | fastest s |")
         print("|---|---|---|---|")
-        for script in scripts:
-            for arguments in COMMANDS:
+        for arguments in COMMANDS:
+            times: dict[str, list[float]] = {script: [] for script in scripts}
+            for script in scripts:
                 measure(script, arguments, 1, folder)  # warm the file-system cache
-                times = measure(script, arguments, args.repeats, folder)
-                print(f"| {script} | egta {' '.join(arguments)} | {statistics.median(times):.3f} | {min(times):.3f} |")
+            for _ in range(args.repeats):
+                for script in scripts:
+                    times[script] += measure(script, arguments, 1, folder)
+            for script in scripts:
+                runs = times[script]
+                print(f"| {script} | egta {' '.join(arguments)} | {statistics.median(runs):.3f} | {min(runs):.3f} |")
     return 0
 
 

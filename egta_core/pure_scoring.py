@@ -30,13 +30,17 @@ def flat_strides(shape: Sequence[int]) -> np.ndarray:
 
 
 def compiled_kernel() -> Callable | None:
-    """The compiled scorer if numba is loaded (and not disabled), else None; never imports numba itself."""
+    """The compiled scorer if numba is loaded (and not disabled), else None; never imports numba itself.
+
+    Once numba is seen loaded, compiled code is switched on for the process (:func:`egta_core.jit.activate`).
+    """
     global _kernel
     if _kernel is None and "numba" in sys.modules:
-        from egta_core.jit import COMPILED
-        from egta_core.pure_kernel import score_rows_kernel
+        from egta_core import pure_kernel
+        from egta_core.jit import activate
 
-        _kernel = score_rows_kernel if COMPILED else False
+        # numba is paid for: switch compiled code on (egta_core.jit), then take the compiled function
+        _kernel = pure_kernel.score_rows_kernel if activate() else False
     return _kernel if callable(_kernel) else None
 
 

@@ -18,7 +18,8 @@ Floating-point pivoting leaves regrets of ~1e-15 of the cost range (at most 3.8e
 random games up to 16x16); an answer above :data:`POLISH_ABOVE` is *polished*: the indifference
 equations on its support are solved directly (least squares) and the polished profile kept if it
 is a valid distribution with no larger regret. The pivoting loop is compiled
-with numba when it is installed (the plain-numpy code runs otherwise, same numbers).
+with numba once compiled code is on in the process (:mod:`egta_core.jit`: a one-off ``egta solve`` of a
+small game runs it as plain Python, under a millisecond on 8x8; same numbers).
 
 ``labels="first"`` (the default) walks from label 0 only — one equilibrium, the fast path; a
 path that fails (a numerical breakdown; never observed) falls through to the next label.
@@ -34,7 +35,7 @@ import numpy as np
 
 from egta_core.errors import EgtaError
 from egta_core.game import MetaGame
-from egta_core.jit import COMPILED, njit  # noqa: F401 - COMPILED: whether the pivoting loop is compiled
+from egta_core.jit import COMPILED, active, njit  # noqa: F401 - COMPILED: whether the pivoting loop can be compiled
 from egta_core.solver import SolverOutput
 
 #: Pivot entries at or below this (relative to the tableau's scale, which starts at 1) are zero.
@@ -244,9 +245,10 @@ class LemkeHowson:
         return game.num_players == 2
 
     def prepare(self) -> None:
-        """Compile (or load the compiled) pivoting loop before the timed call (once per process)."""
+        """Compile (or load the compiled) pivoting loop before the timed call, if compiled code is on (once per
+        process; :mod:`egta_core.jit` says when it is)."""
         global _prepared
-        if not _prepared:
+        if not _prepared and active():
             _solve_from(np.ones((1, 1, 2)), 0, 4, PIVOT_TOLERANCE)
             _prepared = True
 

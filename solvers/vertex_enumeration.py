@@ -24,7 +24,8 @@ Steps:
    lrs's lexicographic reverse search, walked with a hash table of bases instead of the reverse
    search's parent rule. A basis's tableau is its parent's after one pivot (kept for the bases waiting
    in the queue, up to 64 MB), solved afresh from the basis when it was not kept and after every 16
-   pivots (so rounding cannot drift); compiled with numba when installed;
+   pivots (so rounding cannot drift); compiled with numba on games above
+   :data:`COMPILE_ABOVE` profiles or once compiled code is on (:mod:`egta_core.jit`);
 3. the same for ``Q``;
 4. label every vertex (a bit mask) and keep the pairs whose labels cover all ``m + n``: a vertex with
    exactly ``m`` (``n``) labels pairs only with the vertex carrying the complementary mask (found by
@@ -44,7 +45,7 @@ from collections.abc import Iterator
 import numpy as np
 
 from egta_core.game import MetaGame
-from egta_core.jit import COMPILED, njit  # noqa: F401 - COMPILED: whether the walk is compiled
+from egta_core.jit import COMPILED, activate, active, njit  # noqa: F401 - COMPILED: whether the walk can be compiled
 from egta_core.solver import SolverOutput
 
 from .lemke_howson import leaving_row
@@ -58,6 +59,10 @@ PIVOT = 1e-12
 SLICE = 256
 #: Bases walked per polytope at most (memory: ~(m + n + 2) * 8 bytes each).
 MAX_BASES = 2_000_000
+#: Games with more profiles than this switch compiled code on (:func:`egta_core.jit.activate`) before
+#: walking: as plain Python the walk takes ~0.6 s on a random 10 x 10 game and ~4 s on 12 x 12, against
+#: about a second to load numba; smaller games run plain (8 x 8: ~0.09 s) unless compiled code is on.
+COMPILE_ABOVE = 100
 #: Labels fit one 64-bit mask.
 MAX_LABELS = 62
 #: Pivots from the last fresh solve after which a basis's tableau is solved anew (bounds rounding drift).
@@ -328,6 +333,8 @@ class Enumeration:
         self.m, self.n = m, n = a.shape
         if m + n > MAX_LABELS:
             raise ValueError(f"vertex enumeration takes m + n <= {MAX_LABELS} strategies; got {m} + {n}")
+        if m * n > COMPILE_ABOVE:
+            activate()
         self.deadline, self.max_bases, self.every = deadline, int(max_bases), every
         # x with B^T x <= 1, labels [x_i = 0 | (B^T x)_j = 1]; y with A y <= 1, labels [(A y)_i = 1 | y_j = 0]
         self.polytopes = (_Vertices(b, m, True, max_bases), _Vertices(a.T, n, False, max_bases))
@@ -488,9 +495,9 @@ class VertexEnumeration:
         return game.num_players == 2 and sum(game.shape) <= MAX_LABELS
 
     def prepare(self) -> None:
-        """Compile (or load the compiled) walk before the timed call (once per process)."""
+        """Compile (or load the compiled) walk before the timed call, if compiled code is on (once per process)."""
         global _prepared
-        if not _prepared:
+        if not _prepared and active():
             _Walk(np.ones((1, 1)), 2).advance(1)
             _prepared = True
 

@@ -163,9 +163,11 @@ def alive(pid: int) -> bool:
 
 def pytest_sessionstart(session):
     """Compile (or load) the numba kernels once, so no test's timing includes a first compilation."""
+    from egta_core.jit import activate
     from egtakit_solvers.lemke_howson import LemkeHowson
     from egtakit_solvers.vertex_enumeration import VertexEnumeration
 
+    activate()  # plain Python until a process asks for compiled code (egta_core.jit); the tests ask at once
     LemkeHowson().prepare()
     VertexEnumeration().prepare()
     MetaGame(np.zeros((2, 2, 2))).pure_scores(np.zeros((1, 2), dtype=np.int64))  # numba is loaded now

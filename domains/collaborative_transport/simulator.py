@@ -65,6 +65,7 @@ from __future__ import annotations
 import numpy as np
 
 from egta_core.errors import EgtaError
+from egta_core.jit import activate
 
 from . import kernel
 from .parameters import TransportParameters
@@ -107,6 +108,8 @@ class TransportSimulator:
         p = parameters or TransportParameters()
         self.parameters = p
         self.compiled = kernel.AVAILABLE if compiled is None else (compiled and kernel.AVAILABLE)
+        # every step runs the kernel: compiled code always pays here (egta_core.jit)
+        self.compiled = self.compiled and activate()
         # the two implementations differ in the last bits: keep their cache entries apart
         self.version = "collaborative-transport/3+" + ("numba" if self.compiled else "numpy")
         self.noise_seed = int(noise_seed)

@@ -1,0 +1,196 @@
+"""egta_core.jit: kernels run as plain Python until compiled code pays, then compiled, with the same numbers.
+
+The test session switches compiled code on at its start (``tests/conftest.py``), so each case that needs a
+process where it is still off runs in a fresh interpreter.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+
+from egta_core import jit
+from egta_core.game import MetaGame
+from egta_core.plugins import load_plugins
+from egta_core.solver import run_solver
+
+NUMBA = pytest.mark.skipif(not jit.COMPILED, reason="numba is not installed")
+
+
+def fresh(code: str, **environment: str) -> dict:
+    """Run ``code`` in a new interpreter; it prints one JSON object, returned here."""
+    completed = subprocess.run(
+        [sys.executable, "-c", textwrap.dedent(code)],
+        capture_output=True,
+        text=True,
+        env={**os.environ, **environment},
+        timeout=300,
+    )
+    assert completed.returncode == 0, completed.stderr
+    return json.loads(completed.stdout.strip().splitlines()[-1])
+
+
+def game_costs(seed: int, n: int) -> list:
+    return np.random.default_rng(seed).normal(size=(n, n, 2)).tolist()
+
+
+SOLVE = """
+    import json, sys
+    import numpy as np
+    from egta_core import jit
+    from egta_core.game import MetaGame
+    from egta_core.plugins import load_plugins
+    from egta_core.solver import run_solver
+
+    host = load_plugins()
+    game = MetaGame(np.array({costs}))
+    answers = {{}}
+    for name in ("lemke-howson", "vertex-enumeration", "pure-equilibria"):
+        result = run_solver(host.solver(name), game)
+        answers[name] = [np.concatenate(e.strategies).tolist() for e in result.equilibria]
+    print(json.dumps({{"answers": answers, "numba": "numba" in sys.modules, "active": jit.active()}}))
+"""
+
+
+def in_process_answers(costs: list) -> dict:
+    host, game = load_plugins(), MetaGame(np.array(costs))
+    return {
+        name: [np.concatenate(e.strategies).tolist() for e in run_solver(host.solver(name), game).equilibria]
+        for name in ("lemke-howson", "vertex-enumeration", "pure-equilibria")
+    }
+
+
+@NUMBA
+def test_a_small_game_is_solved_in_plain_python_without_importing_numba_and_with_the_compiled_numbers():
+    assert jit.active()  # this session compiles (conftest)
+    costs = game_costs(4, 6)
+    plain = fresh(SOLVE.format(costs=costs))
+    assert not plain["numba"] and not plain["active"]
+    assert plain["answers"] == in_process_answers(costs)  # bit for bit
+    assert len(plain["answers"]["vertex-enumeration"]) >= 1
+
+
+@NUMBA
+def test_a_game_above_the_threshold_switches_vertex_enumeration_to_compiled_code():
+    from egtakit_solvers.vertex_enumeration import COMPILE_ABOVE
+
+    n = int(np.floor(np.sqrt(COMPILE_ABOVE))) + 1
+    costs = game_costs(5, n)
+    compiled = fresh(SOLVE.format(costs=costs))
+    assert compiled["numba"] and compiled["active"]
+    assert compiled["answers"] == in_process_answers(costs)
+
+
+@NUMBA
+def test_plain_time_past_the_budget_switches_compiled_code_on_and_kernels_call_each_other_compiled():
+    out = fresh(
+        """
+        import json
+        import numpy as np
+        from egta_core import jit
+        jit.PLAIN_SECONDS = 1e-9  # the first plain call spends it
+        from egtakit_solvers import lemke_howson as lh
+        costs = np.ascontiguousarray(np.random.default_rng(3).uniform(0, 10, size=(6, 7, 2)))
+        before = type(lh._walk).__name__, jit.active()
+        first = lh._solve_from(costs, 2, 10_000, lh.PIVOT_TOLERANCE)  # plain: the budget is spent by it
+        second = lh._solve_from(costs, 2, 10_000, lh.PIVOT_TOLERANCE)  # compiled from here on
+        after = type(lh._walk).__name__, jit.active()
+        same = all(np.array_equal(a, b) for a, b in zip(first[:2], second[:2]))
+        print(json.dumps({"before": before, "after": after, "same": same, "spent": jit.plain_seconds() > 0}))
+        """
+    )
+    assert out["before"] == ["Kernel", False]
+    assert out["after"][1] is True and out["after"][0] != "Kernel"  # the module holds numba's function now
+    assert out["same"] and out["spent"]
+
+
+@NUMBA
+def test_numba_imported_by_someone_else_switches_compiled_code_on_at_the_next_kernel_call():
+    out = fresh(
+        """
+        import json
+        import numba
+        import numpy as np
+        from egta_core import jit
+        from egta_core.game import MetaGame
+        from egtakit_solvers import lemke_howson as lh
+        lh.lemke_howson(MetaGame(np.ones((2, 2, 2))))
+        print(json.dumps({"active": jit.active(), "spent": jit.plain_seconds()}))
+        """
+    )
+    assert out == {"active": True, "spent": 0.0}
+
+
+def test_egta_no_numba_keeps_everything_plain():
+    out = fresh(
+        """
+        import json, sys
+        from egta_core import jit
+        print(json.dumps({"compiled": jit.COMPILED, "activated": jit.activate(), "numba": "numba" in sys.modules}))
+        """,
+        EGTA_NO_NUMBA="1",
+    )
+    assert out == {"compiled": False, "activated": False, "numba": False}
+
+
+@NUMBA
+def test_the_transport_simulator_asks_for_compiled_code():
+    out = fresh(
+        """
+        import json
+        from egta_core import jit
+        from egtakit_domains.collaborative_transport.simulator import TransportSimulator
+        simulator = TransportSimulator()
+        print(json.dumps({"compiled": simulator.compiled, "active": jit.active()}))
+        """
+    )
+    assert out == {"compiled": True, "active": True}
+
+
+def test_njit_marks_kernels_in_both_forms_until_compiled_code_is_on_then_hands_numba_the_function():
+    out = fresh(
+        """
+        import json
+        from egta_core import jit
+
+        def double(x):
+            return 2 * x
+
+        bare, configured = jit.njit(double), jit.njit(cache=False)(double)
+        plain = [type(bare).__name__, type(configured).__name__, bare(3), configured(4), bare.py_func is double]
+        held = {"kernel": bare}  # not a module global: activate() leaves it a Kernel, which forwards
+        switched = jit.activate()
+        later = jit.njit(double)
+        print(json.dumps({"plain": plain, "switched": switched, "later": type(later).__name__, "value": later(5),
+                          "global": type(bare).__name__, "forwarded": held["kernel"](6),
+                          "repr": repr(held["kernel"])}))
+        """
+    )
+    assert out["plain"] == ["Kernel", "Kernel", 6, 8, True]
+    if jit.COMPILED:
+        assert out["switched"] and out["later"] == out["global"] == "CPUDispatcher" and "(compiled)" in out["repr"]
+    assert out["value"] == 10 and out["forwarded"] == 12
+
+
+def test_egta_solve_of_an_8x8_game_does_not_load_numba(tmp_path):
+    from egta_core.formats import save_game
+
+    path = tmp_path / "game.csv"
+    save_game(MetaGame(np.array(game_costs(6, 8))), path)
+    out = fresh(
+        f"""
+        import contextlib, io, json, sys
+        from egta_core.cli import main
+        with contextlib.redirect_stdout(io.StringIO()) as printed:
+            code = main(["solve", {str(path)!r}])
+        table = "lemke-howson" in printed.getvalue()
+        print(json.dumps({{"code": code, "numba": "numba" in sys.modules, "table": table}}))
+        """
+    )
+    assert out == {"code": 0, "numba": False, "table": True}
