@@ -28,6 +28,7 @@ from __future__ import annotations
 import importlib.util
 import os
 import sys
+import threading
 import time
 from collections.abc import Callable
 from typing import Any
@@ -54,7 +55,8 @@ PLAIN_SECONDS = 1.0
 _kernels: list[Kernel] = []
 _active = False
 _plain_seconds = 0.0
-_depth = 0
+#: per thread: how deep inside plain kernel calls it is (only the outermost call is timed)
+_calls = threading.local()
 
 
 class Kernel:
@@ -75,20 +77,20 @@ class Kernel:
         self.__wrapped__ = function
 
     def __call__(self, *args: Any) -> Any:
-        global _depth, _plain_seconds
+        global _plain_seconds
         if self.compiled is not None:
             return self.compiled(*args)
-        if _depth == 0 and COMPILED and ("numba" in sys.modules or _plain_seconds >= PLAIN_SECONDS) and activate():
+        if getattr(_calls, "inside", False):  # called by a plain kernel: the outermost call is timed
+            return self.py_func(*args)
+        if COMPILED and ("numba" in sys.modules or _plain_seconds >= PLAIN_SECONDS) and activate():
             assert self.compiled is not None
             return self.compiled(*args)
-        if _depth:  # a kernel called by a plain kernel: its time is counted by the outermost call
-            return self.py_func(*args)
-        _depth += 1
+        _calls.inside = True
         start = time.perf_counter()
         try:
             return self.py_func(*args)
         finally:
-            _depth -= 1
+            _calls.inside = False
             _plain_seconds += time.perf_counter() - start
 
     def __repr__(self) -> str:
