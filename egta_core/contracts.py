@@ -32,6 +32,7 @@ protocol                    member                               without it
 :class:`PlanningDefaults`   ``domain.planning_defaults``         :data:`GENERIC_DEFAULTS`
 :class:`DescribesParameters`  ``factory.parameter_info()``       ``egta domains --params`` lists no parameters
 :class:`Preparable`         ``solver.prepare()``                 nothing is set up before the timed call
+:class:`PreparesForGame`    ``solver.prepare_for(game)``         nothing game-specific is set up before it
 :class:`DeclaresConcept`    ``solver.concept``                   answers are judged as Nash equilibria
 :class:`SolvesRoleSymmetric`  ``solver.solve_role_symmetric(...)``  the solver does not take role-symmetric games
 :class:`StreamsAnswers`     ``solver.solve_stream(...)``         ``stream_solver`` gives its answers at the end
@@ -363,6 +364,20 @@ class Preparable(Protocol):
 
 
 @runtime_checkable
+class PreparesForGame(Protocol):
+    """Optional on a solver: set-up that depends on the game, run before the timed call and any fork.
+
+    ``vertex-enumeration`` switches compiled code on here for a game big enough to pay for loading it
+    (:mod:`egta_core.jit`), so numba's one-off load counts neither in the solver's seconds nor against
+    its time limit.
+    """
+
+    def prepare_for(self, game: Any) -> None:
+        """Set up for ``game``; called once per :func:`~egta_core.solver.run_solver` call, after ``prepare``."""
+        ...
+
+
+@runtime_checkable
 class SolutionConcept(Protocol):
     """What a solver computes, and the measure its answers are judged by.
 
@@ -460,6 +475,7 @@ __all__ = [
     "PlanningDefaults",
     "PlanningProvider",
     "Preparable",
+    "PreparesForGame",
     "ProfileCache",
     "ProfileEvaluator",
     "Simulator",

@@ -8,7 +8,8 @@ A solver is any object with
   message);
 - ``solve(game, *, seed, deadline) -> SolverOutput``: candidate mixed profiles;
 - optionally ``prepare()``: one-off set-up (imports), run before the timed call
-  (:class:`~egta_core.contracts.Preparable`);
+  (:class:`~egta_core.contracts.Preparable`), and ``prepare_for(game)``: set-up that depends
+  on the game, run after it (:class:`~egta_core.contracts.PreparesForGame`);
 - optionally ``concept``: the solution concept it computes
   (:class:`~egta_core.contracts.SolutionConcept`, default :data:`egta_core.concepts.NASH`);
   ``converged`` is judged by that concept's gap, and Nash regret is reported for all.
@@ -39,6 +40,7 @@ from egta_core.concepts import NASH
 from egta_core.contracts import (
     DeclaresConcept,
     Preparable,
+    PreparesForGame,
     SolutionConcept,
     SolvesRoleSymmetric,
     StreamsAnswers,
@@ -783,8 +785,7 @@ def run_solver(
         _check_full_game(game, full_game)
     if not role_symmetric and not solver.supports(game):  # type: ignore[arg-type]
         return failed("unsupported", 0.0, f"{solver.name} does not support this game ({solver.requirement})")
-    if implements(solver, Preparable):
-        solver.prepare()  # imports and set-up, outside the timed call and before any fork
+    _prepare(solver, game)  # imports and set-up, outside the timed call and before any fork
     start = time.perf_counter()
     try:
         if time_limit is not None and not solver.checks_deadline:
@@ -817,6 +818,14 @@ def run_solver(
         bootstrap=bootstrap,
         confidence=confidence,
     )
+
+
+def _prepare(solver: Solver, game: MetaGame | RoleSymmetricGame) -> None:
+    """The solver's set-up before the timed call: ``prepare()``, then ``prepare_for(game)``, where declared."""
+    if implements(solver, Preparable):
+        solver.prepare()
+    if implements(solver, PreparesForGame):
+        solver.prepare_for(game)
 
 
 def _failed(solver: Solver, concept: SolutionConcept, status: Status, seconds: float, message: str) -> SolverResult:
@@ -1066,8 +1075,7 @@ class SolverStream:
             message = f"{solver.name} does not support this game ({solver.requirement})"
             self.result = _failed(solver, concept, "unsupported", 0.0, message)
             return
-        if implements(solver, Preparable):
-            solver.prepare()
+        _prepare(solver, game)
         start = time.perf_counter()
         deadline = None if self.time_limit is None else time.monotonic() + self.time_limit
         kept: list[Equilibrium] = []

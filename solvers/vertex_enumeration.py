@@ -501,6 +501,11 @@ class VertexEnumeration:
             _Walk(np.ones((1, 1)), 2).advance(1)
             _prepared = True
 
+    def prepare_for(self, game: MetaGame) -> None:
+        """Above :data:`COMPILE_ABOVE` profiles, switch compiled code on and load the walk before the timed call."""
+        if game.num_profiles > COMPILE_ABOVE and activate():
+            self.prepare()
+
     def solve(self, game: MetaGame, *, seed: int = 0, deadline: float | None = None) -> SolverOutput:
         """Every extreme equilibrium (``seed`` unused); at the deadline, those found so far, not converged."""
         game.require_complete(f"solver {self.name!r}")

@@ -23,6 +23,7 @@ from egta_core.contracts import (
     PlanningDefaults,
     PlanningProvider,
     Preparable,
+    PreparesForGame,
     ProfileCache,
     ProfileEvaluator,
     Simulator,
@@ -37,7 +38,7 @@ from egta_core.errors import EgtaError
 from egta_core.game import MetaGame
 from egta_core.planner import RecedingHorizonPlanner
 from egta_core.simulator import RoleSet
-from egta_core.solver import SolverOutput, run_solver
+from egta_core.solver import SolverOutput, run_solver, stream_solver
 from egtakit_domains.collaborative_transport import CollaborativeTransport
 from egtakit_domains.collaborative_transport.parameters import DESCRIPTIONS, TransportParameters
 from egtakit_solvers.pure_equilibria import PureEquilibria
@@ -221,6 +222,21 @@ def test_prepare_runs_once_before_the_timed_solve(pd_game):
     assert implements(solver, Preparable)
     run_solver(solver, pd_game)
     assert solver.events == ["prepare", "solve"]
+
+
+class PreparedForGame(Prepared):
+    def prepare_for(self, game) -> None:
+        self.events.append(f"prepare_for {game.shape}")
+
+
+def test_prepare_for_gets_the_game_after_prepare_and_before_the_timed_solve(pd_game):
+    solver = PreparedForGame()
+    assert implements(solver, PreparesForGame) and not implements(Prepared(), PreparesForGame)
+    run_solver(solver, pd_game)
+    assert solver.events == ["prepare", "prepare_for (2, 2)", "solve"]
+    solver.events.clear()
+    list(stream_solver(solver, pd_game))
+    assert solver.events == ["prepare", "prepare_for (2, 2)", "solve"]
 
 
 def _logit_qre(game: MetaGame, temperature: float) -> list[np.ndarray]:

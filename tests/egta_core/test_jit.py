@@ -85,6 +85,23 @@ def test_a_game_above_the_threshold_switches_vertex_enumeration_to_compiled_code
     compiled = fresh(SOLVE.format(costs=costs))
     assert compiled["numba"] and compiled["active"]
     assert compiled["answers"] == in_process_answers(costs)
+    # before the timed call: run_solver's prepare_for (loading numba counts in no solver's seconds)
+    order = fresh(
+        f"""
+        import json
+        import numpy as np
+        from egta_core import jit
+        from egta_core.game import MetaGame
+        from egtakit_solvers.vertex_enumeration import VertexEnumeration
+        small, big = MetaGame(np.zeros((2, 2, 2))), MetaGame(np.array({costs}))
+        solver = VertexEnumeration()
+        solver.prepare_for(small)
+        after_small = jit.active()
+        solver.prepare_for(big)
+        print(json.dumps({{"small": after_small, "big": jit.active()}}))
+        """
+    )
+    assert order == {"small": False, "big": True}
 
 
 @NUMBA
