@@ -66,9 +66,10 @@ class Kernel:
     time toward :data:`PLAIN_SECONDS`). ``py_func`` is the plain function, as on a numba dispatcher.
     """
 
-    def __init__(self, function: Callable[..., Any], options: dict[str, Any]) -> None:
+    def __init__(self, function: Callable[..., Any], options: dict[str, Any], signatures: tuple[Any, ...] = ()) -> None:
         self.py_func = function
         self.options = options
+        self.signatures = signatures
         self.compiled: Callable[..., Any] | None = None
         self.__name__ = function.__name__
         self.__qualname__ = function.__qualname__
@@ -99,22 +100,23 @@ class Kernel:
 
 
 def njit(*args: Any, **options: Any) -> Any:
-    """Mark a function as a kernel (``@njit`` or ``@njit(cache=True, ...)``; the options go to numba's).
+    """Mark a function as a kernel: ``@njit``, or ``@njit(...)`` with numba's arguments (options such as
+    ``cache=True``, or a signature), which are handed to numba's ``njit`` when it compiles.
 
     Once compiled code is on (:func:`activate`), the function is compiled by numba directly.
     """
+    if len(args) == 1 and callable(args[0]) and not options:
+        return njit()(args[0])
 
     def wrap(function: Callable[..., Any]) -> Any:
         if _active:
             import numba
 
-            return numba.njit(**options)(function)
-        kernel = Kernel(function, options)
+            return numba.njit(*args, **options)(function)
+        kernel = Kernel(function, options, args)
         _kernels.append(kernel)
         return kernel
 
-    if len(args) == 1 and callable(args[0]) and not options:
-        return wrap(args[0])
     return wrap
 
 
@@ -140,7 +142,7 @@ def activate() -> bool:
     except ImportError:  # installed but broken: stay plain
         return False
     for kernel in _kernels:
-        kernel.compiled = numba.njit(**kernel.options)(kernel.py_func)
+        kernel.compiled = numba.njit(*kernel.signatures, **kernel.options)(kernel.py_func)
     for name in {kernel.__module__ for kernel in _kernels}:
         namespace = vars(sys.modules[name]) if name in sys.modules else {}
         for key, value in list(namespace.items()):

@@ -180,18 +180,22 @@ def test_njit_marks_kernels_in_both_forms_until_compiled_code_is_on_then_hands_n
             return 2 * x
 
         bare, configured = jit.njit(double), jit.njit(cache=False)(double)
+        typed = jit.njit("int64(int64)")(double)  # a signature: compiled eagerly once compiled code is on
         plain = [type(bare).__name__, type(configured).__name__, bare(3), configured(4), bare.py_func is double]
+        plain.append(typed(7))
         held = {"kernel": bare}  # not a module global: activate() leaves it a Kernel, which forwards
         switched = jit.activate()
         later = jit.njit(double)
         print(json.dumps({"plain": plain, "switched": switched, "later": type(later).__name__, "value": later(5),
                           "global": type(bare).__name__, "forwarded": held["kernel"](6),
+                          "typed": [str(t) for t in getattr(typed, "signatures", [])],
                           "repr": repr(held["kernel"])}))
         """
     )
-    assert out["plain"] == ["Kernel", "Kernel", 6, 8, True]
+    assert out["plain"] == ["Kernel", "Kernel", 6, 8, True, 14]
     if jit.COMPILED:
         assert out["switched"] and out["later"] == out["global"] == "CPUDispatcher" and "(compiled)" in out["repr"]
+        assert out["typed"] == ["(int64,)"]
     assert out["value"] == 10 and out["forwarded"] == 12
 
 
