@@ -176,11 +176,23 @@ class PluginHost:
         return instance
 
 
-def _distribution(entry_point: metadata.EntryPoint) -> tuple[str, str]:
+def _distribution(entry_point: metadata.EntryPoint, known: dict[int, tuple[str, str]] | None = None) -> tuple[str, str]:
+    """``(name, version)`` of the distribution providing ``entry_point``.
+
+    Each read of a distribution's metadata parses its METADATA file (about a millisecond); ``known``
+    keeps each distribution's answer (by object) for one :func:`load_plugins` call, which asks several
+    times per plugin.
+    """
     dist = getattr(entry_point, "dist", None)
     if dist is None:
         return "unknown", "unknown"
-    return dist.metadata["Name"] or dist.name, dist.version
+    if known is not None and id(dist) in known:
+        return known[id(dist)]
+    fields = dist.metadata
+    answer = (fields["Name"] or dist.name, fields["Version"] or dist.version)
+    if known is not None:
+        known[id(dist)] = answer
+    return answer
 
 
 def _truthy(value: str | None) -> bool:
@@ -229,15 +241,17 @@ def load_plugins(
             stacklevel=2,
         )
 
+    parsed: dict[int, tuple[str, str]] = {}  # each distribution's metadata, parsed once
+
     def load_order(name: str) -> tuple[bool, str]:
         # egtakit's own plugins first: a third-party plugin registering a built-in's name is the one refused
-        return (_distribution(by_name[name][0])[0] != OWN_DISTRIBUTION, name)
+        return (_distribution(by_name[name][0], parsed)[0] != OWN_DISTRIBUTION, name)
 
     for name in sorted(by_name, key=load_order):
         claims = by_name[name]
-        distinct = {(_distribution(ep)[0], ep.value) for ep in claims}
+        distinct = {(_distribution(ep, parsed)[0], ep.value) for ep in claims}
         first = claims[0]
-        distribution, version = _distribution(first)
+        distribution, version = _distribution(first, parsed)
         if len(distinct) > 1:
             owners = " and ".join(f"{d!r} ({v})" for d, v in sorted(distinct))
             info = PluginInfo(name, distribution, version)

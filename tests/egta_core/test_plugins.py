@@ -216,3 +216,43 @@ def test_blocking_a_name_that_matches_nothing_is_reported(fake_plugins):
         PluginWarning, match="EGTA_BLOCK_PLUGINS names .real_on., which is no installed plugin; did you mean .real_one."
     ):
         load_plugins(entry_points=[ep], strict=False, blocked=["real_on"])
+
+
+class CountingDistribution:
+    """A distribution whose metadata reads are counted (each read of a real one parses METADATA)."""
+
+    name = version = "ignored"
+
+    def __init__(self, name: str, version: str) -> None:
+        self.fields = {"Name": name, "Version": version}
+        self.reads = 0
+
+    @property
+    def metadata(self):
+        self.reads += 1
+        return self.fields
+
+
+class EntryPointOf:
+    """An entry point provided by ``dist`` (as ``importlib.metadata`` attaches them)."""
+
+    group = "egta"
+
+    def __init__(self, name: str, module: str, dist: CountingDistribution) -> None:
+        self.name, self.value, self.dist = name, module, dist
+
+    def load(self):
+        return sys.modules[self.value]
+
+
+def test_each_distribution_s_metadata_is_read_once_per_load(fake_plugins):
+    dist = CountingDistribution("some-plugins", "1.2")
+    points = []
+    for index in range(4):
+        module = fake_plugins(f"counted{index}", {"egta_register_solvers": register_solver(f"counted-{index}")}).value
+        points.append(EntryPointOf(f"counted{index}", module, dist))
+    host = load_plugins(entry_points=points, strict=True, blocked=[])
+    assert dist.reads == 1
+    assert {(p.name, p.distribution, p.version) for p in host.plugins} == {
+        (f"counted{i}", "some-plugins", "1.2") for i in range(4)
+    }
