@@ -63,6 +63,13 @@ MAX_BASES = 2_000_000
 #: walking: as plain Python the walk takes ~0.6 s on a random 10 x 10 game and ~4 s on 12 x 12, against
 #: about a second to load numba; smaller games run plain (8 x 8: ~0.09 s) unless compiled code is on.
 COMPILE_ABOVE = 100
+
+
+def _compiled_if_it_pays(m: int, n: int) -> bool:
+    """Switch compiled code on for an ``m x n`` game above :data:`COMPILE_ABOVE` profiles; whether it is on."""
+    return m * n > COMPILE_ABOVE and activate()
+
+
 #: Labels fit one 64-bit mask.
 MAX_LABELS = 62
 #: Pivots from the last fresh solve after which a basis's tableau is solved anew (bounds rounding drift).
@@ -333,8 +340,7 @@ class Enumeration:
         self.m, self.n = m, n = a.shape
         if m + n > MAX_LABELS:
             raise ValueError(f"vertex enumeration takes m + n <= {MAX_LABELS} strategies; got {m} + {n}")
-        if m * n > COMPILE_ABOVE:
-            activate()
+        _compiled_if_it_pays(m, n)  # run_solver has done it before its clock (prepare_for); direct callers here
         self.deadline, self.max_bases, self.every = deadline, int(max_bases), every
         # x with B^T x <= 1, labels [x_i = 0 | (B^T x)_j = 1]; y with A y <= 1, labels [(A y)_i = 1 | y_j = 0]
         self.polytopes = (_Vertices(b, m, True, max_bases), _Vertices(a.T, n, False, max_bases))
@@ -503,7 +509,7 @@ class VertexEnumeration:
 
     def prepare_for(self, game: MetaGame) -> None:
         """Above :data:`COMPILE_ABOVE` profiles, switch compiled code on and load the walk before the timed call."""
-        if game.num_profiles > COMPILE_ABOVE and activate():
+        if game.num_players == 2 and _compiled_if_it_pays(*game.shape):
             self.prepare()
 
     def solve(self, game: MetaGame, *, seed: int = 0, deadline: float | None = None) -> SolverOutput:
