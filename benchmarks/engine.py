@@ -24,8 +24,8 @@ import time
 
 import numpy as np
 
-from egta_core.builder import build_game
-from egta_core.executors import local_pool, start_method
+from egta_core.building.builder import build_game
+from egta_core.building.executors import local_pool, start_method
 
 CHEAP_ROLES = [["a", "b"], ["a", "b", "c"], ["a", "b", "c"]]
 SLEEP_ROLES = [["leader", "follower"], ["leader", "follower"]]

@@ -5,7 +5,7 @@ two robots plan closed loop (k = 3, a switch every 5 steps) with the planner's d
 (pure-or-least-regret), each with its own seed (robot 1: the scenario's index, robot 2: that plus
 1000). Each robot estimates its meta-game from ``--samples`` noise realizations per replan:
 
-- ``shared``: seeded from the observation (``egta_core.planner.observation_seed``: the state
+- ``shared``: seeded from the observation (``egta_core.planning.planner.observation_seed``: the state
   rounded to 1e-6 and the step) — the planner's default;
 - ``own``: seeded from the robot's own seed and the step (independent samples);
 - ``noise-free model``: the robots plan as if the humans were deterministic (``human_noise = 0`` in
@@ -23,9 +23,9 @@ import argparse
 import numpy as np
 
 from egta_core.api import default_host
-from egta_core.episode import run_episode
-from egta_core.planner import RecedingHorizonPlanner, miscoordinated_switches
-from egta_core.statistics import mean_interval
+from egta_core.planning.episode import run_episode
+from egta_core.planning.planner import RecedingHorizonPlanner, miscoordinated_switches
+from egta_core.planning.statistics import mean_interval
 from egtakit_domains.collaborative_transport import CollaborativeTransport
 from egtakit_domains.collaborative_transport.report import summarize
 from egtakit_domains.collaborative_transport.scenarios import suite

@@ -18,11 +18,11 @@ import argparse
 
 from timing import median_time
 
-from egta_core.builder import build_domain_metagame, build_metagame_naive
-from egta_core.episode import run_episode
-from egta_core.planner import RecedingHorizonPlanner, select_equilibrium
-from egta_core.plugins import load_plugins
-from egta_core.solver import run_solver
+from egta_core.building.builder import build_domain_metagame, build_metagame_naive
+from egta_core.planning.episode import run_episode
+from egta_core.planning.planner import RecedingHorizonPlanner, select_equilibrium
+from egta_core.plugins.host import load_plugins
+from egta_core.solving import run_solver
 from egtakit_domains.collaborative_transport import CollaborativeTransport
 from egtakit_domains.collaborative_transport.simulator import TransportSimulator
 

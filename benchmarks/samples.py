@@ -23,8 +23,8 @@ import argparse
 import numpy as np
 
 from egta_core.api import solve
-from egta_core.game import MetaGame
-from egta_core.samples import bootstrap_regret
+from egta_core.games.metagame import MetaGame
+from egta_core.games.samples import bootstrap_regret
 
 #: Share of a sample's noise variance drawn in common with every profile's same sample (common random numbers).
 SHARED = 0.9

@@ -1,6 +1,6 @@
 """Adaptive against uniform sampling: samples to certify the same epsilon, and whether the answer is right.
 
-Both samplers (``egta_core.sampling``) stop at the same rule: the selected pure profile's regret
+Both samplers (``egta_core.building.adaptive_sampling``) stop at the same rule: the selected pure profile's regret
 is at most ``epsilon`` with 95 % confidence (Student-t intervals on each deviator's gain over paired
 samples). Reported per setting: the median samples each used, their ratio (and a seeded bootstrap
 interval on the totals' ratio over the runs), how often each certified within the budget, and how
@@ -30,10 +30,10 @@ import statistics
 
 import numpy as np
 
-from egta_core import sampling
-from egta_core.builder import build_domain_metagame
-from egta_core.game import MetaGame
-from egta_core.sampling import adaptive_sample, domain_draw, uniform_sample
+from egta_core.building import adaptive_sampling as sampling
+from egta_core.building.adaptive_sampling import adaptive_sample, domain_draw, uniform_sample
+from egta_core.building.builder import build_domain_metagame
+from egta_core.games.metagame import MetaGame
 from egtakit_domains.collaborative_transport import CollaborativeTransport
 from egtakit_domains.collaborative_transport.scenarios import suite
 

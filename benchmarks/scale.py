@@ -21,12 +21,12 @@ from pathlib import Path
 import numpy as np
 from engine import SleepEvaluator  # benchmarks/engine.py, beside this script
 
-from egta_core.builder import (
+from egta_core.building.builder import (
     build_game,
     role_schedules,
 )
-from egta_core.executors import local_pool
-from egta_core.sqlite_cache import SQLiteCache
+from egta_core.building.executors import local_pool
+from egta_core.building.sqlite_cache import SQLiteCache
 
 ROLES = [["leader", "follower"], ["leader", "follower"]]
 

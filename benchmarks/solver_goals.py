@@ -40,12 +40,12 @@ import warnings
 import numpy as np
 from timing import median_time
 
-from egta_core.builder import build_domain_metagame
+from egta_core.building.builder import build_domain_metagame
 from egta_core.errors import EgtaError
-from egta_core.game import MetaGame, deviation_costs
+from egta_core.games.metagame import MetaGame, deviation_costs
 from egta_core.jit import activate
-from egta_core.plugins import load_plugins
-from egta_core.solver import run_solver
+from egta_core.plugins.host import load_plugins
+from egta_core.solving import run_solver
 from egtakit_domains.collaborative_transport import CollaborativeTransport
 
 
@@ -136,7 +136,7 @@ def common_path(host, repeats: int) -> None:
     )
     print("|---:|---:|---:|---:|---:|---:|---:|")
     solver = host.solver("pure-equilibria")
-    from egta_core.pure_scoring import compiled_kernel
+    from egta_core.games.pure_profiles import compiled_kernel
 
     scorer = "compiled (numba loaded)" if compiled_kernel() is not None else "numpy (numba not loaded)"
     print(f"pure-profile scorer: {scorer}")

@@ -27,10 +27,10 @@ from pathlib import Path
 import numpy as np
 
 from egta_core.formats import load_game
-from egta_core.game import MetaGame
+from egta_core.games.metagame import MetaGame
 from egta_core.jit import activate
-from egta_core.plugins import load_plugins
-from egta_core.solver import deduplicate, score_profile
+from egta_core.plugins.host import load_plugins
+from egta_core.solving import deduplicate, score_profile
 
 GAMES_DIR = Path(__file__).resolve().parents[1] / "tests" / "data" / "gambit"
 

@@ -7,7 +7,7 @@ times one replan of:
 - ``full game`` — build every profile (prefix sharing) and solve with the planner's default
   solver (pure-or-least-regret), where the game has at most 4096 profiles (N <= 4 at k = 3), and
   ``full game, k = 2`` likewise (N <= 6);
-- ``best-response`` — :mod:`egta_core.exploration` (what ``search="best-response"`` runs);
+- ``best-response`` — :mod:`egta_core.planning.exploration` (what ``search="best-response"`` runs);
 - ``assignment (oracle)`` — the central linear-sum-assignment baseline.
 
 Each time is the median over states of the median of ``--repeats`` calls, with no cache (a new
@@ -27,12 +27,12 @@ import statistics
 import numpy as np
 from timing import median_time
 
-from egta_core.builder import build_domain_metagame
-from egta_core.episode import run_episode
-from egta_core.exploration import ProfileOracle, explore
-from egta_core.planner import RecedingHorizonPlanner, select_equilibrium
-from egta_core.plugins import load_plugins
-from egta_core.solver import run_solver
+from egta_core.building.builder import build_domain_metagame
+from egta_core.planning.episode import run_episode
+from egta_core.planning.exploration import ProfileOracle, explore
+from egta_core.planning.planner import RecedingHorizonPlanner, select_equilibrium
+from egta_core.plugins.host import load_plugins
+from egta_core.solving import run_solver
 from egtakit_domains.collaborative_transport import CollaborativeTransport
 from egtakit_domains.collaborative_transport.teams import CentralAssignment
 

@@ -25,7 +25,7 @@ import sys
 import numpy as np
 
 from egta_core.errors import EgtaError
-from egta_core.plugins import load_plugins
+from egta_core.plugins.host import load_plugins
 from egtakit_domains.collaborative_transport import CollaborativeTransport
 from egtakit_domains.collaborative_transport.experiment import run_method
 from egtakit_domains.collaborative_transport.report import summarize

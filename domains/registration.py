@@ -7,7 +7,7 @@ is first built.
 
 from __future__ import annotations
 
-from egta_core.registry import LazyDomains, LazyEntry
+from egta_core.plugins.registry import LazyDomains, LazyEntry
 
 _PACKAGE = __name__.rpartition(".")[0]
 

@@ -1,5 +1,5 @@
 """``python -m egta_core`` runs the ``egta`` command."""
 
-from egta_core.cli import main
+from egta_core.cli.app import main
 
 raise SystemExit(main())

@@ -6,7 +6,7 @@
 >>> compare(game)                                             # doctest: +SKIP
 
 Solvers are named as on the command line (``egta solvers``) or passed as objects; every
-answer is scored by :func:`egta_core.solver.run_solver`, whichever solver found it.
+answer is scored by :func:`egta_core.solving.run_solver`, whichever solver found it.
 :func:`compare` returns the same labelled columns as ``egta solve --format csv``.
 """
 
@@ -22,10 +22,13 @@ from typing import TYPE_CHECKING, Any
 from egta_core.contracts import SolvesRoleSymmetric, implements
 from egta_core.errors import EgtaError
 from egta_core.formats import AnyGame, load_game
-from egta_core.game import MetaGame
-from egta_core.plugins import PluginHost, load_plugins
-from egta_core.rsgame import RoleSymmetricGame
-from egta_core.solver import EQUILIBRIUM_TOLERANCE, Equilibrium, Solver, SolverResult, run_solver, stream_solver
+from egta_core.games.protocol import is_role_symmetric
+from egta_core.games.role_symmetric import RoleSymmetricGame
+from egta_core.plugins.host import PluginHost, load_plugins
+from egta_core.solving.contract import EQUILIBRIUM_TOLERANCE, Solver
+from egta_core.solving.results import Equilibrium, SolverResult
+from egta_core.solving.running import run_solver
+from egta_core.solving.streaming import stream_solver
 
 if TYPE_CHECKING:
     import pandas
@@ -42,7 +45,7 @@ def default_host() -> PluginHost:
 
 
 def _game(game: AnyGame | str | Path) -> AnyGame:
-    return game if isinstance(game, MetaGame | RoleSymmetricGame) else load_game(game)
+    return load_game(game) if isinstance(game, str | Path) else game
 
 
 def _solver(solver: str | Solver, options: dict[str, Any], host: PluginHost) -> Solver:
@@ -110,7 +113,7 @@ def _full_game(game: RoleSymmetricGame | str | Path | None) -> RoleSymmetricGame
     if game is None:
         return None
     loaded = _game(game)
-    if not isinstance(loaded, RoleSymmetricGame):
+    if not is_role_symmetric(loaded):
         raise EgtaError("the full game must be a role-symmetric game (a gameanalysis .json or a count-column .csv)")
     return loaded
 
@@ -126,23 +129,23 @@ def result_columns(game: AnyGame) -> list[str]:
     columns = ["solver", "equilibrium"]
     for player, labels in zip(game.players, game.strategies, strict=True):
         columns += [f"probability:{player}:{label}" for label in labels]
-    if isinstance(game, RoleSymmetricGame):
+    if is_role_symmetric(game):
         for role, labels in zip(game.roles, game.strategies, strict=True):
             columns += [f"count:{role}:{label}" for label in labels]
     columns += [f"cost:{p}" for p in game.players] + [f"regret:{p}" for p in game.players]
-    columns += ["regret"] + (["full_regret"] if isinstance(game, RoleSymmetricGame) else [])
+    columns += ["regret"] + (["full_regret"] if is_role_symmetric(game) else [])
     if _sampled(game):
         columns += ["regret_low", "regret_high", "regret_bound"]
     return columns + ["concept", "concept_gap", "pure", "converged", "seconds", "status", "message"]
 
 
 def _sampled(game: AnyGame) -> bool:
-    return isinstance(game, MetaGame) and game.samples is not None
+    return game.sampled
 
 
 def result_rows(game: AnyGame, results: Sequence[SolverResult]) -> list[list[Any]]:
     """One row per (solver, equilibrium) in :func:`result_columns` order; a solver with none gets one empty row."""
-    role_symmetric = isinstance(game, RoleSymmetricGame)
+    role_symmetric = is_role_symmetric(game)
     sampled = _sampled(game)
     counts_width = sum(game.shape) if role_symmetric else 0
     width = sum(game.shape) + counts_width + 2 * len(game.players)
@@ -204,7 +207,7 @@ def run_many(
     """Run each solver once (a repeated name runs once); ``None``: every installed solver that supports the game.
 
     With ``on_answer``, each answer is passed to ``on_answer(solver name, equilibrium, seconds since that
-    solver started)`` as soon as it is found (:func:`~egta_core.solver.stream_solver`): while the solver
+    solver started)`` as soon as it is found (:func:`~egta_core.solving.stream_solver`): while the solver
     runs for those that stream (``vertex-enumeration``), when it returns for the others.
     """
     host = host or default_host()
@@ -260,7 +263,7 @@ def default_solvers(game: AnyGame, host: PluginHost | None = None) -> list[str]:
     """
     host = host or default_host()
     installed = set(host.solvers.names())
-    if isinstance(game, RoleSymmetricGame):
+    if is_role_symmetric(game):
         wanted = ["pure-equilibria", "replicator-dynamics"]
     elif game.num_players == 1:
         wanted = ["pure-equilibria"]
@@ -277,7 +280,7 @@ def default_solvers(game: AnyGame, host: PluginHost | None = None) -> list[str]:
 
 
 def _accepts(solver: Solver, game: AnyGame) -> bool:
-    if isinstance(game, RoleSymmetricGame):
+    if is_role_symmetric(game):
         return implements(solver, SolvesRoleSymmetric)
     return solver.supports(game)
 

@@ -10,8 +10,8 @@ Required:
 
 - :class:`Simulator` — a batch-first simulator (``advance``);
 - :class:`Domain` — what a domain plugin's factory returns;
-- :class:`~egta_core.solver.Solver` — what a solver plugin's factory returns
-  (declared in :mod:`egta_core.solver`, with :class:`SolutionConcept` here);
+- :class:`~egta_core.solving.Solver` — what a solver plugin's factory returns
+  (declared in :mod:`egta_core.solving`, with :class:`SolutionConcept` here);
 - :class:`ProfileCache` — where built profiles are kept (``MemoryCache``, ``SQLiteCache``).
 
 Optional members, each its own protocol:
@@ -47,13 +47,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal, Protocol, TypeGuard, TypeVar, cast, runtime_checkable
 
-import numpy as np
-
 if TYPE_CHECKING:
-    from egta_core.episode import Episode
-    from egta_core.game import MetaGame
-    from egta_core.rsgame import RoleSymmetricGame
-    from egta_core.solver import SolverOutput
+    import numpy as np
+
+    from egta_core.games.metagame import MetaGame
+    from egta_core.games.role_symmetric import RoleSymmetricGame
+    from egta_core.planning.episode import Episode
+    from egta_core.solving.contract import SolverOutput
 
 
 @functools.cache
@@ -192,7 +192,7 @@ class Domain(Protocol):
     name : str
         The registry name.
     roles : sequence of sequence of str
-        ``roles[i]`` are player ``i``'s role names (a :class:`~egta_core.simulator.RoleSet`).
+        ``roles[i]`` are player ``i``'s role names (a :class:`~egta_core.building.roles.RoleSet`).
     players : sequence of str
         Player names.
     parameters : Mapping[str, Any]
@@ -244,7 +244,7 @@ class EpisodeEnd(Protocol):
 class EpisodeWriter(Protocol):
     """Optional on a :class:`Domain`: its own episode files and summary.
 
-    The summary must hold at least what :func:`egta_core.episode_files.validate_summary`
+    The summary must hold at least what :func:`egta_core.planning.episode_files.validate_summary`
     checks: ``player_costs`` (one finite number per player), ``roles`` (the switches) and
     ``plan_seconds``; ``team_cost``, ``success`` and ``collisions`` are shown when present.
     An optional ``notes`` list of strings is printed by ``egta plan``.
@@ -359,7 +359,7 @@ class Preparable(Protocol):
     """Optional on a solver: one-off set-up (imports) run before the timed call and any fork."""
 
     def prepare(self) -> None:
-        """Set up; called once per :func:`~egta_core.solver.run_solver` call."""
+        """Set up; called once per :func:`~egta_core.solving.run_solver` call."""
         ...
 
 
@@ -373,7 +373,7 @@ class PreparesForGame(Protocol):
     """
 
     def prepare_for(self, game: Any) -> None:
-        """Set up for ``game``; called once per :func:`~egta_core.solver.run_solver` call, after ``prepare``."""
+        """Set up for ``game``; called once per :func:`~egta_core.solving.run_solver` call, after ``prepare``."""
         ...
 
 
@@ -381,8 +381,8 @@ class PreparesForGame(Protocol):
 class SolutionConcept(Protocol):
     """What a solver computes, and the measure its answers are judged by.
 
-    A solver declares it as ``solver.concept`` (default: :data:`egta_core.concepts.NASH`).
-    :func:`~egta_core.solver.run_solver` calls ``gap`` on every returned profile; an
+    A solver declares it as ``solver.concept`` (default: :data:`egta_core.solving.concepts.NASH`).
+    :func:`~egta_core.solving.run_solver` calls ``gap`` on every returned profile; an
     answer *converged* when its gap is at most the tolerance. Nash regret is reported for
     every profile whatever the concept.
     """
@@ -395,7 +395,7 @@ class SolutionConcept(Protocol):
     def gap(self, game: MetaGame, profile: Sequence[np.ndarray]) -> float:
         """How far ``profile`` is from satisfying the concept (0 exactly at a solution).
 
-        A concept whose answers are joint distributions (:class:`~egta_core.concepts.CorrelatedEquilibrium`)
+        A concept whose answers are joint distributions (:class:`~egta_core.solving.concepts.CorrelatedEquilibrium`)
         receives the distribution itself, an array of shape ``game.shape``, for answers a solver returned
         in ``SolverOutput.joint``.
         """
@@ -413,9 +413,9 @@ class DeclaresConcept(Protocol):
 class StreamsAnswers(Protocol):
     """Optional on a solver: it reports its answers in parts while it runs.
 
-    :func:`~egta_core.solver.stream_solver` iterates ``solve_stream`` and scores each part as it
-    comes (the same checks as :func:`~egta_core.solver.run_solver`), so a long enumeration shows
-    its first answers at once. Each part is a :class:`~egta_core.solver.SolverOutput` of *new*
+    :func:`~egta_core.solving.stream_solver` iterates ``solve_stream`` and scores each part as it
+    comes (the same checks as :func:`~egta_core.solving.run_solver`), so a long enumeration shows
+    its first answers at once. Each part is a :class:`~egta_core.solving.SolverOutput` of *new*
     answers; every part's ``converged`` must be true for the run to count as converged, and the
     solver says in the last part's notes why it stopped early. A solver with it must watch
     ``deadline`` (``checks_deadline = True``): a streamed run is never moved to a child process.
@@ -428,9 +428,9 @@ class StreamsAnswers(Protocol):
 
 @runtime_checkable
 class SolvesRoleSymmetric(Protocol):
-    """Optional on a solver: it solves :class:`~egta_core.rsgame.RoleSymmetricGame` games too.
+    """Optional on a solver: it solves :class:`~egta_core.games.role_symmetric.RoleSymmetricGame` games too.
 
-    :func:`~egta_core.solver.run_solver` calls ``solve_role_symmetric`` for a role-symmetric
+    :func:`~egta_core.solving.run_solver` calls ``solve_role_symmetric`` for a role-symmetric
     game (``solve`` is for normal-form games only). The output's ``profiles`` are role
     mixtures (one probability vector per role, every player of a role playing it) and its
     ``count_profiles`` pure count profiles (one count vector over all strategies each); the
@@ -439,15 +439,15 @@ class SolvesRoleSymmetric(Protocol):
     """
 
     def solve_role_symmetric(self, game: RoleSymmetricGame, *, seed: int, deadline: float | None) -> Any:
-        """A :class:`~egta_core.solver.SolverOutput` of role mixtures and/or count profiles."""
+        """A :class:`~egta_core.solving.SolverOutput` of role mixtures and/or count profiles."""
         ...
 
 
 @runtime_checkable
 class PlanningProvider(Protocol):
-    """A role provider that plans (:class:`~egta_core.planner.RecedingHorizonPlanner`).
+    """A role provider that plans (:class:`~egta_core.planning.planner.RecedingHorizonPlanner`).
 
-    :func:`~egta_core.episode.run_episode` records a switch's planning time only for
+    :func:`~egta_core.planning.episode.run_episode` records a switch's planning time only for
     providers that follow this protocol and replanned at that switch.
     """
 

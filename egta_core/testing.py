@@ -35,10 +35,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from egta_core.building.roles import Simulator
 from egta_core.errors import EgtaError
-from egta_core.game import MetaGame
-from egta_core.simulator import Simulator
-from egta_core.solver import SolverOutput, run_solver
+from egta_core.games.metagame import MetaGame
+from egta_core.solving.contract import SolverOutput
+from egta_core.solving.running import run_solver
 
 
 class ConformanceError(EgtaError, AssertionError):
@@ -219,7 +220,7 @@ def check_domain_members(domain) -> None:
 
 def check_domain_cache_key(domain) -> None:
     """A cache key can be made (a version is declared) and it changes with the start state."""
-    from egta_core.builder import build_context
+    from egta_core.building.builder import build_context
 
     state = np.asarray(domain.initial_state(), dtype=float)
     try:
@@ -272,8 +273,8 @@ def check_domain_writes_episodes(domain) -> None:
     import tempfile
     from pathlib import Path
 
-    from egta_core.episode import run_episode
-    from egta_core.episode_files import write_episode
+    from egta_core.planning.episode import run_episode
+    from egta_core.planning.episode_files import write_episode
 
     if domain.simulator is None:
         return  # profile-level domains cannot run episodes
@@ -322,7 +323,7 @@ def reference_games() -> list[MetaGame]:
 
 def _validate_output(solver, game: MetaGame, output) -> None:
     if not isinstance(output, SolverOutput):
-        _fail("valid profiles", f"solve returned {type(output).__name__}, not egta_core.solver.SolverOutput")
+        _fail("valid profiles", f"solve returned {type(output).__name__}, not egta_core.solving.SolverOutput")
     for profile in output.all_profiles(game.shape):
         if len(profile) != game.num_players:
             _fail(
@@ -430,7 +431,7 @@ def check_solver_solves_prisoners_dilemma(solver) -> None:
     A solver of another concept (``solver.concept``) is judged by that concept's gap, and its answer
     must still favour defection: every sensible concept does, and a sign error would not.
     """
-    from egta_core.solver import score_profile, solution_concept
+    from egta_core.solving.judging import score_profile, solution_concept
 
     game = reference_games()[0]
     if not solver.supports(game):

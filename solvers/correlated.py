@@ -20,10 +20,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from egta_core.concepts import CorrelatedEquilibrium as Concept
 from egta_core.errors import EgtaError
-from egta_core.game import MetaGame
-from egta_core.solver import SolverOutput
+from egta_core.games.metagame import MetaGame
+from egta_core.solving.concepts import CorrelatedEquilibrium as Concept
+from egta_core.solving.contract import SolverOutput
 
 OBJECTIVES = ("welfare", "none")
 

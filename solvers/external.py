@@ -3,7 +3,7 @@
 Neither library is a dependency: ``pip install 'egtakit[gambit]'`` or ``'egtakit[quantecon]'``.
 Without it the solver stays listed and ``supports`` says no (status ``unsupported``, with the
 install command in its requirement). Gambit is GPL-licensed: egtakit only calls the installed
-package, never includes its code. Costs become payoffs through :mod:`egta_core.convention`, the
+package, never includes its code. Costs become payoffs through :mod:`egta_core.games.convention`, the
 one place a sign can go wrong; every answer is validated and scored by ``run_solver`` like any
 other solver's (Gambit's ``lcp`` has returned a -1e-4 probability; the core drops such a profile
 with a note).
@@ -15,9 +15,9 @@ import importlib.util
 
 import numpy as np
 
-from egta_core.convention import payoffs_from_costs
-from egta_core.game import MetaGame
-from egta_core.solver import SolverOutput
+from egta_core.games.convention import payoffs_from_costs
+from egta_core.games.metagame import MetaGame
+from egta_core.solving.contract import SolverOutput
 
 
 def _installed(module: str) -> bool:

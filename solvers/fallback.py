@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from egta_core.game import DEFAULT_TOLERANCE, MetaGame
-from egta_core.solver import SolverOutput
+from egta_core.games.metagame import DEFAULT_TOLERANCE, MetaGame
+from egta_core.solving.contract import SolverOutput
 
 from .pure_equilibria import PureEquilibria
 from .replicator_dynamics import ReplicatorDynamics

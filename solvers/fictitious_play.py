@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from egta_core.game import MetaGame, deviation_costs
-from egta_core.iterative import IterativeSolver, batch_regrets
-from egta_core.rsgame import RoleSymmetricGame
+from egta_core.games.metagame import MetaGame, deviation_costs
+from egta_core.games.role_symmetric import RoleSymmetricGame
+from egta_core.solving.iterative import IterativeSolver, batch_regrets
 
 
 def _one_hot_argmin(values: np.ndarray) -> np.ndarray:

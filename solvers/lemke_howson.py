@@ -34,9 +34,9 @@ import time
 import numpy as np
 
 from egta_core.errors import EgtaError
-from egta_core.game import MetaGame
+from egta_core.games.metagame import MetaGame
 from egta_core.jit import COMPILED, active, njit  # noqa: F401 - COMPILED: whether the pivoting loop can be compiled
-from egta_core.solver import SolverOutput
+from egta_core.solving.contract import SolverOutput
 
 #: Pivot entries at or below this (relative to the tableau's scale, which starts at 1) are zero.
 PIVOT_TOLERANCE = 1e-12

@@ -11,7 +11,7 @@ inside the simplex and brings the profile closer to its logit response, so low t
 plain fixed-point iteration oscillates, still converge. Following the temperature downwards cannot
 pass a fold of the branch (where it turns back in temperature); there the iteration lands on
 another branch's QRE — still a QRE, judged by its gap. The answer
-is judged by :class:`~egta_core.concepts.LogitQuantalResponse` (its gap: the largest difference
+is judged by :class:`~egta_core.solving.concepts.LogitQuantalResponse` (its gap: the largest difference
 between the profile and its logit response); Nash regret is reported beside it. As the
 temperature falls to 0 the answer approaches a Nash equilibrium (the limiting logit equilibrium).
 """
@@ -22,10 +22,10 @@ import time
 
 import numpy as np
 
-from egta_core.concepts import LogitQuantalResponse
 from egta_core.errors import EgtaError
-from egta_core.game import MetaGame, deviation_costs, pair_costs
-from egta_core.solver import SolverOutput
+from egta_core.games.metagame import MetaGame, deviation_costs, pair_costs
+from egta_core.solving.concepts import LogitQuantalResponse
+from egta_core.solving.contract import SolverOutput
 
 
 class LogitQRE:

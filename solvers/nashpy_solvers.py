@@ -2,9 +2,9 @@
 enumeration and Lemke–Howson.
 
 nashpy maximises payoffs, so each adapter passes it :attr:`MetaGame.payoffs`
-(``-costs``, from :mod:`egta_core.convention`). nashpy cannot be interrupted, so
+(``-costs``, from :mod:`egta_core.games.convention`). nashpy cannot be interrupted, so
 these solvers declare ``checks_deadline = False``: under a time limit
-:func:`egta_core.solver.run_solver` runs them in a child process and stops them
+:func:`egta_core.solving.run_solver` runs them in a child process and stops them
 (nashpy's Lemke–Howson cycles without end on some games).
 
 nashpy's known weakness on degenerate games — it may return no equilibrium, or an
@@ -19,8 +19,8 @@ import warnings
 
 import numpy as np
 
-from egta_core.game import MetaGame
-from egta_core.solver import SolverOutput
+from egta_core.games.metagame import MetaGame
+from egta_core.solving.contract import SolverOutput
 
 
 def _nashpy_game(game: MetaGame):

@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from egta_core.game import DEFAULT_TOLERANCE, MetaGame, pure_equilibrium_indices
-from egta_core.rsgame import RoleSymmetricGame
-from egta_core.solver import SolverOutput
+from egta_core.games.metagame import DEFAULT_TOLERANCE, MetaGame, pure_equilibrium_indices
+from egta_core.games.role_symmetric import RoleSymmetricGame
+from egta_core.solving.contract import SolverOutput
 
 
 class PureEquilibria:

@@ -8,7 +8,7 @@ that every summary here equals the class's own ``summary``.
 
 from __future__ import annotations
 
-from egta_core.registry import LazyEntry, LazySolvers
+from egta_core.plugins.registry import LazyEntry, LazySolvers
 
 _PACKAGE = __name__.rpartition(".")[0]
 

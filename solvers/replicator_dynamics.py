@@ -12,7 +12,7 @@ when fed negated costs). One step, for every player ``i`` at once:
 players and to all ``starts`` random starts as one batch. Starts: the uniform
 profile and seeded Dirichlet draws.
 
-On a role-symmetric game (:class:`~egta_core.rsgame.RoleSymmetricGame`) the same update runs
+On a role-symmetric game (:class:`~egta_core.games.role_symmetric.RoleSymmetricGame`) the same update runs
 on role mixtures: ``u_r(s, x)`` is the rescaled payoff of one player of role ``r`` deviating
 to ``s`` while everyone else plays ``x`` (each role's costs rescaled to ``[margin, 1 +
 margin]``, so the update sees exactly what it sees on the game's full normal form restricted
@@ -23,11 +23,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from egta_core.convention import positive_payoffs
-from egta_core.game import MetaGame, deviation_costs
-from egta_core.iterative import IterativeSolver
-from egta_core.rsgame import RoleSymmetricGame
-from egta_core.solver import SolverOutput
+from egta_core.games.convention import positive_payoffs
+from egta_core.games.metagame import MetaGame, deviation_costs
+from egta_core.games.role_symmetric import RoleSymmetricGame
+from egta_core.solving.contract import SolverOutput
+from egta_core.solving.iterative import IterativeSolver
 
 
 class ReplicatorDynamics(IterativeSolver):
@@ -41,7 +41,7 @@ class ReplicatorDynamics(IterativeSolver):
         Probabilities are kept at least this large before renormalising, so a
         strategy driven to zero by rounding can come back.
     max_iterations, tolerance, starts, check_every
-        See :class:`egta_core.iterative.IterativeSolver`.
+        See :class:`egta_core.solving.iterative.IterativeSolver`.
     """
 
     name = "replicator-dynamics"

@@ -10,7 +10,7 @@ strategies played with probability above ``support`` times its player's largest 
     c_i(s, x_-i) = v_i   for every player i and s in S_i,     sum_{s in S_i} x_i(s) = 1
 
 for the mixtures on the supports and the values ``v_i`` (``sum_i |S_i| + N`` equations and
-unknowns; the Jacobian's blocks are :func:`egta_core.game.pair_costs`). The answer is kept if
+unknowns; the Jacobian's blocks are :func:`egta_core.games.metagame.pair_costs`). The answer is kept if
 every probability is ≥ 0 and no strategy off the support costs less than ``v_i`` — then it is a
 Nash equilibrium up to rounding (regret ~1e-15 of the cost range), returned at once. If no
 support qualifies within ``max_iterations``, the dynamics' best point is returned, not
@@ -28,8 +28,8 @@ import time
 import numpy as np
 
 from egta_core.errors import EgtaError
-from egta_core.game import MetaGame, deviation_costs, pair_costs
-from egta_core.solver import SolverOutput
+from egta_core.games.metagame import MetaGame, deviation_costs, pair_costs
+from egta_core.solving.contract import SolverOutput
 
 from .replicator_dynamics import ReplicatorDynamics
 

@@ -33,8 +33,8 @@ import time
 
 import numpy as np
 
-from egta_core.game import MetaGame, pure_equilibrium_indices
-from egta_core.solver import SolverOutput
+from egta_core.games.metagame import MetaGame, pure_equilibrium_indices
+from egta_core.solving.contract import SolverOutput
 
 #: A candidate is kept when every player's regret is at most this fraction of the cost range.
 ACCEPT = 1e-9

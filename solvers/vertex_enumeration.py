@@ -44,9 +44,9 @@ from collections.abc import Iterator
 
 import numpy as np
 
-from egta_core.game import MetaGame
+from egta_core.games.metagame import MetaGame
 from egta_core.jit import COMPILED, activate, active, njit  # noqa: F401 - COMPILED: whether the walk can be compiled
-from egta_core.solver import SolverOutput
+from egta_core.solving.contract import SolverOutput
 
 from .lemke_howson import leaving_row
 

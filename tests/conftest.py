@@ -3,18 +3,21 @@
 from __future__ import annotations
 
 import atexit
+import contextlib
+import io
 import json
 import os
 import shutil
 import subprocess
 import sys
 import tempfile
+import warnings
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from egta_core.game import MetaGame
+from egta_core.games.metagame import MetaGame
 
 # Keep the tests' profile caches out of the user's ~/.cache (subprocesses inherit this), in a
 # folder of our own that is removed when the test run ends.
@@ -28,12 +31,33 @@ GAMBIT_DIR = Path(__file__).parent / "data" / "gambit"
 EGTA = str(Path(sys.executable).parent / "egta")
 
 
-def run_egta(*args: str, check: bool = True) -> subprocess.CompletedProcess:
-    """Run the real ``egta`` command; with ``check``, fail the test on a non-zero exit."""
-    completed = subprocess.run([EGTA, *args], capture_output=True, text=True, timeout=600)
+def run_egta(*args: str, check: bool = True, process: bool = False) -> subprocess.CompletedProcess:
+    """Run the ``egta`` command; with ``check``, fail the test on a non-zero exit.
+
+    In this process by default (``egta_core.cli.main`` with stdout and stderr captured: the same parser,
+    dispatch, messages and exit status, without starting an interpreter per call); ``process=True`` runs
+    the installed console script, for tests of what only a real process shows (the entry point, start-up,
+    signals, output of worker processes).
+    """
+    if process:
+        completed = subprocess.run([EGTA, *args], capture_output=True, text=True, timeout=600)
+    else:
+        completed = _run_in_process(list(args))
     if check:
         assert completed.returncode == 0, completed.stderr
     return completed
+
+
+def _run_in_process(args: list[str]) -> subprocess.CompletedProcess:
+    from egta_core.cli import main
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err), warnings.catch_warnings():
+        try:
+            code = main(args)
+        except SystemExit as stop:  # argparse: --help, --version, a usage error
+            code = stop.code if isinstance(stop.code, int) else (0 if stop.code is None else 2)
+    return subprocess.CompletedProcess([EGTA, *args], code, out.getvalue(), err.getvalue())
 
 
 @pytest.fixture(scope="session")

@@ -7,7 +7,7 @@ import time
 
 import pytest
 
-from egta_core.cli import main
+from egta_core.cli.app import main
 from tests.data.hostile_games import cases
 
 

@@ -12,8 +12,8 @@ from pathlib import Path
 
 import pytest
 
-from egta_core.plugins import load_plugins
-from egta_core.registry import LazyDomains, LazySolvers
+from egta_core.plugins.host import load_plugins
+from egta_core.plugins.registry import LazyDomains, LazySolvers
 from tests.conftest import EGTA
 
 HEAVY = ("numba", "matplotlib", "pandas", "nashpy")
@@ -82,7 +82,7 @@ def _imported_heavy_modules(code: str, cwd: Path) -> list[str]:
 
 @pytest.mark.parametrize("command", ["solvers", "domains", "plugins"])
 def test_listing_imports_no_heavy_module(tmp_path, command):
-    code = f"from egta_core.cli import main\nmain([{command!r}])\n"
+    code = f"from egta_core.cli.app import main\nmain([{command!r}])\n"
     assert _imported_heavy_modules(code, tmp_path) == []
 
 
@@ -90,7 +90,7 @@ def test_solving_a_csv_with_pure_equilibria_imports_no_heavy_module(tmp_path):
     (tmp_path / "pd.csv").write_text(
         "strategy:A,strategy:B,cost:A,cost:B\nC,C,1,1\nC,D,3,0\nD,C,0,3\nD,D,2,2\n", encoding="utf-8"
     )
-    code = "from egta_core.cli import main\nassert main(['solve', 'pd.csv', '--solver', 'pure-equilibria']) == 0\n"
+    code = "from egta_core.cli.app import main\nassert main(['solve', 'pd.csv', '--solver', 'pure-equilibria']) == 0\n"
     assert _imported_heavy_modules(code, tmp_path) == []
 
 

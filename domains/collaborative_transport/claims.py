@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from egta_core.planner import PlanRecord
+from egta_core.planning.planner import PlanRecord
 
 CLAIMS = (
     "open-loop beats random roles (redrawn every 33 steps) for each robot and for the team",

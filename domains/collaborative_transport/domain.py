@@ -8,11 +8,11 @@ from typing import Any
 
 import numpy as np
 
+from egta_core.building.roles import RoleSet
 from egta_core.contracts import ParameterInfo, PlanningDefaults
-from egta_core.episode import Episode
 from egta_core.errors import EgtaError
-from egta_core.simulator import RoleSet
-from egta_core.solver import Solver
+from egta_core.planning.episode import Episode
+from egta_core.solving.contract import Solver
 
 from .parameters import TransportParameters
 from .simulator import DONE, ROLES, TransportSimulator

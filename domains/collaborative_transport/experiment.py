@@ -12,8 +12,8 @@ import math
 import numpy as np
 
 from egta_core.contracts import Mode
-from egta_core.episode import run_episode
-from egta_core.planner import RecedingHorizonPlanner, miscoordinated_switches
+from egta_core.planning.episode import run_episode
+from egta_core.planning.planner import RecedingHorizonPlanner, miscoordinated_switches
 
 #: Table 1 of the paper, for reference (their units, their unpublished parameters).
 PAPER_TABLE = {

@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 
 from egta_core.atomic import write_bytes_atomic, write_text_atomic
-from egta_core.episode import Episode
-from egta_core.episode_files import NO_MATPLOTLIB, matplotlib_available
+from egta_core.planning.episode import Episode
+from egta_core.planning.episode_files import NO_MATPLOTLIB, matplotlib_available
 
 from .simulator import DONE
 

@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from egta_core.atomic import write_text_atomic
-from egta_core.executors import forked_map
+from egta_core.building.executors import forked_map
 
 from .claims import CLAIMS, claims_markdown, selection_margin
 from .experiment import (
@@ -109,7 +109,7 @@ def reproduce(
     workers: int = 1,
     gif: bool = True,
     sensitivity: bool = True,
-    log=sys.stderr,
+    log=None,
 ) -> list[dict]:
     """Run the whole experiment (see the module docstring); returns the rows of Table 1 (the paper's scenario).
 
@@ -137,6 +137,7 @@ def reproduce(
     log : file
         Where progress lines go.
     """
+    log = sys.stderr if log is None else log  # resolved per call: the stderr of the moment, not of import
     out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     notes: set[str] = set()
@@ -256,7 +257,7 @@ def reproduce(
     )
     for claim in paper.claims:
         print(f"claim {'holds' if claim['holds'] else 'fails'} on the paper's scenario: {claim['claim']}", file=log)
-    from egta_core.episode_files import matplotlib_available
+    from egta_core.planning.episode_files import matplotlib_available
 
     if matplotlib_available():
         from .suite_figures import plot_sensitivity, plot_table1

@@ -19,8 +19,8 @@ from typing import Any
 
 import numpy as np
 
-from egta_core.planner import miscoordinated_switches
-from egta_core.statistics import mean_interval, proportion_interval
+from egta_core.planning.planner import miscoordinated_switches
+from egta_core.planning.statistics import mean_interval, proportion_interval
 
 from .claims import CLAIMS, evaluate_runs
 from .experiment import RANDOM_CADENCES, STATIC_PAIRS, aggregate, run_planners, run_random, run_static
@@ -192,7 +192,7 @@ def run_suite(
     random_seeds: int = 5,
     variants: bool = True,
     workers: int = 1,
-    log=sys.stderr,
+    log=None,
     describe: Callable[[ScenarioResult], str] | None = None,
 ) -> list[ScenarioResult]:
     """:func:`run_scenario` on each scenario, in ``workers`` processes, a progress line per scenario on ``log``.
@@ -201,7 +201,8 @@ def run_suite(
     and their results); where fork is unsafe (a threaded process, not Linux) the suite runs
     in this process. The results are in the order of ``scenarios`` whatever the workers do.
     """
-    from egta_core.executors import forked_map
+    log = sys.stderr if log is None else log  # resolved per call: the stderr of the moment, not of import
+    from egta_core.building.executors import forked_map
 
     start = time.perf_counter()
     _JOB.clear()

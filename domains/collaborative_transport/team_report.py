@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from egta_core.atomic import write_bytes_atomic, write_text_atomic
-from egta_core.statistics import mean_interval, proportion_interval
+from egta_core.planning.statistics import mean_interval, proportion_interval
 
 from .scenarios import Scenario
 from .teams import METHODS, TEAM_COLUMNS, run_team_scenario, team_jobs
@@ -32,10 +32,11 @@ def run_team_experiment(
     scenarios: int,
     *,
     workers: int = 1,
-    log=sys.stderr,
+    log=None,
 ) -> list[dict[str, Any]]:
     """Every (scenario, N) job, in ``workers`` forked processes; one progress line per job; rows in job order."""
-    from egta_core.executors import local_pool, start_method
+    log = sys.stderr if log is None else log  # resolved per call: the stderr of the moment, not of import
+    from egta_core.building.executors import local_pool, start_method
 
     jobs = team_jobs(robots, scenarios)
     _JOB.clear()
@@ -239,7 +240,7 @@ def plot(summary: Sequence[Mapping[str, Any]], out: Path) -> list[str]:
 
 def write_team_experiment(rows: Sequence[Mapping[str, Any]], out: Path) -> list[str]:
     """Write ``teams.csv``, ``teams.md`` and the figures to ``out``; the names written."""
-    from egta_core.episode_files import matplotlib_available
+    from egta_core.planning.episode_files import matplotlib_available
 
     out.mkdir(parents=True, exist_ok=True)
     summary = summarize_teams(rows)

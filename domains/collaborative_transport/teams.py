@@ -4,7 +4,7 @@ Methods, each on the same scenarios (the evaluation suite's, with ``robots = N``
 (a switch every 5 steps, look-ahead k = 3 segments):
 
 - ``egta best-response`` — each robot its own planner exploring pure profiles by best responses,
-  every candidate confirmed against all unilateral deviations (:mod:`egta_core.exploration`);
+  every candidate confirmed against all unilateral deviations (:mod:`egta_core.planning.exploration`);
 - ``egta full game`` — each robot builds and solves the whole ``8^N``-profile game (only where it
   has at most :data:`FULL_GAME_LIMIT` profiles: N <= 4); for N = 5, 6 the comparison runs at
   k = 2 instead (``egta full game, k = 2`` against ``egta best-response, k = 2``, 4^N profiles);
@@ -35,9 +35,9 @@ from typing import Any
 
 import numpy as np
 
-from egta_core.episode import run_episode
-from egta_core.exploration import ProfileOracle, explore
-from egta_core.planner import RecedingHorizonPlanner, miscoordinated_switches
+from egta_core.planning.episode import run_episode
+from egta_core.planning.exploration import ProfileOracle, explore
+from egta_core.planning.planner import RecedingHorizonPlanner, miscoordinated_switches
 
 from .report import summarize
 from .scenarios import Scenario, suite

@@ -1,4 +1,4 @@
-"""Domain ``json-lines``: any program that speaks JSON lines (see :mod:`egta_core.blackbox`).
+"""Domain ``json-lines``: any program that speaks JSON lines (see :mod:`egta_core.building.blackbox`).
 
 ``egta game json-lines --param command="python my_sim.py" --param roles="leader,follower;leader,follower"
 -o game.json`` builds the role-sequence meta-game by sending the program one profile per
@@ -20,10 +20,10 @@ from typing import Any
 
 import numpy as np
 
-from egta_core.blackbox import JsonLinesSimulator
+from egta_core.building.blackbox import JsonLinesSimulator
+from egta_core.building.roles import RoleSet
 from egta_core.contracts import ParameterInfo
 from egta_core.errors import EgtaError, UnknownNameError
-from egta_core.simulator import RoleSet
 
 PARAMETERS = ("command", "roles", "players", "state", "time_limit", "version")
 

@@ -6,6 +6,9 @@ from pathlib import Path
 
 from egta_core.errors import GameFormatError
 
+#: The file types egtakit reads and writes, by suffix.
+SUFFIXES = (".csv", ".nfg", ".json")
+
 
 def read_utf8(path: str | Path) -> str:
     """The file's text; a one-line :class:`GameFormatError` naming it if it is unreadable or not UTF-8."""

@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from egta_core.errors import EgtaError, GameFormatError
-from egta_core.rsgame import RoleSymmetricGame
+from egta_core.games.role_symmetric import RoleSymmetricGame
 
 GAME_TYPE = "game.1"
 SAMPLE_GAME_TYPE = "samplegame.1"

@@ -31,8 +31,8 @@ import numpy as np
 
 from egta_core.errors import EgtaError, GameFormatError
 from egta_core.formats.files import read_utf8
-from egta_core.game import MetaGame
-from egta_core.limits import check_game_size
+from egta_core.games.limits import check_game_size
+from egta_core.games.metagame import MetaGame
 
 FORMAT_NAME = "egtakit-metagame"
 FORMAT_VERSION = 1

@@ -1,7 +1,7 @@
 """Gambit's ``.nfg`` strategic-form files, both the payoff and the outcome version.
 
 Gambit's numbers are **payoffs** (higher is better); egtakit's are costs. The
-reader and the writer convert through :mod:`egta_core.convention`, the one place
+reader and the writer convert through :mod:`egta_core.games.convention`, the one place
 that knows the sign.
 
 Payoff version::
@@ -32,10 +32,10 @@ from pathlib import Path
 
 import numpy as np
 
-from egta_core.convention import costs_from_payoffs, payoffs_from_costs
 from egta_core.errors import GameFormatError
-from egta_core.game import MetaGame
-from egta_core.limits import check_game_size
+from egta_core.games.convention import costs_from_payoffs, payoffs_from_costs
+from egta_core.games.limits import check_game_size
+from egta_core.games.metagame import MetaGame
 
 _NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?(?:/\d+)?")
 

@@ -32,7 +32,7 @@ import numpy as np
 from egta_core.errors import EgtaError, GameFormatError
 from egta_core.formats.files import read_utf8
 from egta_core.formats.table import format_number
-from egta_core.rsgame import RoleSymmetricGame
+from egta_core.games.role_symmetric import RoleSymmetricGame
 
 if TYPE_CHECKING:
     import pandas

@@ -34,8 +34,8 @@ from pathlib import Path
 import numpy as np
 
 from egta_core.errors import GameFormatError
-from egta_core.game import MetaGame
-from egta_core.limits import check_game_size
+from egta_core.games.limits import check_game_size
+from egta_core.games.metagame import MetaGame
 
 STRATEGY_PREFIX = "strategy:"
 COST_PREFIX = "cost:"

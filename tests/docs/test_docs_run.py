@@ -4,7 +4,7 @@ import re
 
 import pytest
 
-from egta_core import hookspecs
+from egta_core.plugins import hookspecs
 from tests.docs.runner import ROOT, blocks, run_page
 
 PAGES = sorted((ROOT / "docs").glob("*.md"))

@@ -7,8 +7,8 @@ import dataclasses
 import numpy as np
 import pytest
 
-from egta_core.builder import build_context, build_game, domain_source
-from egta_core.concepts import NASH, LogitQuantalResponse
+from egta_core.building.builder import build_context, build_game, domain_source
+from egta_core.building.roles import RoleSet
 from egta_core.contracts import (
     GENERIC_DEFAULTS,
     Closeable,
@@ -32,13 +32,13 @@ from egta_core.contracts import (
     Versioned,
     implements,
 )
-from egta_core.episode import run_episode
-from egta_core.episode_files import write_episode
 from egta_core.errors import EgtaError
-from egta_core.game import MetaGame
-from egta_core.planner import RecedingHorizonPlanner
-from egta_core.simulator import RoleSet
-from egta_core.solver import SolverOutput, run_solver, stream_solver
+from egta_core.games.metagame import MetaGame
+from egta_core.planning.episode import run_episode
+from egta_core.planning.episode_files import write_episode
+from egta_core.planning.planner import RecedingHorizonPlanner
+from egta_core.solving import SolverOutput, run_solver, stream_solver
+from egta_core.solving.concepts import NASH, LogitQuantalResponse
 from egtakit_domains.collaborative_transport import CollaborativeTransport
 from egtakit_domains.collaborative_transport.parameters import DESCRIPTIONS, TransportParameters
 from egtakit_solvers.pure_equilibria import PureEquilibria

@@ -16,9 +16,9 @@ import numpy as np
 import pytest
 
 from egta_core import jit
-from egta_core.game import MetaGame
-from egta_core.plugins import load_plugins
-from egta_core.solver import run_solver
+from egta_core.games.metagame import MetaGame
+from egta_core.plugins.host import load_plugins
+from egta_core.solving import run_solver
 
 NUMBA = pytest.mark.skipif(not jit.COMPILED, reason="numba is not installed")
 
@@ -44,9 +44,9 @@ SOLVE = """
     import json, sys
     import numpy as np
     from egta_core import jit
-    from egta_core.game import MetaGame
-    from egta_core.plugins import load_plugins
-    from egta_core.solver import run_solver
+    from egta_core.games.metagame import MetaGame
+    from egta_core.plugins.host import load_plugins
+    from egta_core.solving import run_solver
 
     host = load_plugins()
     game = MetaGame(np.array({costs}))
@@ -91,7 +91,7 @@ def test_a_game_above_the_threshold_switches_vertex_enumeration_to_compiled_code
         import json
         import numpy as np
         from egta_core import jit
-        from egta_core.game import MetaGame
+        from egta_core.games.metagame import MetaGame
         from egtakit_solvers.vertex_enumeration import VertexEnumeration
         small, big = MetaGame(np.zeros((2, 2, 2))), MetaGame(np.array({costs}))
         solver = VertexEnumeration()
@@ -135,7 +135,7 @@ def test_numba_imported_by_someone_else_switches_compiled_code_on_at_the_next_ke
         import numba
         import numpy as np
         from egta_core import jit
-        from egta_core.game import MetaGame
+        from egta_core.games.metagame import MetaGame
         from egtakit_solvers import lemke_howson as lh
         lh.lemke_howson(MetaGame(np.ones((2, 2, 2))))
         print(json.dumps({"active": jit.active(), "spent": jit.plain_seconds()}))
@@ -207,7 +207,7 @@ def test_egta_solve_of_an_8x8_game_does_not_load_numba(tmp_path):
     out = fresh(
         f"""
         import contextlib, io, json, sys
-        from egta_core.cli import main
+        from egta_core.cli.app import main
         with contextlib.redirect_stdout(io.StringIO()) as printed:
             code = main(["solve", {str(path)!r}])
         table = "lemke-howson" in printed.getvalue()

@@ -2,10 +2,10 @@ import numpy as np
 import pytest
 
 from egta_core.errors import EgtaError
-from egta_core.solver import SolverOutput
+from egta_core.solving import SolverOutput
 from egta_core.testing import ConformanceError, SimulatorCheckError, check_simulator, check_solver, plugin_checks
 from egtakit_domains.collaborative_transport import CollaborativeTransport
-from tests.egta_core.test_builder import Counter as BaseCounter
+from tests.egta_core.building.test_builder import Counter as BaseCounter
 
 
 class Counter(BaseCounter):

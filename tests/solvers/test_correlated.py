@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from egta_core.concepts import CorrelatedEquilibrium, deviation_gains
-from egta_core.game import MetaGame
-from egta_core.plugins import load_plugins
-from egta_core.solver import SolverOutput, run_solver
+from egta_core.games.metagame import MetaGame
+from egta_core.plugins.host import load_plugins
+from egta_core.solving import SolverOutput, run_solver
+from egta_core.solving.concepts import CorrelatedEquilibrium, deviation_gains
 from egtakit_solvers.correlated import correlated_equilibrium
 from tests.conftest import matching_pennies, prisoners_dilemma
 

@@ -2,9 +2,9 @@ import numpy as np
 import pytest
 
 from egta_core.api import default_host
-from egta_core.game import MetaGame
-from egta_core.planner import select_equilibrium
-from egta_core.solver import run_solver
+from egta_core.games.metagame import MetaGame
+from egta_core.planning.planner import select_equilibrium
+from egta_core.solving import run_solver
 from egtakit_solvers.fallback import pure_regrets
 
 HOST = default_host()

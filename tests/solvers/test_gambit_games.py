@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from egta_core.formats import load_game
-from egta_core.plugins import load_plugins
-from egta_core.solver import run_solver
+from egta_core.plugins.host import load_plugins
+from egta_core.solving import run_solver
 from egtakit_solvers.vertex_enumeration import is_degenerate
 from tests.conftest import GAMBIT_DIR, GAMBIT_GAMES, gambit_answers
 
@@ -85,7 +85,7 @@ def test_degeneracy_check_agrees_with_the_games():
 
 
 def test_vertex_enumeration_on_a_random_nondegenerate_game_agrees_with_nashpy():
-    from egta_core.game import MetaGame
+    from egta_core.games.metagame import MetaGame
 
     game = MetaGame(np.random.default_rng(11).normal(size=(5, 5, 2)))
     ours = run_solver(HOST.solver("vertex-enumeration"), game)
@@ -96,7 +96,7 @@ def test_vertex_enumeration_on_a_random_nondegenerate_game_agrees_with_nashpy():
 
 
 def test_vertex_enumeration_at_its_time_limit_returns_what_it_found_marked_incomplete():
-    from egta_core.game import MetaGame
+    from egta_core.games.metagame import MetaGame
 
     game = MetaGame(np.random.default_rng([20261212, 20]).normal(size=(20, 20, 2)))  # > 10^6 bases: minutes
     result = run_solver(HOST.solver("vertex-enumeration"), game, time_limit=0.3)
@@ -130,7 +130,7 @@ def test_the_walk_reaches_every_vertex_of_tied_cost_games(seed):
     enumerating every basis finds, and the equilibria contain nashpy vertex enumeration's."""
     import nashpy
 
-    from egta_core.game import MetaGame
+    from egta_core.games.metagame import MetaGame
     from egtakit_solvers import vertex_enumeration as ve
 
     rng = np.random.default_rng([77, seed])

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from egta_core.game import MetaGame
-from egta_core.plugins import load_plugins
-from egta_core.solver import run_solver
+from egta_core.games.metagame import MetaGame
+from egta_core.plugins.host import load_plugins
+from egta_core.solving import run_solver
 from tests.conftest import (
     battle_of_sexes,
     chicken,
@@ -93,7 +93,7 @@ def test_learning_dynamics_converge_to_an_equilibrium_of_battle_of_sexes(name):
 def test_replicator_dynamics_stays_on_the_simplex_on_a_cost_game():
     # all costs positive, i.e. all payoffs negative: the case that broke nashpy and OpenSpiel
     costs = chicken().costs + 100.0
-    from egta_core.game import MetaGame
+    from egta_core.games.metagame import MetaGame
 
     game = MetaGame(costs)
     result = run_solver(HOST.solver("replicator-dynamics"), game, seed=0)
@@ -140,7 +140,7 @@ def test_same_seed_same_answer_different_seed_may_differ():
 def test_nashpy_degenerate_game_failure_is_reported():
     # Rows 1 and 2 identical: a degenerate game; support enumeration returns an even count.
     costs = -np.array([[[1, 1], [1, 1]], [[1, 1], [1, 1]]], dtype=float)
-    from egta_core.game import MetaGame
+    from egta_core.games.metagame import MetaGame
 
     result = run_solver(HOST.solver("nashpy-support-enumeration"), MetaGame(costs))
     assert any("degenerate" in note for note in result.notes)

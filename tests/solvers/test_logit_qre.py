@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from egta_core.errors import EgtaError
-from egta_core.game import MetaGame
-from egta_core.plugins import load_plugins
-from egta_core.solver import run_solver
+from egta_core.games.metagame import MetaGame
+from egta_core.plugins.host import load_plugins
+from egta_core.solving import run_solver
 from egtakit_solvers.logit_qre import LogitQRE
 from tests.conftest import matching_pennies
 

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from egta_core.game import MetaGame
-from egta_core.plugins import load_plugins
-from egta_core.solver import run_solver
+from egta_core.games.metagame import MetaGame
+from egta_core.plugins.host import load_plugins
+from egta_core.solving import run_solver
 from egtakit_solvers.replicator_newton import ReplicatorNewton, polish
 from tests.conftest import matching_pennies, three_player_coordination
 

@@ -9,8 +9,8 @@ import pytest
 from egta_core.api import compare, default_host, solve
 from egta_core.contracts import SolvesRoleSymmetric, implements
 from egta_core.formats import load_game
-from egta_core.reductions import reduce_game
-from egta_core.solver import run_solver
+from egta_core.games.reductions import reduce_game
+from egta_core.solving import run_solver
 
 DATA = Path(__file__).parents[1] / "data" / "gameanalysis"
 GAMES = ["sym_6p_3s", "sym_10p_4s", "rs_4p3s_3p2s", "rs_5p2s_5p3s"]
@@ -113,7 +113,7 @@ class EveryoneOnOne:
         raise AssertionError("a role-symmetric game must go to solve_role_symmetric")
 
     def solve_role_symmetric(self, game, *, seed, deadline):
-        from egta_core.solver import SolverOutput
+        from egta_core.solving import SolverOutput
 
         counts = self.counts
         if counts is None:

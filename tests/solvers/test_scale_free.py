@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from egta_core.game import MetaGame
-from egta_core.plugins import load_plugins
-from egta_core.solver import run_solver
+from egta_core.games.metagame import MetaGame
+from egta_core.plugins.host import load_plugins
+from egta_core.solving import run_solver
 from tests.conftest import (
     battle_of_sexes,
     chicken,

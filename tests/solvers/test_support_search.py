@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from egta_core.formats import load_game
-from egta_core.game import MetaGame
-from egta_core.plugins import load_plugins
-from egta_core.solver import run_solver
+from egta_core.games.metagame import MetaGame
+from egta_core.plugins.host import load_plugins
+from egta_core.solving import run_solver
 from egta_core.testing import check_solver
 from egtakit_solvers import support_search
 from egtakit_solvers.support_search import SupportSearch, small_support_equilibria

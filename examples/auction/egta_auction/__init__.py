@@ -2,7 +2,7 @@
 
 from egta_auction.domain import FirstPriceAuction
 from egta_auction.solver import BestResponseDynamics
-from egta_core.hookspecs import hookimpl
+from egta_core import hookimpl
 
 __all__ = ["BestResponseDynamics", "FirstPriceAuction"]
 

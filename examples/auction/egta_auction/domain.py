@@ -12,8 +12,8 @@ calls that together cover the same auctions add up to one call.
 
 import numpy as np
 
+from egta_core import RoleSet
 from egta_core.errors import EgtaError, UnknownNameError
-from egta_core.simulator import RoleSet
 
 #: Bidding heuristics: the fraction of its value a bidder bids.
 HEURISTICS = {"truthful": 1.0, "shade-25": 0.75, "shade-50": 0.5, "shade-75": 0.25}

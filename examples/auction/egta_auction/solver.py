@@ -4,7 +4,7 @@ import time
 
 import numpy as np
 
-from egta_core.solver import SolverOutput
+from egta_core import SolverOutput
 
 
 class BestResponseDynamics:

@@ -13,7 +13,7 @@ import multiprocessing
 import numpy as np
 import pytest
 
-from egta_core.episode import run_episode
+from egta_core.planning.episode import run_episode
 from egtakit_domains.collaborative_transport import CollaborativeTransport
 
 SETTINGS = {"open-loop": (3, 33), "closed-loop": (3, 5)}
@@ -21,8 +21,8 @@ SETTINGS = {"open-loop": (3, 33), "closed-loop": (3, 5)}
 
 def _robot(player: int, seed: int, mode: str, solver: str, parameters: dict, search: str, connection) -> None:
     """One robot: its own domain model, planner and seed; talks to the world over a pipe only."""
-    from egta_core.planner import RecedingHorizonPlanner
-    from egta_core.plugins import load_plugins
+    from egta_core.planning.planner import RecedingHorizonPlanner
+    from egta_core.plugins.host import load_plugins
 
     k, steps = SETTINGS[mode]
     planner = RecedingHorizonPlanner(

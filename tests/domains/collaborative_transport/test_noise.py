@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from egta_core.builder import build_domain_game, build_metagame_naive, sample_seed
-from egta_core.cache import MemoryCache
+from egta_core.building.builder import build_domain_game, build_metagame_naive, sample_seed
+from egta_core.building.cache import MemoryCache
 from egta_core.errors import EgtaError
 from egtakit_domains.collaborative_transport import CollaborativeTransport
 from egtakit_domains.collaborative_transport.parameters import TransportParameters
@@ -108,7 +108,7 @@ def test_egta_game_writes_one_row_per_sample(tmp_path):
 
 def _noisy_planners(sample_seeds, noise=0.5, samples=3):
     from egta_core.api import default_host
-    from egta_core.planner import RecedingHorizonPlanner
+    from egta_core.planning.planner import RecedingHorizonPlanner
 
     host = default_host()
     return [
@@ -127,7 +127,7 @@ def _noisy_planners(sample_seeds, noise=0.5, samples=3):
 
 
 def test_the_observation_seed_depends_on_what_robots_see_only():
-    from egta_core.planner import observation_seed
+    from egta_core.planning.planner import observation_seed
 
     state = CollaborativeTransport().initial_state()
     assert observation_seed(state, 5) == observation_seed(state.copy() + 1e-9, 5)
@@ -138,8 +138,8 @@ def test_the_observation_seed_depends_on_what_robots_see_only():
 
 
 def test_robots_with_their_own_seeds_and_shared_sample_seeds_never_miscoordinate():
-    from egta_core.episode import run_episode
-    from egta_core.planner import miscoordinated_switches
+    from egta_core.planning.episode import run_episode
+    from egta_core.planning.planner import miscoordinated_switches
 
     planners = _noisy_planners("shared")
     run_episode(CollaborativeTransport(human_noise=0.5), planners, horizon=100, steps_per_role=5)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from egta_core.plugins import load_plugins
+from egta_core.plugins.host import load_plugins
 from egtakit_domains.collaborative_transport import CollaborativeTransport
 from egtakit_domains.collaborative_transport.experiment import run_method
 from egtakit_domains.collaborative_transport.report import summarize
@@ -49,7 +49,7 @@ def test_naive_random_roles_do_crowd_the_humans(runs):
 
 
 def test_open_loop_equilibrium_is_pure():
-    from egta_core.planner import RecedingHorizonPlanner
+    from egta_core.planning.planner import RecedingHorizonPlanner
 
     planner = RecedingHorizonPlanner(
         CollaborativeTransport(), 0, solver=solver(), k=3, steps_per_role=33, mode="open-loop"

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from egta_core.episode import run_episode
+from egta_core.planning.episode import run_episode
 from egtakit_domains.collaborative_transport import CollaborativeTransport
 from egtakit_domains.collaborative_transport.experiment import STATIC_PAIRS, run_random, run_static
 from egtakit_domains.collaborative_transport.report import failure_penalty, summarize

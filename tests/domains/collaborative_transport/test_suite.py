@@ -77,7 +77,7 @@ def test_sensitivity_changes_one_parameter_by_20_percent_each():
 
 
 def test_the_papers_scenario_tasks_give_the_same_answers_in_workers_as_in_this_process(tmp_path):
-    from egta_core.executors import forked_map
+    from egta_core.building.executors import forked_map
     from egtakit_domains.collaborative_transport import reproduce
     from egtakit_domains.collaborative_transport.experiment import coordination_count, run_static
 

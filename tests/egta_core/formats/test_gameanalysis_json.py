@@ -9,8 +9,8 @@ import pytest
 from egta_core.errors import GameFormatError
 from egta_core.formats import load_game, loads_json, save_game
 from egta_core.formats.gameanalysis_json import dumps_gameanalysis, is_sample_game
-from egta_core.game import MetaGame
-from egta_core.rsgame import RoleSymmetricGame
+from egta_core.games.metagame import MetaGame
+from egta_core.games.role_symmetric import RoleSymmetricGame
 
 DATA = Path(__file__).parents[2] / "data" / "gameanalysis"
 

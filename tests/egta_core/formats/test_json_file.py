@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 
 from egta_core.errors import GameFormatError
 from egta_core.formats import dumps_json, load_game, loads_json, save_game
-from egta_core.game import MetaGame
+from egta_core.games.metagame import MetaGame
 
 
 def test_json_layout(pd_game):

@@ -5,7 +5,7 @@ from hypothesis import strategies as st
 
 from egta_core.errors import GameFormatError
 from egta_core.formats import dumps_nfg, load_game, loads_nfg
-from egta_core.game import MetaGame
+from egta_core.games.metagame import MetaGame
 from tests.conftest import GAMBIT_DIR, GAMBIT_GAMES, gambit_answers
 
 

@@ -7,7 +7,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from egta_core.formats import load_game, save_game
-from egta_core.game import MetaGame
+from egta_core.games.metagame import MetaGame
 
 #: Characters that broke files before: CR, LF, quotes, commas, '>' (the role separator), backslashes.
 HOSTILE = "ab\r\n\"',>\\ :;{}"

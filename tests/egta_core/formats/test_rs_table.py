@@ -8,7 +8,7 @@ import pytest
 from egta_core.errors import GameFormatError
 from egta_core.formats import load_game, save_game
 from egta_core.formats.rs_table import dumps_rs_csv, loads_rs_csv, rs_from_dataframe, rs_to_dataframe
-from egta_core.rsgame import RoleSymmetricGame
+from egta_core.games.role_symmetric import RoleSymmetricGame
 
 DATA = Path(__file__).parents[2] / "data" / "gameanalysis"
 

@@ -6,7 +6,7 @@ from hypothesis import strategies as st
 
 from egta_core.errors import GameFormatError
 from egta_core.formats import dumps_csv, from_dataframe, load_game, loads_csv, save_game, to_dataframe
-from egta_core.game import MetaGame
+from egta_core.games.metagame import MetaGame
 from tests.conftest import prisoners_dilemma
 
 HEADER = "strategy:A,strategy:B,cost:A,cost:B\n"

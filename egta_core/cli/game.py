@@ -1,0 +1,190 @@
+"""``egta game``: build a domain's meta-game of role sequences and write it to a file."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from egta_core.cli.common import (
+    EXIT_INCOMPLETE,
+    EXIT_OK,
+    FORMATTER,
+    cache_options,
+    check_output_file,
+    count,
+    defaults_of,
+    domain_options,
+    finite,
+    open_cache,
+    parameters,
+    progress_printer,
+)
+from egta_core.errors import EgtaError
+from egta_core.formats.files import SUFFIXES
+
+if TYPE_CHECKING:
+    from egta_core.contracts import Domain
+    from egta_core.plugins.host import PluginHost
+
+
+def _samples_option(text: str) -> int | str:
+    if text.strip() == "auto":
+        return "auto"
+    return count(1)(text)
+
+
+def add_parser(commands: argparse._SubParsersAction) -> None:
+    """Add ``game`` to the ``egta`` parser."""
+    game = commands.add_parser(
+        "game",
+        help="build the meta-game of role sequences at a domain's initial state",
+        description="Simulate every profile of role sequences (k segments of S steps) from the domain's initial "
+        "state and write the meta-game (costs) to GAME (.csv, .nfg or .json). Finished work is kept in the "
+        "profile cache as it goes, so a killed build resumes. Profiles that fail for good are reported by label "
+        "and left out (exit status 1).",
+        epilog="examples (DOMAIN: a name from 'egta domains'):\n  egta game DOMAIN -o game.nfg\n"
+        "  egta game DOMAIN --k 3 --steps-per-role 33 --workers 2 -o game.json",
+        formatter_class=FORMATTER,
+    )
+    domain_options(game)
+    game.add_argument("-o", "--output", required=True, metavar="GAME", help="output file: " + ", ".join(SUFFIXES))
+    game.add_argument(
+        "--samples",
+        type=_samples_option,
+        default=1,
+        metavar="N|auto",
+        help="a noisy domain: simulate every profile N times, each sample one seeded noise realization shared by "
+        "all profiles (common random numbers); the game holds the means and every sample (default: 1). auto: "
+        "sample adaptively until the selected pure profile's regret is certified <= --epsilon (95 %%, t-intervals on "
+        "each deviator's gain over paired samples, in which the shared noise cancels) or --budget samples are spent",
+    )
+    game.add_argument(
+        "--epsilon",
+        type=finite("--epsilon", positive=True),
+        metavar="E",
+        help="with --samples auto: the regret to certify",
+    )
+    game.add_argument(
+        "--budget", type=count(1), metavar="B", help="with --samples auto: the most samples to draw (default: 100000)"
+    )
+    game.add_argument("--seed", type=count(0), default=0, help="seed of the samples' noise (default: 0)")
+    cache_options(game)
+    scale = game.add_argument_group("scale and faults")
+    scale.add_argument("--workers", type=count(1), metavar="N", help="run work units in a local pool of N processes")
+    scale.add_argument(
+        "--dask-local", type=count(1), metavar="N", help="start a Dask LocalCluster of N workers (needs egtakit[dask])"
+    )
+    scale.add_argument("--scheduler", metavar="ADDRESS", help="use the Dask scheduler at ADDRESS (needs egtakit[dask])")
+    scale.add_argument(
+        "--unit-size",
+        "--batch-size",
+        dest="unit_size",
+        type=count(1),
+        metavar="N",
+        help="profiles per unit of work (whole sub-trees of the prefix tree; default: 4096 in process, "
+        "else 4 units per worker)",
+    )
+    scale.add_argument(
+        "--retries", type=count(0), default=2, metavar="N", help="extra attempts for a failed profile (default: 2)"
+    )
+    scale.add_argument(
+        "--force", action="store_true", help="build even beyond 10 million profiles (EGTA_MAX_BUILD_PROFILES)"
+    )
+    game.set_defaults(run=run, plugins=True)
+
+
+def run(args: argparse.Namespace, host: PluginHost) -> int:
+    """``egta game``; the exit status (1 when profiles failed for good)."""
+    from egta_core.building.builder import build_domain_game
+    from egta_core.building.executors import open_executor
+    from egta_core.contracts import Closeable, HasEvaluator, implements
+    from egta_core.formats import save_game
+
+    output = check_output_file(args.output)
+    domain: Domain = host.domain(args.domain, **parameters(args.param))
+    defaults = defaults_of(domain)
+    k = args.k or defaults.k
+    steps = args.steps_per_role or defaults.steps_for("game")
+    if args.samples == "auto":
+        return _run_adaptive(domain, args, output, k, steps)
+    if args.epsilon is not None or args.budget is not None:
+        raise EgtaError("--epsilon and --budget go with --samples auto")
+    cache = open_cache(args)
+    start = time.perf_counter()
+    with open_executor(args.workers, args.dask_local, args.scheduler) as chosen:
+        try:
+            game, report = build_domain_game(
+                domain,
+                k=k,
+                steps_per_role=steps,
+                cache=cache,
+                executor=chosen.executor,
+                parallelism=chosen.workers,
+                unit_size=args.unit_size,
+                retries=args.retries,
+                progress=progress_printer(args.domain, always=chosen.executor is not None),
+                force=args.force,
+                samples=args.samples,
+                seed=args.seed,
+            )
+        finally:
+            if implements(domain, HasEvaluator) and implements(domain.evaluator, Closeable):
+                domain.evaluator.close()
+    if not game.is_complete and output.suffix.lower() == ".nfg":
+        for label, message in report.failed.items():
+            print(f"egta: failed profile {label}: {message}", file=sys.stderr)
+        raise EgtaError(
+            f"{output}: {len(report.failed)} profiles failed and .nfg cannot hold missing profiles; "
+            "nothing was written (the finished profiles are in the cache: rerun with -o GAME.json or .csv)"
+        )
+    save_game(game, output)
+    print(f"wrote {output}: {game!r}; {report.summary()}; {time.perf_counter() - start:.3f} s", file=sys.stderr)
+    if report.failed:
+        for label, message in report.failed.items():
+            print(f"egta: failed profile {label}: {message}", file=sys.stderr)
+        print(
+            f"egta: {len(report.failed)} profiles failed after {args.retries} retries; the game is marked incomplete",
+            file=sys.stderr,
+        )
+        return EXIT_INCOMPLETE
+    return EXIT_OK
+
+
+def _run_adaptive(domain: Domain, args: argparse.Namespace, output: Path, k: int, steps: int) -> int:
+    import numpy as np
+
+    from egta_core.building.adaptive_sampling import adaptive_sample, domain_draw
+    from egta_core.building.builder import sequence_labels
+    from egta_core.formats import save_game
+    from egta_core.games.metagame import MetaGame
+
+    if args.epsilon is None:
+        raise EgtaError("--samples auto needs --epsilon E (the regret to certify)")
+    start = time.perf_counter()
+    draw = domain_draw(domain, domain.initial_state(), k=k, steps_per_role=steps, seed=args.seed)
+    sizes = [len(r) ** k for r in domain.roles]
+    game, report = adaptive_sample(draw, sizes, epsilon=args.epsilon, budget=args.budget or 100_000, complete=True)
+    labels = [sequence_labels(r, k) for r in domain.roles]
+    assert game.samples is not None  # a sampled game
+    game = MetaGame.from_samples(
+        game.shape,
+        np.array([np.unravel_index(int(p), game.shape) for p in game.samples.profiles]),
+        game.samples.costs,
+        labels,
+        domain.players,
+        f"{domain.name} role sequences, k={k}, steps per role={steps}, adaptive samples (seed {args.seed})",
+    )
+    save_game(game, output)
+    chosen = game.profile_label(report.candidate)
+    verdict = "certified" if report.certified else "NOT certified (budget spent)"
+    print(
+        f"wrote {output}: {game!r}; {report.samples} samples in {report.rounds} rounds "
+        f"(+ {report.completion} to complete the table); {chosen}: regret "
+        f"{report.regret:.3g}, at most {report.regret_upper:.3g} with 95 % confidence ({verdict} <= {args.epsilon:g}); "
+        f"{time.perf_counter() - start:.3f} s",
+        file=sys.stderr,
+    )
+    return EXIT_OK if report.certified else EXIT_INCOMPLETE

@@ -1,0 +1,148 @@
+"""``egta reproduce``: run the experiment a domain provides (by default, the paper's case study)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from egta_core.cli.common import (
+    DEFAULT_PLAN_SOLVER,
+    EXIT_OK,
+    FORMATTER,
+    SOLVER_HELP,
+    count,
+    default_workers,
+    notes_for_domain,
+    parameters,
+    parse_player_counts,
+    prepare_output_folder,
+    solver_factory,
+)
+from egta_core.errors import EgtaError
+
+if TYPE_CHECKING:
+    from egta_core.plugins.host import PluginHost
+
+
+def add_parser(commands: argparse._SubParsersAction) -> None:
+    """Add ``reproduce`` to the ``egta`` parser."""
+    reproduce = commands.add_parser(
+        "reproduce",
+        help="run a domain's experiment (default: the paper's case study), with its tables and figures",
+        description="Run the experiment a domain provides. The default domain is the one that registers the "
+        "paper's case study (registered with experiment=True by egtakit). The case study runs every method "
+        "(random roles every 5 and 33 steps over N seeds, the four static role pairs, open-loop and closed-loop "
+        "planning with and without the cost-to-go, and with the paper's replicator dynamics) on the paper's "
+        "scenario (DIR/costs.md, the paper's numbers beside ours, and each run's files and figures) and on a "
+        "seeded suite of M scenarios (DIR/suite.md and suite.csv: means with 95 % confidence intervals, one "
+        "CSV row per scenario, method and seed), counts the paper's claims (DIR/claims.md), and checks which "
+        "survive a ±20 % change of each parameter (DIR/sensitivity.png).",
+        epilog="examples:\n  egta reproduce --out results\n  egta reproduce --scenarios 200 --workers 4 --no-gif\n"
+        "  egta reproduce --scenarios 0 --seeds 8   (the paper's scenario only)\n"
+        "  egta reproduce DOMAIN --param NAME=VALUE --out results-2\n"
+        "  egta reproduce --robots 2,4,6,8,10 --out teams   (N-robot teams against assignment baselines)",
+        formatter_class=FORMATTER,
+    )
+    reproduce.add_argument(
+        "domain", nargs="?", metavar="DOMAIN", help="a domain that provides an experiment (default: see above)"
+    )
+    reproduce.add_argument(
+        "--out", type=Path, default=Path("results"), metavar="DIR", help="output folder (default: results)"
+    )
+    reproduce.add_argument(
+        "--seeds",
+        type=count(1),
+        default=20,
+        metavar="N",
+        help="random-baseline runs on the paper's scenario, and seed pairs for its coordination count (default: 20)",
+    )
+    reproduce.add_argument(
+        "--solver",
+        default=DEFAULT_PLAN_SOLVER,
+        metavar="NAME",
+        help=f"{SOLVER_HELP} (default: {DEFAULT_PLAN_SOLVER})",
+    )
+    reproduce.add_argument(
+        "--param", action="append", default=[], metavar="NAME=VALUE", help="override a domain parameter"
+    )
+    reproduce.add_argument(
+        "--scenarios",
+        type=count(0),
+        default=None,
+        metavar="M",
+        help="size of the seeded scenario suite run besides the paper's scenario; 0: none "
+        "(default: the domain's, 50 for the case study)",
+    )
+    reproduce.add_argument(
+        "--workers",
+        type=count(1),
+        default=None,
+        metavar="N",
+        help="processes for the suite (default: the CPUs this process may use, at most 4)",
+    )
+    reproduce.add_argument("--no-gif", action="store_true", help="skip the animations (faster)")
+    reproduce.add_argument(
+        "--robots",
+        metavar="N[,N...]",
+        help="run the team experiment instead: every method on --scenarios M scenarios (default: the domain's, 20 "
+        "for the case study) for each team size N (DIR/teams.md, teams.csv, team_cost.png, replan_time.png)",
+    )
+    reproduce.set_defaults(run=run, plugins=True)
+
+
+def run(args: argparse.Namespace, host: PluginHost) -> int:
+    """``egta reproduce``; the exit status."""
+    from egta_core.contracts import Experiment, ScenarioSuite, TeamExperiment, implements
+
+    name = args.domain or _experiment_domain(host)
+    domain = host.domain(name, **parameters(args.param))
+    if args.robots is not None and not implements(domain, TeamExperiment):
+        raise EgtaError(f"domain {name!r} runs no team experiment: --robots does not apply")
+    if not implements(domain, Experiment):
+        raise EgtaError(f"domain {name!r} provides no experiment (it has no reproduce method)")
+    if args.robots is not None:
+        return _teams(host, domain, name, args)
+    experiment: Experiment = domain
+    suite: dict[str, int] = {}
+    if implements(domain, ScenarioSuite):
+        scenarios = domain.default_scenarios if args.scenarios is None else args.scenarios
+        suite = {"scenarios": scenarios, "workers": args.workers or default_workers()}
+    elif args.scenarios is not None or args.workers is not None:
+        raise EgtaError(f"domain {name!r} runs no scenario suite: --scenarios and --workers do not apply")
+    out = prepare_output_folder(args.out)
+    make_solver = solver_factory(host, args.solver)
+    notes_for_domain(host, name)
+    experiment.reproduce(make_solver, out, seeds=args.seeds, gif=not args.no_gif, **suite)
+    table = out / "costs.md"
+    if table.exists():
+        print(table.read_text(encoding="utf-8"))
+    return EXIT_OK
+
+
+def _experiment_domain(host: PluginHost) -> str:
+    """The domain ``egta reproduce`` runs when none is named: the one registered with ``experiment=True``."""
+    marked = [e for e in host.domains if e.metadata.get("experiment")]
+    if not marked:
+        raise EgtaError("no installed domain provides an experiment; name one: egta reproduce DOMAIN")
+    own = [e for e in marked if e.distribution == "egtakit"]
+    if len(own) == 1:
+        return own[0].name
+    if len(marked) == 1:
+        return marked[0].name
+    raise EgtaError("several domains provide experiments: " + ", ".join(e.name for e in marked) + "; name one")
+
+
+def _teams(host: PluginHost, domain: object, name: str, args: argparse.Namespace) -> int:
+    from egta_core.contracts import TeamExperiment, implements
+
+    if not implements(domain, TeamExperiment):
+        raise EgtaError(f"domain {name!r} runs no team experiment: --robots does not apply")
+    robots = parse_player_counts(args.robots, "--robots")
+    out = prepare_output_folder(args.out)
+    notes_for_domain(host, name)
+    domain.reproduce_teams(out, robots=robots, scenarios=args.scenarios, workers=args.workers or default_workers())
+    table = out / "teams.md"
+    if table.exists():
+        print(table.read_text(encoding="utf-8"))
+    return EXIT_OK

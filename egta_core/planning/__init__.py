@@ -1,0 +1,40 @@
+"""Planning with games: each robot's receding-horizon planner, exploration, and episodes.
+
+Stage *plan* of the pipeline (domain -> build -> game -> solve -> **plan**). Modules:
+
+- ``planner``        :class:`RecedingHorizonPlanner`, one per robot, with deterministic equilibrium selection;
+- ``exploration``    planning without the full game: best-response exploration of pure profiles;
+- ``episode``        one episode: the world advances, each robot's planner picks only its own role;
+- ``episode_files``  an episode's ``trajectory.csv``, ``summary.json`` and figure, for any domain;
+- ``statistics``     confidence intervals for experiment reports.
+"""
+
+from typing import TYPE_CHECKING
+
+from egta_core._lazy import lazy_exports
+
+_EXPORTS = {
+    "RecedingHorizonPlanner": "egta_core.planning.planner",
+    "PlanRecord": "egta_core.planning.planner",
+    "select_equilibrium": "egta_core.planning.planner",
+    "Episode": "egta_core.planning.episode",
+    "run_episode": "egta_core.planning.episode",
+    "explore": "egta_core.planning.exploration",
+    "write_episode": "egta_core.planning.episode_files",
+}
+__all__ = [
+    "Episode",
+    "PlanRecord",
+    "RecedingHorizonPlanner",
+    "explore",
+    "run_episode",
+    "select_equilibrium",
+    "write_episode",
+]
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+
+if TYPE_CHECKING:
+    from egta_core.planning.episode import Episode, run_episode
+    from egta_core.planning.episode_files import write_episode
+    from egta_core.planning.exploration import explore
+    from egta_core.planning.planner import PlanRecord, RecedingHorizonPlanner, select_equilibrium
