@@ -62,13 +62,34 @@ def _run_in_process(args: list[str]) -> subprocess.CompletedProcess:
 
 @pytest.fixture(scope="session")
 def small_case_study(tmp_path_factory) -> tuple[Path, subprocess.CompletedProcess]:
-    """One ``egta reproduce --seeds 2 --scenarios 2 --workers 2 --no-gif`` run (about 20 s), shared by the tests
-    that read its files: its output folder and the completed process."""
-    out = tmp_path_factory.mktemp("case-study") / "results"
-    completed = run_egta(
-        "reproduce", "--out", str(out), "--seeds", "2", "--scenarios", "2", "--workers", "2", "--no-gif"
-    )
-    return out, completed
+    """One ``egta reproduce --seeds 2 --scenarios 2 --workers 2 --no-gif`` run (about 10 s), shared by the tests
+    that read its files: its output folder and the completed process. Run once per test run, also when the
+    tests run in several processes (pytest-xdist): the first to get here runs it, the others read its record."""
+    shared = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        shared = shared.parent  # the folder every worker's own base folder is in
+    return once(shared / "case-study", _run_small_case_study)
+
+
+def _run_small_case_study(folder: Path) -> subprocess.CompletedProcess:
+    out = folder / "results"
+    return run_egta("reproduce", "--out", str(out), "--seeds", "2", "--scenarios", "2", "--workers", "2", "--no-gif")
+
+
+def once(folder: Path, make) -> tuple[Path, subprocess.CompletedProcess]:
+    """``make(folder)`` run by one test process of this run, under a lock; the others wait and read its record."""
+    import fcntl
+
+    folder.mkdir(parents=True, exist_ok=True)
+    record = folder / "completed.json"
+    with open(folder / ".lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not record.exists():
+            completed = make(folder)
+            fields = {"args": completed.args, "returncode": completed.returncode}
+            record.write_text(json.dumps({**fields, "stdout": completed.stdout, "stderr": completed.stderr}))
+    data = json.loads(record.read_text())
+    return folder / "results", subprocess.CompletedProcess(**data)
 
 
 GAMBIT_GAMES = sorted(p.stem for p in GAMBIT_DIR.glob("*.nfg"))
@@ -195,3 +216,36 @@ def pytest_sessionstart(session):
     LemkeHowson().prepare()
     VertexEnumeration().prepare()
     MetaGame(np.zeros((2, 2, 2))).pure_scores(np.zeros((1, 2), dtype=np.int64))  # numba is loaded now
+
+
+# ------------------------------------------------------------------ running the suite on every core
+def _workers() -> int:
+    try:
+        return max(1, min(4, len(os.sched_getaffinity(0))))
+    except AttributeError:  # pragma: no cover - not Linux
+        return max(1, min(4, os.cpu_count() or 1))
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_cmdline_main(config):
+    """The whole suite (no test named on the command line) runs on every core when pytest-xdist is installed.
+
+    pytest-xdist is optional: without it, or with ``-n 0``, ``-p no:xdist``, ``EGTA_TEST_WORKERS=1`` or a
+    test path given, the tests run in this one process and pass the same. Workers take one test at a time
+    (``--maxschedchunk 1``), so the expensive tests, collected first, start at once on separate workers.
+    """
+    if not config.pluginmanager.hasplugin("xdist") or os.environ.get("PYTEST_XDIST_WORKER"):
+        return
+    if config.option.numprocesses is not None or config.args_source != pytest.Config.ArgsSource.TESTPATHS:
+        return
+    if config.getoption("collectonly") or config.getoption("usepdb"):
+        return
+    workers = int(os.environ.get("EGTA_TEST_WORKERS") or _workers())
+    if workers > 1:
+        config.option.numprocesses = workers
+        config.option.maxschedchunk = 1
+
+
+def pytest_collection_modifyitems(config, items):
+    """Tests marked ``expensive`` first (a stable sort): in parallel runs they start at once, side by side."""
+    items.sort(key=lambda item: item.get_closest_marker("expensive") is None)

@@ -8,9 +8,14 @@ from egta_core.plugins import hookspecs
 from tests.docs.runner import ROOT, blocks, run_page
 
 PAGES = sorted((ROOT / "docs").glob("*.md"))
+#: Pages whose commands run experiments (seconds to a minute each): scheduled first in parallel runs.
+EXPENSIVE = {"collaborative_transport.md", "quickstart.md", "samples.md", "teams.md", "tutorial_domain_plugin.md"}
 
 
-@pytest.mark.parametrize("page", PAGES, ids=[p.name for p in PAGES])
+@pytest.mark.parametrize(
+    "page",
+    [pytest.param(p, marks=[pytest.mark.expensive] if p.name in EXPENSIVE else [], id=p.name) for p in PAGES],
+)
 def test_page_runs_as_written(page, tmp_path):
     run_page(page, tmp_path)
 

@@ -3,6 +3,8 @@
 import csv
 import json
 
+import pytest
+
 from egta_core.formats import load_game
 from tests.conftest import run_egta
 
@@ -45,6 +47,7 @@ def test_unknown_domain_suggests_the_nearest():
     assert completed.returncode == 2 and "did you mean 'collaborative-transport'" in completed.stderr
 
 
+@pytest.mark.expensive
 def test_plan_writes_trajectory_summary_and_figures(tmp_path):
     out = tmp_path / "run"
     run("plan", "collaborative-transport", "--mode", "closed-loop", "--solver", "pure-equilibria", "--out", str(out))
@@ -61,6 +64,7 @@ def test_plan_writes_trajectory_summary_and_figures(tmp_path):
     assert (out / "trajectory.gif").read_bytes()[:3] == b"GIF"
 
 
+@pytest.mark.expensive
 def test_reproduce_writes_the_cost_table(small_case_study):
     out, completed = small_case_study
     table = (out / "costs.csv").read_text().splitlines()
