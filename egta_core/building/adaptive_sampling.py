@@ -62,6 +62,7 @@ import numpy as np
 from scipy.stats import norm
 from scipy.stats import t as student_t
 
+from egta_core.contracts import ProfileCache
 from egta_core.errors import EgtaError
 from egta_core.games.metagame import MetaGame
 
@@ -537,11 +538,15 @@ def uniform_sample(
         pool.add(everything)
 
 
-def domain_draw(domain, state: np.ndarray, *, k: int, steps_per_role: int, seed: int = 0) -> Draw:
+def domain_draw(
+    domain, state: np.ndarray, *, k: int, steps_per_role: int, seed: int = 0, cache: ProfileCache | None = None
+) -> Draw:
     """The :data:`Draw` of a noisy domain's role-sequence game at ``state``: sample ``s`` of every profile is
     simulated with the noise realization ``sample(sample_seed(seed, s))`` (common random numbers: one
-    realization for all profiles), ``egta game --samples``' seeds."""
-    from egta_core.building.builder import domain_source, sample_seed
+    realization for all profiles), ``egta game --samples``' seeds. Profiles go through the build engine
+    (:func:`~egta_core.building.builder.evaluate_profiles`), each sample under the cache key
+    ``egta game --samples N`` gives it, so a rerun (or a fixed-sample build) reuses every simulation."""
+    from egta_core.building.builder import build_context, domain_source, sample_context, sample_seed
     from egta_core.contracts import Stochastic, implements
     from egta_core.planning.exploration import ProfileOracle
 
@@ -549,6 +554,7 @@ def domain_draw(domain, state: np.ndarray, *, k: int, steps_per_role: int, seed:
     if not implements(source, Stochastic) or not source.is_stochastic:
         raise EgtaError(f"domain {domain.name!r} is deterministic with these parameters: nothing to sample")
     oracles: dict[int, ProfileOracle] = {}
+    base = build_context(domain, np.asarray(state, dtype=float), steps_per_role) if cache is not None else ""
 
     def draw(requests: list[tuple[tuple[int, ...], int]]) -> np.ndarray:
         out = np.empty((len(requests), len(domain.roles)))
@@ -558,8 +564,49 @@ def domain_draw(domain, state: np.ndarray, *, k: int, steps_per_role: int, seed:
         for index, positions in by_sample.items():
             if index not in oracles:
                 realization = source.sample(sample_seed(seed, index))
-                oracles[index] = ProfileOracle(domain, state, k=k, steps_per_role=steps_per_role, source=realization)
+                context = None if cache is None else sample_context(base, seed, index)
+                oracles[index] = ProfileOracle(
+                    domain,
+                    state,
+                    k=k,
+                    steps_per_role=steps_per_role,
+                    source=realization,
+                    cache=cache,
+                    cache_context=context,
+                )
             out[positions] = oracles[index].costs([requests[p][0] for p in positions])
         return out
 
     return draw
+
+
+def adaptive_domain_game(
+    domain,
+    state: np.ndarray,
+    *,
+    k: int,
+    steps_per_role: int,
+    epsilon: float,
+    budget: int = 100_000,
+    seed: int = 0,
+    cache: ProfileCache | None = None,
+) -> tuple[MetaGame, SamplingReport]:
+    """``egta game --samples auto``: a noisy domain's role-sequence game at ``state``, sampled adaptively
+    (:func:`adaptive_sample` on :func:`domain_draw`) until the selected pure profile's regret is certified
+    ``<= epsilon`` or ``budget`` samples are spent, then completed to one sample per profile; labelled like
+    a full build (strategies ``"r1>r2>..."``, the domain's players)."""
+    from egta_core.building.builder import sequence_labels
+
+    draw = domain_draw(domain, state, k=k, steps_per_role=steps_per_role, seed=seed, cache=cache)
+    sizes = [len(r) ** k for r in domain.roles]
+    game, report = adaptive_sample(draw, sizes, epsilon=epsilon, budget=budget, complete=True)
+    assert game.samples is not None  # a sampled game
+    labelled = MetaGame.from_samples(
+        game.shape,
+        np.array([np.unravel_index(int(p), game.shape) for p in game.samples.profiles]).reshape(-1, len(sizes)),
+        game.samples.costs,
+        [sequence_labels(r, k) for r in domain.roles],
+        domain.players,
+        f"{domain.name} role sequences, k={k}, steps per role={steps_per_role}, adaptive samples (seed {seed})",
+    )
+    return labelled, report

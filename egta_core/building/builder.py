@@ -286,6 +286,113 @@ def _run_units(
             future.cancel()
 
 
+def evaluate_profiles(
+    source: ProfileSource,
+    roles: Sequence[Sequence[str]],
+    state: np.ndarray,
+    leaves: np.ndarray,
+    *,
+    k: int,
+    steps_per_role: int,
+    cache: ProfileCache | None = None,
+    cache_context: str | None = None,
+    executor: concurrent.futures.Executor | None = None,
+    parallelism: int = 1,
+    unit_size: int | None = None,
+    retries: int = 2,
+    progress: ProgressCallback | None = None,
+) -> tuple[np.ndarray, BuildReport]:
+    """The one profile-evaluation engine: costs ``(L, N)`` of the profiles ``leaves`` (leaf indices of the
+    role-sequence tree, in any order), for every front end — a full build, exploration, adaptive sampling.
+
+    Cached rows are read first and checked (an invalid row is re-simulated, with a
+    :class:`~egta_core.errors.ProfileCacheWarning` naming the profile; a non-finite value is never used);
+    the rest is cut into units of whole sub-trees and simulated (here or through ``executor``), each
+    finished unit stored in ``cache`` at once; a profile that fails is retried ``retries`` times alone,
+    then reported by its label in the :class:`BuildReport` with its costs left NaN.
+    """
+    sizes = [len(r) for r in roles]
+    leaves = np.asarray(leaves, dtype=np.int64)
+    order = np.argsort(leaves, kind="stable")  # units are runs of sorted leaves
+    sorted_leaves = leaves[order]
+    schedules = schedules_of(sorted_leaves, sizes, k)
+    costs = np.full((len(leaves), len(sizes)), np.nan)  # in sorted order until the end
+    report = BuildReport(total=len(leaves))
+    missing = np.ones(len(leaves), dtype=bool)
+    if cache is not None and len(leaves):
+        if cache_context is None:
+            raise EgtaError("a cache needs a cache_context (egta_core.building.builder.build_context)")
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            found, cached = cache.get_many(cache_context, schedules)
+        for warning in caught:
+            if isinstance(warning.message, InvalidCacheRowWarning):
+                label = profile_label(schedules[warning.message.index], roles)
+                warnings.warn(
+                    f"the cached row of profile {label} is invalid ({warning.message.reason}); simulating it again",
+                    ProfileCacheWarning,
+                    stacklevel=3,
+                )
+            else:
+                warnings.warn_explicit(warning.message, warning.category, warning.filename, warning.lineno)
+        found = np.asarray(found, dtype=bool) & np.isfinite(cached).all(axis=1)  # never a non-finite value
+        costs[found] = cached[found]
+        missing = ~found
+        report.from_cache = int(found.sum())
+    done = report.from_cache
+    if progress is not None:
+        progress(done, len(leaves))
+    position = {int(leaf): row for row, leaf in enumerate(sorted_leaves)}
+    pending = sorted_leaves[missing]
+    if unit_size is None:
+        unit_size = default_unit_size(len(pending), executor is not None, parallelism, implements(source, Simulator))
+    units = plan_units(pending, math.prod(sizes), k, unit_size)
+    report.units = len(units)
+    attempts: dict[int, int] = {}
+    errors: dict[int, str] = {}
+    while units:
+        again: list[np.ndarray] = []
+        for unit, (unit_costs, unit_errors) in _run_units(source, state, sizes, k, steps_per_role, units, executor):
+            good = np.isfinite(unit_costs).all(axis=1)
+            if any(e is not None for e in unit_errors):
+                good &= np.array([e is None for e in unit_errors], dtype=bool)
+            for row in np.flatnonzero(~good):
+                leaf = int(unit[row])
+                errors[leaf] = unit_errors[row] or f"non-finite costs {unit_costs[row].tolist()}"
+                attempts[leaf] = attempts.get(leaf, 0) + 1
+                if attempts[leaf] <= retries:
+                    again.append(unit[row : row + 1])
+            kept = unit[good]
+            if len(kept):
+                rows = [position[int(leaf)] for leaf in kept]
+                costs[rows] = unit_costs[good]
+                if errors:  # a retried profile that now succeeded
+                    for leaf in kept:
+                        errors.pop(int(leaf), None)
+                if cache is not None:
+                    assert cache_context is not None
+                    cache.put_many(cache_context, schedules[rows], unit_costs[good])
+            report.simulated += len(kept)
+            done += len(kept)
+            if progress is not None:
+                progress(done, len(leaves))
+        report.retried += len(again)
+        units = again  # retries go one profile at a time, so one bad profile cannot sink others
+    for leaf, message in sorted(errors.items()):
+        report.failed[profile_label(schedules[position[leaf]], roles)] = message
+    out = np.empty_like(costs)
+    out[order] = costs
+    return out, report
+
+
+def sample_context(context: str, seed: int, sample: int) -> str:
+    """The cache key of sample ``sample`` of a build seeded ``seed`` whose key is ``context`` (each sample
+    is its own noise realization, so its own entry)."""
+    import hashlib
+
+    return hashlib.sha256(f"{context}|sample|{seed}|{sample}".encode()).hexdigest()
+
+
 def build_game(
     source: ProfileSource,
     roles: Sequence[Sequence[str]],
@@ -365,73 +472,23 @@ def build_game(
             f"{type(source).__name__} is neither a Simulator (advance) nor a ProfileEvaluator (evaluate); "
             "see egta_core.contracts"
         )
-    n_joint = math.prod(sizes)
-    n_leaves = n_joint**k
+    n_leaves = math.prod(sizes) ** k
     check_build_size(n_leaves, n_players, k, force=force)  # before a schedule is made
-    schedules = role_schedules(sizes, k)
-    costs = np.full((n_leaves, n_players), np.nan)
-    report = BuildReport(total=n_leaves)
-    missing = np.ones(n_leaves, dtype=bool)
-    if cache is not None:
-        assert cache_context is not None
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            found, cached = cache.get_many(cache_context, schedules)
-        for warning in caught:
-            if isinstance(warning.message, InvalidCacheRowWarning):
-                label = profile_label(schedules[warning.message.index], roles)
-                warnings.warn(
-                    f"the cached row of profile {label} is invalid ({warning.message.reason}); simulating it again",
-                    ProfileCacheWarning,
-                    stacklevel=2,
-                )
-            else:
-                warnings.warn_explicit(warning.message, warning.category, warning.filename, warning.lineno)
-        found &= np.isfinite(cached).all(axis=1)  # whatever the cache, a non-finite value is never used
-        costs[found] = cached[found]
-        missing = ~found
-        report.from_cache = int(found.sum())
-    done = report.from_cache
-    if progress is not None:
-        progress(done, n_leaves)
-    pending_leaves = np.flatnonzero(missing)
-    if unit_size is None:
-        unit_size = default_unit_size(
-            len(pending_leaves), executor is not None, parallelism, implements(source, Simulator)
-        )
-    units = plan_units(pending_leaves, n_joint, k, unit_size)
-    report.units = len(units)
-    attempts: dict[int, int] = {}
-    errors: dict[int, str] = {}
-    while units:
-        again: list[np.ndarray] = []
-        for unit, (unit_costs, unit_errors) in _run_units(source, state, sizes, k, steps_per_role, units, executor):
-            good = np.isfinite(unit_costs).all(axis=1)
-            if any(e is not None for e in unit_errors):
-                good &= np.array([e is None for e in unit_errors], dtype=bool)
-            for row in np.flatnonzero(~good):
-                leaf = int(unit[row])
-                errors[leaf] = unit_errors[row] or f"non-finite costs {unit_costs[row].tolist()}"
-                attempts[leaf] = attempts.get(leaf, 0) + 1
-                if attempts[leaf] <= retries:
-                    again.append(unit[row : row + 1])
-            kept = unit[good]
-            if len(kept):
-                costs[kept] = unit_costs[good]
-                if errors:  # a retried profile that now succeeded
-                    for leaf in kept:
-                        errors.pop(int(leaf), None)
-                if cache is not None:
-                    assert cache_context is not None
-                    cache.put_many(cache_context, schedules[kept], unit_costs[good])
-            report.simulated += len(kept)
-            done += len(kept)
-            if progress is not None:
-                progress(done, n_leaves)
-        report.retried += len(again)
-        units = again  # retries go one profile at a time, so one bad profile cannot sink others
-    for leaf, message in sorted(errors.items()):
-        report.failed[profile_label(schedules[leaf], roles)] = message
+    costs, report = evaluate_profiles(
+        source,
+        roles,
+        state,
+        np.arange(n_leaves, dtype=np.int64),
+        k=k,
+        steps_per_role=steps_per_role,
+        cache=cache,
+        cache_context=cache_context,
+        executor=executor,
+        parallelism=parallelism,
+        unit_size=unit_size,
+        retries=retries,
+        progress=progress,
+    )
     report.seconds = time.perf_counter() - start
     tensor = leaf_costs_to_tensor(costs, sizes, k)
     game = MetaGame(tensor, [sequence_labels(r, k) for r in roles], players, title)
@@ -565,7 +622,6 @@ def build_domain_game(
 def _build_samples(
     domain: Domain, state: np.ndarray, *, samples: int, seed: int, progress, **options
 ) -> tuple[MetaGame, BuildReport]:
-    import hashlib
 
     source = domain_source(domain)
     if not implements(source, Stochastic):
@@ -582,7 +638,7 @@ def _build_samples(
     games: list[MetaGame] = []
     total = BuildReport(total=0)
     for s in range(samples):
-        context = None if base is None else hashlib.sha256(f"{base}|sample|{seed}|{s}".encode()).hexdigest()
+        context = None if base is None else sample_context(base, seed, s)
 
         def step_progress(done: int, count: int, s: int = s) -> None:
             if progress is not None:

@@ -154,28 +154,21 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
 
 
 def _run_adaptive(domain: Domain, args: argparse.Namespace, output: Path, k: int, steps: int) -> int:
-    import numpy as np
-
-    from egta_core.building.adaptive_sampling import adaptive_sample, domain_draw
-    from egta_core.building.builder import sequence_labels
+    from egta_core.building.adaptive_sampling import adaptive_domain_game
     from egta_core.formats import save_game
-    from egta_core.games.metagame import MetaGame
 
     if args.epsilon is None:
         raise EgtaError("--samples auto needs --epsilon E (the regret to certify)")
     start = time.perf_counter()
-    draw = domain_draw(domain, domain.initial_state(), k=k, steps_per_role=steps, seed=args.seed)
-    sizes = [len(r) ** k for r in domain.roles]
-    game, report = adaptive_sample(draw, sizes, epsilon=args.epsilon, budget=args.budget or 100_000, complete=True)
-    labels = [sequence_labels(r, k) for r in domain.roles]
-    assert game.samples is not None  # a sampled game
-    game = MetaGame.from_samples(
-        game.shape,
-        np.array([np.unravel_index(int(p), game.shape) for p in game.samples.profiles]),
-        game.samples.costs,
-        labels,
-        domain.players,
-        f"{domain.name} role sequences, k={k}, steps per role={steps}, adaptive samples (seed {args.seed})",
+    game, report = adaptive_domain_game(
+        domain,
+        domain.initial_state(),
+        k=k,
+        steps_per_role=steps,
+        epsilon=args.epsilon,
+        budget=args.budget or 100_000,
+        seed=args.seed,
+        cache=open_cache(args),
     )
     save_game(game, output)
     chosen = game.profile_label(report.candidate)

@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from egta_core.building.builder import build_context, domain_source, evaluate_unit, schedules_of
+from egta_core.building.builder import build_context, domain_source, evaluate_profiles
 from egta_core.contracts import Domain, ProfileCache, ProfileEvaluator, Simulator
 from egta_core.errors import EgtaError
 
@@ -94,7 +94,9 @@ class ProfileOracle:
     the ``k`` segments, first segment most significant, as in the full game's labels). Costs are
     kept per exploration and, when ``cache`` is given, in the profile cache under the same key a
     full build of this state would use. ``source`` replaces the domain's simulator (one noise
-    realization of it, say); it must not be combined with the domain's cache key.
+    realization of it, say) and then needs its own ``cache_context`` to be cached. Profiles are evaluated
+    by the build engine (:func:`~egta_core.building.builder.evaluate_profiles`): cached rows checked,
+    failures retried ``retries`` times; a profile that still fails raises :class:`EgtaError` naming it.
     """
 
     def __init__(
@@ -106,8 +108,12 @@ class ProfileOracle:
         steps_per_role: int,
         cache: ProfileCache | None = None,
         source: Simulator | ProfileEvaluator | None = None,
+        cache_context: str | None = None,
+        retries: int = 2,
     ) -> None:
         self.source = domain_source(domain) if source is None else source
+        self.roles = [list(r) for r in domain.roles]
+        self.retries = int(retries)
         self.state = np.asarray(state, dtype=float)
         self.k = int(k)
         self.steps_per_role = int(steps_per_role)
@@ -115,7 +121,11 @@ class ProfileOracle:
         self.num_players = len(self.sizes)
         self.strategies = [size**self.k for size in self.sizes]
         self.cache = cache
-        self.context = None if cache is None else build_context(domain, self.state, steps_per_role)
+        if cache is not None and cache_context is None:
+            if source is not None:
+                raise EgtaError("a replaced source needs its own cache_context (the domain's key is not its key)")
+            cache_context = build_context(domain, self.state, steps_per_role)
+        self.context = cache_context
         self._known: dict[tuple[int, ...], np.ndarray] = {}
         self.simulated = 0
         # leaf index = sum over segments d of joint_d * J^(k-1-d); joint_d row-major over players
@@ -141,24 +151,24 @@ class ProfileOracle:
             order = np.argsort(leaves)
             leaves = leaves[order]
             ordered = [missing[j] for j in order]
-            found = np.zeros(len(leaves), dtype=bool)
-            values = np.full((len(leaves), self.num_players), np.nan)
-            schedules = schedules_of(leaves, self.sizes, self.k)
-            if self.cache is not None and self.context is not None:
-                found, values = self.cache.get_many(self.context, schedules)
-            todo = np.flatnonzero(~found)
-            if len(todo):
-                costs, errors = evaluate_unit(
-                    self.source, self.state, self.sizes, self.k, self.steps_per_role, leaves[todo]
+            values, report = evaluate_profiles(
+                self.source,
+                self.roles,
+                self.state,
+                leaves,
+                k=self.k,
+                steps_per_role=self.steps_per_role,
+                cache=self.cache,
+                cache_context=self.context,
+                retries=self.retries,
+            )
+            if report.failed:
+                label, message = next(iter(report.failed.items()))
+                raise EgtaError(
+                    f"exploration could not evaluate {len(report.failed)} of {len(leaves)} profiles after "
+                    f"{self.retries} retries: {label}: {message}"
                 )
-                bad = [e for e in errors if e]
-                if bad or not np.isfinite(costs).all():
-                    reason = bad[0] if bad else "NaN costs"
-                    raise EgtaError(f"exploration could not evaluate {len(todo)} profiles: {reason}")
-                values[todo] = costs
-                self.simulated += len(todo)
-                if self.cache is not None and self.context is not None:
-                    self.cache.put_many(self.context, schedules[todo], costs)
+            self.simulated += report.simulated
             for profile, value in zip(ordered, values, strict=True):
                 self._known[profile] = np.array(value, dtype=float)
         return np.array([self._known[p] for p in wanted])
