@@ -303,7 +303,7 @@ def evaluate_profiles(
     progress: ProgressCallback | None = None,
 ) -> tuple[np.ndarray, BuildReport]:
     """The one profile-evaluation engine: costs ``(L, N)`` of the profiles ``leaves`` (leaf indices of the
-    role-sequence tree, in any order), for every front end — a full build, exploration, adaptive sampling.
+    role-sequence tree, distinct, in any order), for every front end — a full build, exploration, adaptive sampling.
 
     Cached rows are read first and checked (an invalid row is re-simulated, with a
     :class:`~egta_core.errors.ProfileCacheWarning` naming the profile; a non-finite value is never used);
@@ -313,8 +313,11 @@ def evaluate_profiles(
     """
     sizes = [len(r) for r in roles]
     leaves = np.asarray(leaves, dtype=np.int64)
-    order = np.argsort(leaves, kind="stable")  # units are runs of sorted leaves
-    sorted_leaves = leaves[order]
+    is_sorted = bool(len(leaves) < 2 or (leaves[1:] > leaves[:-1]).all())  # a full build's are
+    order = np.arange(len(leaves)) if is_sorted else np.argsort(leaves, kind="stable")  # units: runs of sorted leaves
+    sorted_leaves = leaves if is_sorted else leaves[order]
+    if not is_sorted and len(leaves) > 1 and not (sorted_leaves[1:] > sorted_leaves[:-1]).all():
+        raise EgtaError("evaluate_profiles needs distinct profiles (a leaf is given twice)")
     schedules = schedules_of(sorted_leaves, sizes, k)
     costs = np.full((len(leaves), len(sizes)), np.nan)  # in sorted order until the end
     report = BuildReport(total=len(leaves))
@@ -342,7 +345,6 @@ def evaluate_profiles(
     done = report.from_cache
     if progress is not None:
         progress(done, len(leaves))
-    position = {int(leaf): row for row, leaf in enumerate(sorted_leaves)}
     pending = sorted_leaves[missing]
     if unit_size is None:
         unit_size = default_unit_size(len(pending), executor is not None, parallelism, implements(source, Simulator))
@@ -364,7 +366,7 @@ def evaluate_profiles(
                     again.append(unit[row : row + 1])
             kept = unit[good]
             if len(kept):
-                rows = [position[int(leaf)] for leaf in kept]
+                rows = np.searchsorted(sorted_leaves, kept)  # where each kept leaf sits
                 costs[rows] = unit_costs[good]
                 if errors:  # a retried profile that now succeeded
                     for leaf in kept:
@@ -379,7 +381,9 @@ def evaluate_profiles(
         report.retried += len(again)
         units = again  # retries go one profile at a time, so one bad profile cannot sink others
     for leaf, message in sorted(errors.items()):
-        report.failed[profile_label(schedules[position[leaf]], roles)] = message
+        report.failed[profile_label(schedules[int(np.searchsorted(sorted_leaves, leaf))], roles)] = message
+    if is_sorted:
+        return costs, report
     out = np.empty_like(costs)
     out[order] = costs
     return out, report
