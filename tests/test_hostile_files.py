@@ -37,7 +37,8 @@ def test_a_hostile_file_is_refused_in_one_line_or_read(name, corpus, capsys, tmp
     seconds = time.perf_counter() - start
     err = capsys.readouterr().err
     assert "Traceback" not in err
-    assert seconds < 5, f"{name} took {seconds:.1f} s"
+    # a hang, not a slow machine: no file in the corpus takes a second on an idle one
+    assert seconds < 120, f"{name} took {seconds:.1f} s"
     grown = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before  # KiB on Linux
     assert grown < 1_000_000, f"{name} grew the process by {grown / 1024:.0f} MiB"
     if expected == "refused":

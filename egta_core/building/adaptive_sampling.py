@@ -64,6 +64,7 @@ from scipy.stats import t as student_t
 
 from egta_core.contracts import ProfileCache
 from egta_core.errors import EgtaError
+from egta_core.games.arrays import unilateral_deviations
 from egta_core.games.metagame import MetaGame
 
 #: ``draw(requests) -> costs``: ``requests`` is a list of ``(profile, sample index)`` pairs, the result
@@ -178,12 +179,6 @@ class _Pool:
         return float(np.median(sds)) if sds else 0.0
 
 
-def _deviations(profile: tuple[int, ...], shape: Sequence[int]) -> list[list[tuple[int, ...]]]:
-    return [
-        [profile[:i] + (s,) + profile[i + 1 :] for s in range(size) if s != profile[i]] for i, size in enumerate(shape)
-    ]
-
-
 def _complete(count: np.ndarray, shape: Sequence[int]) -> np.ndarray:
     """Mask of the pure profiles whose neighbourhood (the profile and all its unilateral deviations) is sampled."""
     sampled = count.reshape(tuple(shape)) > 0
@@ -249,7 +244,7 @@ def _differences(pool: _Pool, candidate: tuple[int, ...], tail: float):
     """Per unilateral deviation ``(deviation, pairs, mean, sd, half-width)`` of the deviator's cost difference,
     candidate minus deviation (positive: the deviator gains by leaving)."""
     out = []
-    for i, group in enumerate(_deviations(candidate, pool.shape)):
+    for i, group in enumerate(unilateral_deviations(candidate, pool.shape)):
         for d in group:
             pairs, mean, sd = pool.paired(candidate, d, i)
             half = np.inf if pairs < 2 else 0.0 if sd == 0 else _quantile(tail, pairs) * sd / np.sqrt(pairs)
@@ -439,7 +434,11 @@ def adaptive_sample(
 
     def enter(profile: tuple[int, ...]) -> bool:
         """Sample the neighbourhood of ``profile`` ``initial`` times; False if the budget does not allow it."""
-        new = [p for p in [profile, *(d for g in _deviations(profile, shape) for d in g)] if not pool.samples_of(p)]
+        new = [
+            p
+            for p in [profile, *(d for g in unilateral_deviations(profile, shape) for d in g)]
+            if not pool.samples_of(p)
+        ]
         if pool.total + initial * len(new) > budget:
             return False
         if new:

@@ -69,12 +69,12 @@ def load_game(path: str | Path, *, strict: bool = False) -> AnyGame:
         raise GameFormatError("no such file", source=str(path))
     if suffix == ".nfg":
         return read_nfg(path)
-    text = read_utf8(path)
+    text = read_utf8(path, byte_order_mark=suffix == ".csv")  # read once, whatever the layout
     if suffix == ".csv":
         first = next(csv.reader(io.StringIO(text)), [])
         if is_role_symmetric_header(first):
             return loads_rs_csv(text, source=str(path))
-        return read_csv(path, strict=strict)
+        return loads_csv(text, source=str(path), title=path.stem, strict=strict)
     return loads_json(text, source=str(path))
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 from egta_core.errors import GameFormatError
@@ -10,12 +11,32 @@ from egta_core.errors import GameFormatError
 SUFFIXES = (".csv", ".nfg", ".json")
 
 
-def read_utf8(path: str | Path) -> str:
-    """The file's text; a one-line :class:`GameFormatError` naming it if it is unreadable or not UTF-8."""
+def read_utf8(path: str | Path, *, byte_order_mark: bool = False) -> str:
+    """The file's text, newlines as written (a ``"\r"`` inside a quoted label is data); a one-line
+    :class:`GameFormatError` naming the file if it is unreadable or not UTF-8. ``byte_order_mark``: drop a
+    leading UTF-8 BOM (spreadsheets write one before CSV)."""
     path = Path(path)
     try:
-        return path.read_text(encoding="utf-8")
+        with open(path, encoding="utf-8-sig" if byte_order_mark else "utf-8", newline="") as stream:
+            return stream.read()
     except UnicodeDecodeError:
         raise GameFormatError("not a UTF-8 text file", source=str(path)) from None
     except OSError as error:
         raise GameFormatError(f"cannot read: {error.strerror}", source=str(path)) from None
+
+
+def parse_cost(raw: object, *, source: str, row: int | str, column: str) -> float:
+    """One cost cell of a table as a finite float; a one-line :class:`GameFormatError` naming the file, row
+    and column otherwise (blank, a boolean, not a number, NaN or an infinity). Every table reader parses
+    its cost cells here."""
+    try:
+        if isinstance(raw, bool) or (isinstance(raw, str) and not raw.strip()):
+            raise ValueError
+        value = float(raw.strip() if isinstance(raw, str) else raw)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise GameFormatError(f"cost {raw!r} is not a number", source=source, row=row, column=column) from None
+    if not math.isfinite(value):
+        raise GameFormatError(
+            f"cost {raw!r} is not finite (NaN and inf are refused)", source=source, row=row, column=column
+        )
+    return value

@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from egta_core.errors import GameFormatError
+from egta_core.formats.files import read_utf8
 from egta_core.games.convention import costs_from_payoffs, payoffs_from_costs
 from egta_core.games.limits import check_game_size
 from egta_core.games.metagame import MetaGame
@@ -251,14 +252,7 @@ def loads_nfg(text: str, *, source: str = "<nfg>") -> MetaGame:
 def read_nfg(path: str | Path) -> MetaGame:
     """Read a Gambit ``.nfg`` file (payoff or outcome version)."""
     path = Path(path)
-    try:
-        with open(path, encoding="utf-8", newline="") as stream:  # "\r" inside labels is data
-            text = stream.read()
-    except OSError as error:
-        raise GameFormatError(f"cannot read: {error.strerror}", source=str(path)) from None
-    except UnicodeDecodeError:
-        raise GameFormatError("not a UTF-8 text file", source=str(path)) from None
-    return loads_nfg(text, source=str(path))
+    return loads_nfg(read_utf8(path), source=str(path))
 
 
 def _quote(text: str) -> str:

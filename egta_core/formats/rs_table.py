@@ -30,7 +30,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from egta_core.errors import EgtaError, GameFormatError
-from egta_core.formats.files import read_utf8
+from egta_core.formats.files import parse_cost, read_utf8
 from egta_core.formats.table import format_number
 from egta_core.games.role_symmetric import RoleSymmetricGame
 
@@ -155,16 +155,9 @@ def _whole(value: object, *, source: str, row: int | str, column: str) -> int:
 def _number(value: object, *, source: str, row: int | str, column: str) -> float:
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return math.nan
-    text = str(value).strip()
-    if not text:
+    if not str(value).strip():  # a blank cost: nobody plays that strategy, or the profile is missing
         return math.nan
-    try:
-        number = float(text)
-    except ValueError:
-        raise GameFormatError(f"cost {text!r} is not a number", source=source, row=row, column=column) from None
-    if not math.isfinite(number):
-        raise GameFormatError(f"cost {text!r} is not finite", source=source, row=row, column=column)
-    return number
+    return parse_cost(value, source=source, row=row, column=column)
 
 
 def dumps_rs_csv(game: RoleSymmetricGame) -> str:
@@ -191,7 +184,7 @@ def loads_rs_csv(text: str, *, source: str = "<csv>") -> RoleSymmetricGame:
 
 def read_rs_csv(path: str | Path) -> RoleSymmetricGame:
     """Read a role-symmetric CSV file."""
-    return loads_rs_csv(read_utf8(path), source=str(path))
+    return loads_rs_csv(read_utf8(path, byte_order_mark=True), source=str(path))
 
 
 def rs_to_dataframe(game: RoleSymmetricGame) -> pandas.DataFrame:

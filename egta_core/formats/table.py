@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from egta_core.errors import GameFormatError
+from egta_core.formats.files import parse_cost, read_utf8
 from egta_core.games.limits import check_game_size
 from egta_core.games.metagame import MetaGame
 
@@ -154,27 +155,7 @@ def game_from_rows(
             costs = [math.nan] * len(raws)
             raws = []
         for pos, raw in zip(cost_positions, raws, strict=False):
-            try:
-                if isinstance(raw, str):
-                    if raw.strip() == "":
-                        raise ValueError
-                    value = float(raw)
-                elif isinstance(raw, bool):
-                    raise ValueError
-                else:
-                    value = float(raw)  # type: ignore[arg-type]
-            except (TypeError, ValueError):
-                raise GameFormatError(
-                    f"cost {raw!r} is not a number", source=source, row=row_id, column=header[pos]
-                ) from None
-            if not math.isfinite(value):
-                raise GameFormatError(
-                    f"cost {raw!r} is not finite (NaN and inf are refused)",
-                    source=source,
-                    row=row_id,
-                    column=header[pos],
-                )
-            costs.append(value)
+            costs.append(parse_cost(raw, source=source, row=row_id, column=header[pos]))
         key = tuple(profile)
         if key in entries:
             first, first_costs = entries[key]
@@ -231,13 +212,7 @@ def _describe(profile: tuple[int, ...], labels: list[dict[str, int]], players: l
 def read_csv(path: str | Path, *, allow_missing: bool = False, strict: bool = False) -> MetaGame:
     """Read a long-format CSV payoff table; see the module docstring for the columns."""
     path = Path(path)
-    try:
-        with open(path, encoding="utf-8-sig", newline="") as stream:  # "\r" inside quoted fields is data
-            text = stream.read()
-    except OSError as error:
-        raise GameFormatError(f"cannot read: {error.strerror}", source=str(path)) from None
-    except UnicodeDecodeError:
-        raise GameFormatError("not a UTF-8 text file", source=str(path)) from None
+    text = read_utf8(path, byte_order_mark=True)
     return loads_csv(text, source=str(path), title=path.stem, allow_missing=allow_missing, strict=strict)
 
 

@@ -131,6 +131,13 @@ def pure_equilibria(costs: np.ndarray, tolerance: float = DEFAULT_TOLERANCE) -> 
     return list(zip(*(index.tolist() for index in pure_equilibrium_indices(costs, tolerance)), strict=True))
 
 
+def unilateral_deviations(profile: tuple[int, ...], shape: Sequence[int]) -> list[list[tuple[int, ...]]]:
+    """For each player, every pure profile that differs from ``profile`` in that player's strategy only."""
+    return [
+        [profile[:i] + (s,) + profile[i + 1 :] for s in range(size) if s != profile[i]] for i, size in enumerate(shape)
+    ]
+
+
 def strategy_subsets(
     subsets: Sequence[Sequence[int | str]], strategies: Sequence[Sequence[str]], owners: Sequence[str], owner: str
 ) -> list[list[int]]:
@@ -162,4 +169,3 @@ def strategy_subsets(
             raise InvalidProfileError(f"{owner} {owners[i]!r}: a strategy is chosen twice")
         indices.append(chosen)
     return indices
-

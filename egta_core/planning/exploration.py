@@ -39,6 +39,7 @@ import numpy as np
 from egta_core.building.builder import build_context, domain_source, evaluate_profiles
 from egta_core.contracts import Domain, ProfileCache, ProfileEvaluator, Simulator
 from egta_core.errors import EgtaError
+from egta_core.games.arrays import unilateral_deviations
 
 #: A profile counts as an equilibrium when no player gains more than this times the costs' scale.
 DEFAULT_TOLERANCE = 1e-9
@@ -179,15 +180,6 @@ class ProfileOracle:
         return len(self._known)
 
 
-def _deviations(profile: tuple[int, ...], strategies: Sequence[int]) -> list[tuple[int, ...]]:
-    out = []
-    for i, count in enumerate(strategies):
-        for s in range(count):
-            if s != profile[i]:
-                out.append(profile[:i] + (s,) + profile[i + 1 :])
-    return out
-
-
 def explore(
     oracle: ProfileOracle,
     starts: Sequence[tuple[int, ...]] | None = None,
@@ -222,7 +214,7 @@ def explore(
             if profile in path:
                 break  # a best-response cycle
             path.add(profile)
-            deviations = _deviations(profile, strategies)
+            deviations = [d for group in unilateral_deviations(profile, strategies) for d in group]
             costs = oracle.costs([profile, *deviations])
             rounds += profile not in checked
             here = costs[0]

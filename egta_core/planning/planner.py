@@ -58,7 +58,7 @@ from typing import Literal
 
 import numpy as np
 
-from egta_core.building.builder import build_domain_game, build_domain_metagame, domain_source
+from egta_core.building.builder import build_domain_game, build_domain_metagame, domain_source, sample_seed
 from egta_core.building.cache import MemoryCache
 from egta_core.contracts import MODES, Domain, Mode, Stochastic, implements
 from egta_core.errors import EgtaError
@@ -248,7 +248,9 @@ class RecedingHorizonPlanner:
             source = domain_source(self.domain)
             self._noise = implements(source, Stochastic) and bool(source.is_stochastic)
         if self._noise:
-            noise_seed = observation_seed(state, step) if self.sample_seeds == "shared" else hash_seed(self.seed, step)
+            noise_seed = (
+                observation_seed(state, step) if self.sample_seeds == "shared" else sample_seed(self.seed, step)
+            )
             game, _ = build_domain_game(
                 self.domain,
                 state,
@@ -302,8 +304,3 @@ def _frozen(array: np.ndarray) -> np.ndarray:
     array = np.array(array, dtype=float)
     array.flags.writeable = False
     return array
-
-
-def hash_seed(seed: int, step: int) -> int:
-    """A robot's own seed for the samples of the replan at ``step`` (``sample_seeds="own"``)."""
-    return int(np.random.SeedSequence([int(seed), int(step)]).generate_state(1, dtype=np.uint32)[0])

@@ -38,7 +38,6 @@ from egta_core.solving.contract import Solver
 _T = TypeVar("_T")
 
 
-
 class PluginWarning(UserWarning):
     """A plugin failed to load; the others keep working."""
 
