@@ -42,7 +42,7 @@ from typing import cast
 import numpy as np
 
 from egta_core.building.cache import context_key
-from egta_core.building.roles import terminal_costs
+from egta_core.building.roles import advance, check_costs, terminal_costs
 from egta_core.contracts import (
     Domain,
     HasEvaluator,
@@ -53,7 +53,7 @@ from egta_core.contracts import (
     Versioned,
     implements,
 )
-from egta_core.errors import EgtaError, InvalidCacheRowWarning, ProfileCacheWarning
+from egta_core.errors import EgtaError, InvalidCacheRowWarning, PluginBugError, ProfileCacheWarning
 from egta_core.games.limits import check_build_size
 from egta_core.games.metagame import MetaGame
 
@@ -148,8 +148,8 @@ def simulate_leaves(
         child_costs = np.empty((len(ids), n_players))
         for begin in range(0, len(ids), MAX_BATCH):
             part = slice(begin, begin + MAX_BATCH)
-            new_states, costs = simulator.advance(
-                parent_states[rows[part]], joints[ids[part] % n_joint], steps_per_role
+            new_states, costs = advance(
+                simulator, parent_states[rows[part]], joints[ids[part] % n_joint], steps_per_role
             )
             child_states[part] = new_states
             child_costs[part] = parent_costs[rows[part]] + costs
@@ -174,8 +174,10 @@ def evaluate_unit(
         errors = list(errors)
         if len(errors) != len(leaves):
             errors = (errors + ["the evaluator returned no result for this profile"] * len(leaves))[: len(leaves)]
-        return np.asarray(costs, dtype=float).reshape(len(leaves), n_players), errors
-    except Exception as error:  # a simulator's bug becomes a per-profile failure, retried
+        return check_costs(evaluator, "evaluate", costs, len(leaves), n_players), errors
+    except PluginBugError:  # a wrong shape is a bug in the plugin: reported, never retried into a game
+        raise
+    except Exception as error:  # a simulator's failure becomes a per-profile failure, retried
         message = f"{type(error).__name__}: {error}"
         return np.full((len(leaves), n_players), np.nan), [message] * len(leaves)
 
@@ -277,6 +279,8 @@ def _run_units(
             unit = futures[future]
             try:
                 result = future.result()
+            except PluginBugError:
+                raise
             except Exception as error:  # a worker died or the task could not run
                 message = f"{type(error).__name__}: {error}"
                 result = (np.full((len(unit), len(sizes)), np.nan), [message] * len(unit))
@@ -712,7 +716,7 @@ def build_metagame_naive(
         current = np.asarray(state, dtype=float)[None, :]
         total = np.zeros((1, len(sizes)))
         for segment in schedule:
-            current, costs = simulator.advance(current, segment[None, :].astype(np.int64), steps_per_role)
+            current, costs = advance(simulator, current, segment[None, :].astype(np.int64), steps_per_role)
             total = total + costs
         leaf_costs[p] = (total + terminal_costs(simulator, current))[0]
     tensor = leaf_costs_to_tensor(leaf_costs, sizes, k)

@@ -26,12 +26,11 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace, host: object = None) -> int:
     """``egta convert``; the exit status."""
     from egta_core.formats import load_game, save_game
-    from egta_core.games.metagame import MetaGame
 
     output = check_output_file(args.output)  # fail before reading a large input
     game = load_game(args.input)
     save_game(game, output)
-    if isinstance(game, MetaGame) and game.samples is not None and output.suffix.lower() == ".nfg":
+    if game.samples is not None and output.suffix.lower() == ".nfg":
         print(f"note: {output} holds the means of {len(game.samples)} samples (.nfg keeps no samples)", file=sys.stderr)
     print(f"wrote {output} ({game!r})", file=sys.stderr)
     return EXIT_OK

@@ -48,15 +48,15 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace, host: object = None) -> int:
     """Run ``egta reduce``; returns the exit status (errors raise :class:`EgtaError`: exit 2)."""
     from egta_core.formats import load_game, save_game
+    from egta_core.games.protocol import is_role_symmetric
     from egta_core.games.reductions import full_profiles_needed, reduce_game
-    from egta_core.games.role_symmetric import RoleSymmetricGame
 
     kind: Kind = "dpr" if args.dpr is not None else "hr"
     option = f"--{kind}"
     counts = parse_player_counts(args.dpr if args.dpr is not None else args.hr, option)
     output = check_output_file(args.output)
     game = load_game(args.game)
-    if not isinstance(game, RoleSymmetricGame):
+    if not is_role_symmetric(game):
         raise EgtaError(
             f"{args.game}: not a role-symmetric game (reduce needs a gameanalysis .json or a .csv with "
             "count:<role>:<strategy> columns)"

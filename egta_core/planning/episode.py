@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from egta_core.building.roles import advance
 from egta_core.contracts import Domain, EpisodeEnd, PlanningProvider, implements
 from egta_core.errors import EgtaError
 
@@ -101,7 +102,7 @@ def run_episode(
             if any(implements(p, PlanningProvider) and p.replanned_at(step) for p in providers):
                 plan_seconds.append(max(seconds))
             switches.append({"step": step, "roles": [domain.roles[i][int(r)] for i, r in enumerate(current)]})
-        new_state, cost = simulator.advance(state[None, :], current[None, :].copy(), 1)
+        new_state, cost = advance(simulator, state[None, :], current[None, :].copy(), 1)
         state = new_state[0]
         states.append(state)
         roles.append(current.copy())

@@ -19,7 +19,7 @@ from egta_core.building.builder import (
 )
 from egta_core.building.cache import MemoryCache
 from egta_core.building.roles import RoleSet
-from egta_core.errors import EgtaError, InvalidCacheRowWarning, ProfileCacheWarning
+from egta_core.errors import EgtaError, InvalidCacheRowWarning, PluginBugError, ProfileCacheWarning
 from egta_core.planning.exploration import ProfileOracle
 
 ROLES = RoleSet([["a", "b"], ["x", "y"]])
@@ -158,3 +158,69 @@ def test_adaptive_sampling_caches_each_sample_under_the_key_a_fixed_sample_build
     leaf = ProfileOracle(domain, domain.initial_state(), k=K, steps_per_role=STEPS).leaves(np.array([TARGET]))
     found, _ = cache.get_many(context, schedules_of(leaf, [2, 2], K))  # the engine's schedule dtype, as keyed
     assert found.all()
+
+
+# ------------------------------------------------------------------ the simulator's answer, checked at the boundary
+class TeamCost(Walker):
+    """Returns one summed cost per state, ``(B,)``: NumPy would broadcast it into every player's column."""
+
+    def advance(self, states, roles, steps):
+        states, costs = super().advance(states, roles, steps)
+        return states, costs.sum(axis=1)
+
+    def sample(self, seed):
+        return TeamCost()
+
+
+class Transposed(Walker):
+    """Returns costs ``(N, B)``."""
+
+    def advance(self, states, roles, steps):
+        states, costs = super().advance(states, roles, steps)
+        return states, costs.T
+
+    def sample(self, seed):
+        return Transposed()
+
+
+class ShortStates(Walker):
+    """Returns states with one number too few."""
+
+    def advance(self, states, roles, steps):
+        states, costs = super().advance(states, roles, steps)
+        return states[:, :1], costs
+
+    def sample(self, seed):
+        return ShortStates()
+
+
+def _with(simulator):
+    domain = Domain()
+    domain.simulator = simulator
+    return domain
+
+
+def _episode(domain, cache):
+    from egta_core.planning.episode import run_episode
+    from egta_core.planning.planner import RecedingHorizonPlanner
+
+    planners = [RecedingHorizonPlanner(domain, i, k=K, steps_per_role=STEPS, mode="random") for i in range(2)]
+    return run_episode(domain, planners, horizon=2, steps_per_role=STEPS)
+
+
+@pytest.mark.parametrize(
+    ("simulator", "shape"),
+    [(TeamCost, r"costs of shape \(\d+,\); expected \(B, N\)"), (Transposed, r"costs of shape \(2, \d+\); expected")],
+    ids=["(B,) costs", "(N, B) costs"],
+)
+@pytest.mark.parametrize(
+    "front_end", [_build, _explore, _draw, _episode], ids=["build", "exploration", "adaptive sampling", "episode"]
+)
+def test_costs_of_the_wrong_shape_are_the_plugins_bug_on_every_path_never_a_game(simulator, shape, front_end):
+    with pytest.raises(PluginBugError, match=rf"test_engine\.{simulator.__name__}\.advance returned {shape}"):
+        front_end(_with(simulator()), MemoryCache())
+
+
+def test_states_of_the_wrong_shape_are_the_plugins_bug():
+    with pytest.raises(PluginBugError, match=r"ShortStates\.advance returned states of shape \(\d+, 1\)"):
+        _build(_with(ShortStates()), None)

@@ -332,3 +332,47 @@ def test_bad_option_values_are_refused_before_work(arguments, tmp_path):
     completed = _fails_fast(*[substitutes.get(a, a) for a in arguments])
     assert completed.stderr.startswith("egta: error:") or "usage:" in completed.stderr
     assert not (tmp_path / "out.json").exists()
+
+
+class _TeamCostSteps(_Steps):
+    """A plugin bug: one summed cost per state, (B,), instead of one per player, (B, N)."""
+
+    def advance(self, states, roles, steps):
+        states, costs = super().advance(states, roles, steps)
+        return states, costs.sum(axis=1)
+
+
+class TeamCostDomain(PlainDomain):
+    name = "team-cost"
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.simulator = _TeamCostSteps()
+
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["game", "team-cost", "--k", "2", "--no-cache", "-o", "{out}/g.json"],
+        ["plan", "team-cost", "--no-cache", "--out", "{out}/run"],
+    ],
+    ids=["game", "plan"],
+)
+def test_a_simulator_returning_costs_of_the_wrong_shape_is_exit_3_naming_it(command, tmp_path, monkeypatch, capsys):
+    def host():
+        base = _host()
+        plugin = types.ModuleType("shape_plugin")
+
+        @hookimpl
+        def egta_register_domains(registry):
+            registry.add("team-cost", TeamCostDomain)
+
+        plugin.egta_register_domains = egta_register_domains
+        base.register(plugin, "shape-plugin", distribution="shape-distribution")
+        return base
+
+    monkeypatch.setattr(plugin_host, "load_plugins", host)
+    assert cli.main([part.format(out=tmp_path) for part in command]) == 3
+    last = capsys.readouterr().err.strip().splitlines()[-1]
+    assert last.startswith("egta: plugin error: ") and "_TeamCostSteps.advance returned costs of shape (" in last
+    assert not (tmp_path / "g.json").exists()  # no game is written from a wrong answer
