@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import ctypes
 import json
+import logging
 import math
 import os
 import selectors
@@ -47,6 +48,11 @@ class ProtocolError(ProfileError):
 
 #: Longest answer line read from a program (bytes); a longer one is a protocol error.
 MAX_LINE_BYTES = 1 << 20
+#: Lines that are not the awaited answer (banners, warnings) a program may write per request before it fails.
+MAX_SKIPPED_LINES = 10_000
+#: How many such lines are logged (all are counted in ``skipped_lines``).
+SHOWN_LINES = 3
+LOG = logging.getLogger(__name__)
 _PR_SET_PDEATHSIG = 1
 
 
@@ -105,6 +111,8 @@ class JsonLinesSimulator:
         self.time_limit = time_limit
         self._process: subprocess.Popen | None = None
         self._buffer = b""
+        #: Lines the program wrote that were not an answer (skipped, the first few logged).
+        self.skipped_lines = 0
         self._next_id = 0
 
     # the running program stays with the process that started it
@@ -208,7 +216,7 @@ class JsonLinesSimulator:
         try:
             stdin.write((json.dumps(request) + "\n").encode())
             stdin.flush()
-            line = self._readline(process, deadline)
+            line = self._answer_line(process, deadline, self._next_id)
         except TimeoutError:
             self._kill()
             raise ProfileError(f"no answer within {self.time_limit:g} s (the program was restarted)") from None
@@ -227,6 +235,22 @@ class JsonLinesSimulator:
         except ProtocolError as error:
             self._kill()  # out of step with the program: start afresh, only this profile fails
             raise ProfileError(f"{error} (the program was restarted)") from None
+
+    def _answer_line(self, process: subprocess.Popen, deadline: float | None, expected_id: int) -> bytes:
+        """The program's answer to request ``expected_id``: the first line that is a JSON object with that id.
+
+        Real programs chatter on stdout (a library's banner, a warning): every other line is skipped —
+        counted in :attr:`skipped_lines`, the first :data:`SHOWN_LINES` logged — up to
+        :data:`MAX_SKIPPED_LINES` per request; the deadline bounds the whole wait.
+        """
+        for _ in range(MAX_SKIPPED_LINES + 1):
+            line = self._readline(process, deadline)
+            if not line or _answers(line, expected_id):
+                return line
+            self.skipped_lines += 1
+            if self.skipped_lines <= SHOWN_LINES:
+                LOG.warning("%s wrote a line that is not its answer (skipped): %r", self.command[0], line[:200])
+        raise ProtocolError(f"{MAX_SKIPPED_LINES} lines in a row that are not the answer to request {expected_id}")
 
     def _costs(self, line: bytes, expected_id: int) -> np.ndarray:
         try:
@@ -268,3 +292,16 @@ class JsonLinesSimulator:
                 self._kill()
         except Exception:
             pass
+
+
+def _answers(line: bytes, expected_id: int) -> bool:
+    """Whether ``line`` is meant as the answer to request ``expected_id``: a JSON object carrying that id.
+
+    Anything else — text, another JSON value, an object for another request — is chatter to skip. The
+    answer itself is then checked in full (its costs) by ``_costs``.
+    """
+    try:
+        answer = json.loads(line)
+    except (ValueError, RecursionError):  # not JSON (UnicodeDecodeError is a ValueError)
+        return False
+    return isinstance(answer, dict) and answer.get("id") == expected_id

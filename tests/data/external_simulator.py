@@ -11,7 +11,8 @@ is the schedule written like "leader>follower|follower>follower" (players split 
 Hostile options: --partial LABEL (write half an answer line, then stall), --stray LABEL (write
 an unasked-for line before the answer), --duplicate LABEL (answer twice), --bool LABEL (costs
 ``[true, "7.5"]``), --sleeper FILE (start a grandchild ``sleep 300`` and write its pid to FILE),
---once FILE (--stray and --duplicate strike once per label, across restarts, recorded in FILE).
+--once FILE (--stray and --duplicate strike once per label, across restarts, recorded in FILE), --banner
+(a library's warning on stdout before the first answer after every start), --garbage (only non-JSON lines).
 """
 
 import argparse
@@ -33,6 +34,8 @@ parser.add_argument("--duplicate", action="append", default=[])
 parser.add_argument("--bool", action="append", default=[])
 parser.add_argument("--sleeper")
 parser.add_argument("--once")
+parser.add_argument("--banner", action="store_true")
+parser.add_argument("--garbage", action="store_true")
 args = parser.parse_args()
 
 
@@ -58,8 +61,16 @@ if args.sleeper:
     with open(args.sleeper, "w") as handle:
         handle.write(str(sleeper.pid))
 
+first = True
 for line in sys.stdin:
     request = json.loads(line)
+    if args.banner and first:
+        print("UserWarning: numpy.core is deprecated; this program says so on stdout", flush=True)
+    first = False
+    if args.garbage:
+        while True:
+            print("progress: 12 %", flush=True)
+            time.sleep(0.01)
     schedule = request["schedule"]
     players = len(schedule[0])
     label = "|".join(">".join(segment[i] for segment in schedule) for i in range(players))

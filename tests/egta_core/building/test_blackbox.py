@@ -142,3 +142,28 @@ def test_time_limits_that_are_not_finite_and_positive_are_refused(limit):
 def test_a_command_that_does_not_parse_is_refused():
     with pytest.raises(EgtaError, match="does not parse"):
         JsonLinesSimulator("python 'unterminated", ROLES)
+
+
+# ------------------------------------------------------------------ programs that chatter on stdout
+def test_a_banner_before_each_starts_first_answer_is_skipped_and_every_profile_succeeds(caplog):
+    from egta_core.building.builder import build_game
+
+    sim = external("--banner")
+    try:
+        with caplog.at_level("WARNING", logger="egta_core.building.blackbox"):
+            game, report = build_game(sim, ROLES, np.array([0.0]), k=2, steps_per_role=1)
+    finally:
+        sim.close()
+    assert game.is_complete and not report.failed and report.retried == 0  # before: all 16 profiles failed
+    assert sim.skipped_lines == 1  # one start, one banner
+    assert "numpy.core is deprecated" in caplog.text and "skipped" in caplog.text
+
+
+def test_a_program_that_writes_only_garbage_fails_its_profile_within_its_time_limit():
+    sim = external("--garbage", time_limit=0.5)
+    try:
+        _, errors = sim.evaluate(np.array([0.0]), _all_profiles(1)[:1], 1)
+    finally:
+        sim.close()
+    assert "no answer within 0.5 s" in errors[0]
+    assert sim.skipped_lines > 3  # counted, though only the first few are logged

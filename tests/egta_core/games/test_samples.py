@@ -177,3 +177,30 @@ def test_bootstrap_intervals_cover_the_true_regret_in_most_seeded_trials():
         bounded += true_regret <= game.regret(profile) + 2 * hoeffding_epsilon(game, cost_range=4.0)
     assert inside >= 0.8 * trials  # measured: see docs/samples.md
     assert bounded == trials  # Hoeffding with the true range of the noise-free costs plus noise is conservative
+
+
+def test_a_game_with_one_sample_per_profile_is_judged_as_exact_with_one_sentence_why():
+    from egta_core.plugins.host import load_plugins
+    from egta_core.solving import run_solver
+
+    one_each = noisy_game(PD, 1, 0.3, seed=3)  # a noisy domain built with the default one sample
+    assert one_each.samples is not None and not one_each.sampled
+    assert noisy_game(PD, 2, 0.3, seed=3).sampled
+    result = run_solver(load_plugins().solver("pure-equilibria"), one_each)
+    assert all(e.regret_interval is None and np.isnan(e.regret_bound) for e in result.equilibria)
+    assert np.isnan(result.epsilon)  # no certified bound either
+    assert [n for n in result.notes if "single sample" in n] == [
+        "every profile has a single sample: no regret interval or certified bound (one sample says nothing "
+        "about the noise; build with --samples N, N > 1)"
+    ]
+
+
+def test_egta_solve_shows_no_interval_columns_for_a_single_sample_game(tmp_path):
+    from egta_core.formats import save_game
+    from tests.conftest import run_egta
+
+    path = tmp_path / "one.json"  # JSON keeps the samples (a one-row-per-profile CSV reads back as exact)
+    save_game(noisy_game(PD, 1, 0.3, seed=3), path)
+    out = run_egta("solve", str(path), "--solver", "pure-equilibria").stdout
+    assert "regret 95% CI" not in out and "certified <=" not in out  # the sampled game's columns
+    assert "single sample" in out
