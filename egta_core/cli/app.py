@@ -12,7 +12,7 @@ Stable forms (scripts depend on them)::
     egta plan DOMAIN [--mode open-loop|closed-loop|random] [--solver NAME[:key=value,...]] [--k K]
               [--steps-per-role S] [--horizon T] [--seed N] [--search auto|full|best-response]
               [--param name=value]... --out DIR
-    egta reproduce [DOMAIN] [--out DIR] [--seeds N] [--scenarios M] [--workers N] [--no-gif] [--robots N,...]
+    egta reproduce [DOMAIN] [--out DIR] [--seeds N] [--scenarios M] [--workers N] [--no-gif] [--robots N,...] [--force]
     egta cache info|clear [PATH]
 
 Exit status: 0 success; 1 the command ran but its result is incomplete (profiles failed

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import json
+import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -20,6 +22,9 @@ from egta_core.cli.common import (
     solver_factory,
 )
 from egta_core.errors import EgtaError
+
+#: What a run leaves in its folder: the files it wrote, so the next run into the folder removes exactly those.
+MANIFEST = "egta-run.json"
 
 if TYPE_CHECKING:
     from egta_core.plugins.host import PluginHost
@@ -83,6 +88,12 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     )
     reproduce.add_argument("--no-gif", action="store_true", help="skip the animations (faster)")
     reproduce.add_argument(
+        "--force",
+        action="store_true",
+        help="write into a folder that holds files of its own (by default refused; a folder of an earlier egta "
+        f"reproduce run, with its {MANIFEST}, is cleared of that run's files first)",
+    )
+    reproduce.add_argument(
         "--robots",
         metavar="N[,N...]",
         help="run the team experiment instead: every method on --scenarios M scenarios (default: the domain's, 20 "
@@ -113,7 +124,9 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
     out = prepare_output_folder(args.out)
     make_solver = solver_factory(host, args.solver)
     notes_for_domain(host, name)
+    kept = claim_folder(out, force=args.force)
     experiment.reproduce(make_solver, out, seeds=args.seeds, gif=not args.no_gif, **suite)
+    write_manifest(out, kept, args)
     table = out / "costs.md"
     if table.exists():
         print(table.read_text(encoding="utf-8"))
@@ -141,8 +154,58 @@ def _teams(host: PluginHost, domain: object, name: str, args: argparse.Namespace
     robots = parse_player_counts(args.robots, "--robots")
     out = prepare_output_folder(args.out)
     notes_for_domain(host, name)
+    kept = claim_folder(out, force=args.force)
     domain.reproduce_teams(out, robots=robots, scenarios=args.scenarios, workers=args.workers or default_workers())
+    write_manifest(out, kept, args)
     table = out / "teams.md"
     if table.exists():
         print(table.read_text(encoding="utf-8"))
     return EXIT_OK
+
+
+def _files(folder: Path) -> set[str]:
+    return {str(p.relative_to(folder)) for p in folder.rglob("*") if p.is_file() or p.is_symlink()}
+
+
+def claim_folder(out: Path, *, force: bool) -> set[str]:
+    """Make ``out`` ready for a run, so two runs' files never mix; returns the files that are not the run's.
+
+    A folder of an earlier run (it holds :data:`MANIFEST`) loses that run's files first — a longer run's
+    extra seeds, a GIF the new ``--no-gif`` run would not write; anything else in it stays. A folder with
+    other files is refused (exit 2) unless ``force``, which keeps them and writes beside them.
+    """
+    manifest = out / MANIFEST
+    if manifest.exists():
+        try:
+            owned = json.loads(manifest.read_text(encoding="utf-8"))["files"]
+        except (OSError, ValueError, KeyError, TypeError) as error:
+            raise EgtaError(
+                f"--out {out}: {MANIFEST} cannot be read ({error}); remove the folder or the file"
+            ) from None
+        removed = 0
+        for relative in owned:
+            target = (out / relative).resolve()
+            if out.resolve() in target.parents and (target.is_file() or target.is_symlink()):
+                target.unlink()
+                removed += 1
+        for folder in sorted((p for p in out.rglob("*") if p.is_dir()), key=lambda p: -len(p.parts)):
+            if not any(folder.iterdir()):
+                folder.rmdir()  # what the run's files left empty
+        manifest.unlink()
+        print(f"egta: {out}: removed the {removed} files of the run that wrote it", file=sys.stderr)
+    elif any(out.iterdir()) and not force:
+        raise EgtaError(
+            f"--out {out}: the folder holds files that no egta reproduce run wrote; give an empty or new folder, "
+            "or --force to write beside them"
+        )
+    return _files(out)
+
+
+def write_manifest(out: Path, kept: set[str], args: argparse.Namespace) -> None:
+    """Record the files this run wrote in ``out`` (:data:`MANIFEST`), atomically."""
+    from egta_core.atomic import write_text_atomic
+
+    written = sorted(_files(out) - kept - {MANIFEST})
+    command = ["egta", *sys.argv[1:]] if sys.argv and sys.argv[0].endswith("egta") else ["egta", "reproduce"]
+    record = {"command": command, "files": written}
+    write_text_atomic(out / MANIFEST, json.dumps(record, indent=1) + "\n")

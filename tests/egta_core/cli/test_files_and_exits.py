@@ -376,3 +376,34 @@ def test_a_simulator_returning_costs_of_the_wrong_shape_is_exit_3_naming_it(comm
     last = capsys.readouterr().err.strip().splitlines()[-1]
     assert last.startswith("egta: plugin error: ") and "_TeamCostSteps.advance returned costs of shape (" in last
     assert not (tmp_path / "g.json").exists()  # no game is written from a wrong answer
+
+
+# ------------------------------------------------------------------ egta reproduce into a folder already used
+def test_reproduce_into_its_own_earlier_folder_removes_that_runs_files_and_only_those(tmp_path, with_test_plugins):
+    out = tmp_path / "results"
+    assert cli.main(["reproduce", "one-experiment", "--seeds", "3", "--out", str(out)]) == 0
+    manifest = json.loads((out / "egta-run.json").read_text())
+    assert manifest["files"] == ["costs.md"]
+    # an earlier, longer run's extra files (as if it had written them), and a file of the user's
+    (out / "random-seed19").mkdir()
+    (out / "random-seed19" / "summary.json").write_text("{}")
+    manifest["files"].append("random-seed19/summary.json")
+    (out / "egta-run.json").write_text(json.dumps(manifest))
+    (out / "my-notes.txt").write_text("mine")
+    assert cli.main(["reproduce", "one-experiment", "--seeds", "2", "--out", str(out)]) == 0
+    assert not (out / "random-seed19").exists()  # never two runs' files side by side
+    assert (out / "costs.md").read_text() == "ran with 2 seeds\n"
+    assert (out / "my-notes.txt").read_text() == "mine"  # not the run's: kept, and not claimed
+    assert json.loads((out / "egta-run.json").read_text())["files"] == ["costs.md"]
+
+
+def test_reproduce_into_a_folder_of_other_files_is_refused_unless_forced(tmp_path, with_test_plugins, capsys):
+    out = tmp_path / "mine"
+    out.mkdir()
+    (out / "thesis.tex").write_text("x")
+    assert cli.main(["reproduce", "one-experiment", "--out", str(out)]) == 2
+    assert "--force" in capsys.readouterr().err.strip().splitlines()[-1]
+    assert not (out / "costs.md").exists()
+    assert cli.main(["reproduce", "one-experiment", "--force", "--out", str(out)]) == 0
+    assert (out / "thesis.tex").exists() and (out / "costs.md").exists()
+    assert json.loads((out / "egta-run.json").read_text())["files"] == ["costs.md"]
