@@ -4,8 +4,10 @@ Every check is a plain function that raises :class:`ConformanceError` (an
 ``AssertionError`` and an :class:`~egta_core.errors.EgtaError`) naming the broken rule.
 
 - :func:`check_simulator` runs every simulator check: shapes and dtypes, finite output,
-  determinism, zero steps change nothing, a batch equals the loop of its singles,
-  ``advance(s, r, a + b)`` equals two calls, bad input raises an egtakit error;
+  determinism, zero steps change nothing, a batch equals the loop of its singles (a seeded
+  sample of :data:`SINGLES_SAMPLE` rows; all with ``singles=None``), ``advance(s, r, a + b)``
+  equals two calls, bad input raises an egtakit error, and a noisy simulator's ``sample(seed)``
+  fixes its realization — twice here, in another process, and differently for another seed;
 - :func:`check_solver` runs every solver check on small reference games: the solver's
   attributes, valid mixed profiles (one probability vector per player), the same answer
   for the same seed, ``supports()`` honoured, our own error type for an incomplete game,
@@ -13,7 +15,7 @@ Every check is a plain function that raises :class:`ConformanceError` (an
 - :func:`check_domain` runs every domain check: the required members of
   :class:`~egta_core.contracts.Domain`, a cache key, and each optional member the domain
   has (``version``, ``is_done``, ``planning_defaults``, ``parameter_info``,
-  ``write_episode`` on a short episode, ``evaluator``), then the simulator checks;
+  ``write_episode`` on a short episode, ``evaluator``), after the simulator checks;
 - :func:`parametrize_with_checks` turns a list of solvers, domains or
   :class:`SimulatorCase` objects into a ``pytest.mark.parametrize`` with one test id per
   (plugin, check), as scikit-learn's ``parametrize_with_checks`` does::
@@ -118,11 +120,27 @@ def check_simulator_deterministic(case: SimulatorCase, steps: int = 3) -> None:
         _fail("determinism", "two identical calls gave different results")
 
 
-def check_simulator_batch_equals_singles(case: SimulatorCase, steps: int = 3) -> None:
-    """Each row of a batch equals the same state simulated alone."""
+#: Joint roles :func:`check_simulator_batch_equals_singles` simulates alone by default (a seeded sample of them;
+#: every one with ``singles=None``): with many agents the joint roles are thousands, each one a call.
+SINGLES_SAMPLE = 64
+
+
+def check_simulator_batch_equals_singles(
+    case: SimulatorCase, steps: int = 3, singles: int | None = SINGLES_SAMPLE
+) -> None:
+    """Each row of a batch equals the same state simulated alone.
+
+    The whole batch is every joint role; ``singles`` of its rows (a seeded sample, the first and last always
+    among them) are then simulated one at a time and compared — all of them with ``singles=None``.
+    """
     batch, joints = _joint(case)
     states, costs = case.simulator.advance(batch.copy(), joints.copy(), steps)
-    for row, joint in enumerate(joints):
+    rows = np.arange(len(joints))
+    if singles is not None and len(rows) > singles:
+        inner = np.random.default_rng(0).choice(rows[1:-1], size=max(0, singles - 2), replace=False)
+        rows = np.unique(np.concatenate([[0, len(joints) - 1], inner]))
+    for row in rows:
+        joint = joints[row]
         alone_states, alone_costs = case.simulator.advance(batch[row : row + 1].copy(), joint[None, :].copy(), steps)
         if not (
             np.allclose(alone_states[0], states[row], rtol=1e-12, atol=1e-12)
@@ -164,6 +182,67 @@ def check_simulator_bad_input(case: SimulatorCase) -> None:
     _fail("bad input", "roles of the wrong shape were accepted")
 
 
+def _sampled_run(simulator, seed: int, batch: np.ndarray, joints: np.ndarray, steps: int) -> tuple[np.ndarray, ...]:
+    states, costs = simulator.sample(seed).advance(batch.copy(), joints.copy(), steps)
+    return np.asarray(states, dtype=float), np.asarray(costs, dtype=float)
+
+
+_SUBPROCESS_RUN = """
+import pickle, sys
+from egta_core.testing import _sampled_run
+simulator, seed, batch, joints, steps = pickle.load(sys.stdin.buffer)
+sys.stdout.buffer.write(pickle.dumps(_sampled_run(simulator, seed, batch, joints, steps)))
+"""
+
+
+def check_simulator_samples(case: SimulatorCase, steps: int = 3) -> None:
+    """A noisy simulator's ``sample(seed)`` (:class:`~egta_core.contracts.Stochastic`): a simulator of the same
+    contract; the same seed gives the same numbers — twice here and in another process (a fresh interpreter
+    with another hash seed, so a realization seeded from ``hash(str)`` or global state shows) — and different
+    seeds different numbers. A simulator without ``sample`` passes.
+    """
+    import pickle
+    import subprocess
+    import sys
+
+    from egta_core.contracts import Simulator, Stochastic, implements
+
+    sim = case.simulator
+    if not implements(sim, Stochastic):
+        return
+    players, size = case.simulator.num_players, case.simulator.state_size
+    realization = sim.sample(11)
+    if not implements(realization, Simulator):
+        _fail("sample(seed)", f"sample(11) returned {type(realization).__name__}, not a simulator (advance, ...)")
+    if (realization.num_players, realization.state_size) != (players, size):
+        _fail("sample(seed)", "sample(11) has another num_players or state_size than the simulator")
+    batch, joints = _joint(case)
+    first = _sampled_run(sim, 11, batch, joints, steps)
+    if not all(np.array_equal(a, b) for a, b in zip(first, _sampled_run(sim, 11, batch, joints, steps), strict=True)):
+        _fail("sample(seed)", "sample(11) twice gave different numbers: the seed must fix the realization")
+    if sim.is_stochastic and all(
+        np.array_equal(a, b) for a, b in zip(first, _sampled_run(sim, 12, batch, joints, steps), strict=True)
+    ):
+        _fail("sample(seed)", "sample(11) and sample(12) gave the same numbers although is_stochastic is True")
+    try:
+        payload = pickle.dumps((sim, 11, batch, joints, steps))
+    except Exception as error:
+        _fail("sample(seed)", f"a noisy simulator must pickle (worker processes get it that way): {error}")
+    environment = {**__import__("os").environ, "PYTHONHASHSEED": "12345"}
+    done = subprocess.run(
+        [sys.executable, "-c", _SUBPROCESS_RUN], input=payload, capture_output=True, env=environment, timeout=600
+    )
+    if done.returncode != 0:
+        _fail("sample(seed)", f"sample(11) in another process failed: {done.stderr.decode(errors='replace')[-300:]}")
+    there = pickle.loads(done.stdout)
+    if not all(np.array_equal(a, b) for a, b in zip(first, there, strict=True)):
+        _fail(
+            "sample(seed)",
+            "sample(11) gave other numbers in another process: seed it from the seed alone "
+            "(numpy.random.default_rng(seed)), not from hash() or global state",
+        )
+
+
 SIMULATOR_CHECKS: tuple[Callable[[SimulatorCase], None], ...] = (
     check_simulator_attributes,
     check_simulator_shapes,
@@ -172,6 +251,7 @@ SIMULATOR_CHECKS: tuple[Callable[[SimulatorCase], None], ...] = (
     check_simulator_zero_steps,
     check_simulator_composition,
     check_simulator_bad_input,
+    check_simulator_samples,
 )
 
 
@@ -300,11 +380,12 @@ DOMAIN_CHECKS = (
 
 
 def check_domain(domain) -> None:
-    """Run every domain check, then every simulator check if the domain has a batch simulator."""
-    for check in DOMAIN_CHECKS:
-        check(domain)
+    """Run every simulator check if the domain has a batch simulator, then every domain check (so a
+    simulator's shape bug is reported as such, before the episode check trips over it)."""
     if domain.simulator is not None:
         check_simulator(domain)
+    for check in DOMAIN_CHECKS:
+        check(domain)
 
 
 # --------------------------------------------------------------------- solvers
@@ -488,7 +569,7 @@ def plugin_checks(item) -> list[tuple[str, Callable]]:
         domain_checks = [] if isinstance(item, SimulatorCase) else [(c.__name__, c) for c in DOMAIN_CHECKS]
         if isinstance(item, SimulatorCase) or item.simulator is not None:
             _simulator_case(item)  # fail early if the item cannot be checked
-            return domain_checks + [(c.__name__, bind(c)) for c in SIMULATOR_CHECKS]
+            return [(c.__name__, bind(c)) for c in SIMULATOR_CHECKS] + domain_checks
         return domain_checks
     if hasattr(item, "solve") and hasattr(item, "supports"):
         return [(c.__name__, c) for c in SOLVER_CHECKS]

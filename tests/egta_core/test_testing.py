@@ -112,3 +112,89 @@ def test_a_random_solver_without_seed_fails_determinism():
 def test_each_check_has_its_own_name_for_the_test_ids():
     names = [name for name, _ in plugin_checks(UniformSolver())]
     assert "check_solver_valid_profiles" in names and len(set(names)) == len(names)
+
+
+# ------------------------------------------------------------------ sample(seed) and bounded checks
+class Jitter(Counter):
+    """A noisy counter: ``sample(seed)`` scales every cost by a factor drawn from the seed."""
+
+    is_stochastic = True
+
+    def __init__(self, scale: float = 1.0):
+        super().__init__()
+        self.scale = scale
+
+    def advance(self, states, roles, steps):
+        new, costs = super().advance(states, roles, steps)
+        return new, costs * self.scale
+
+    def sample(self, seed):
+        return type(self)(1.0 + np.random.default_rng(seed).random())
+
+
+class IgnoresItsSeed(Jitter):
+    def sample(self, seed):
+        return type(self)(1.0 + np.random.default_rng().random())  # a fresh realization every call
+
+
+class SeededFromHash(Jitter):
+    def sample(self, seed):
+        return type(self)(1.0 + (hash(f"noise-{seed}") % 1000) / 1000)  # stable in one process only
+
+
+class SamplesAnotherThing(Jitter):
+    def sample(self, seed):
+        return {"seed": seed}
+
+
+def test_a_noisy_simulator_whose_sample_is_seeded_passes():
+    check_simulator(Jitter(), np.zeros(3), [2, 3])
+
+
+@pytest.mark.parametrize(
+    ("simulator", "message"),
+    [
+        (IgnoresItsSeed, "twice gave different numbers"),
+        (SeededFromHash, "other numbers in another process"),
+        (SamplesAnotherThing, "returned dict, not a simulator"),
+    ],
+    ids=["ignores its seed", "seeded from hash(str)", "returns another class"],
+)
+def test_a_sample_that_does_not_fix_its_realization_fails(simulator, message):
+    with pytest.raises(SimulatorCheckError, match=message):
+        check_simulator(simulator(), np.zeros(3), [2, 3])
+
+
+def test_batch_equals_singles_simulates_a_bounded_sample_of_rows_alone_unless_asked_for_all():
+    from egta_core.testing import SINGLES_SAMPLE, SimulatorCase, check_simulator_batch_equals_singles
+
+    case = SimulatorCase(Counter(), np.zeros(3), [10, 10])  # 100 joint roles
+    check_simulator_batch_equals_singles(case)
+    assert case.simulator.calls == 1 + SINGLES_SAMPLE
+    everything = SimulatorCase(Counter(), np.zeros(3), [10, 10])
+    check_simulator_batch_equals_singles(everything, singles=None)
+    assert everything.simulator.calls == 1 + 100
+
+
+def test_check_domain_runs_the_simulator_checks_before_the_episode_check():
+    from egta_core.testing import check_domain
+
+    class Broken(CollaborativeTransport):
+        pass
+
+    domain = Broken()
+
+    class TeamCosts:
+        def __init__(self, inner):
+            self.inner = inner
+
+        def __getattr__(self, name):
+            return getattr(self.inner, name)
+
+        def advance(self, states, roles, steps):
+            new, costs = self.inner.advance(states, roles, steps)
+            return new, costs.sum(axis=1)
+
+    domain.simulator = TeamCosts(domain.simulator)
+    with pytest.raises(SimulatorCheckError, match="costs of shape"):
+        check_domain(domain)
