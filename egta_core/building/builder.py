@@ -187,6 +187,8 @@ def plan_units(leaves: np.ndarray, n_joint: int, k: int, unit_size: int) -> list
     if len(leaves) == 0:
         return []
     unit_size = max(1, int(unit_size))
+    if len(leaves) <= unit_size:  # one unit (a replan's whole tree): nothing to cut
+        return [leaves]
     depth = 0
     while depth < k and n_joint ** (k - depth) > unit_size:
         depth += 1
@@ -322,7 +324,9 @@ def evaluate_profiles(
     sorted_leaves = leaves if is_sorted else leaves[order]
     if not is_sorted and len(leaves) > 1 and not (sorted_leaves[1:] > sorted_leaves[:-1]).all():
         raise EgtaError("evaluate_profiles needs distinct profiles (a leaf is given twice)")
-    schedules = schedules_of(sorted_leaves, sizes, k)
+    every = is_sorted and len(leaves) == math.prod(sizes) ** k and (not len(leaves) or leaves[-1] == len(leaves) - 1)
+    # the schedules are for the cache and the failure labels: a full build's come from a table made once
+    schedules = role_schedules(sizes, k) if every else schedules_of(sorted_leaves, sizes, k)
     costs = np.full((len(leaves), len(sizes)), np.nan)  # in sorted order until the end
     report = BuildReport(total=len(leaves))
     missing = np.ones(len(leaves), dtype=bool)
