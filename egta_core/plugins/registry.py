@@ -19,6 +19,8 @@ from egta_core.errors import DuplicateNameError, EgtaError, PluginBugError, Unkn
 from egta_core.plugins.hookspecs import hookimpl
 from egta_core.plugins.options import check_options
 
+#: Names no plugin may register: they mean something on the command line.
+RESERVED_NAMES = frozenset({"all"})
 _NAME = re.compile(r"^[a-z0-9][a-z0-9._-]*$")
 
 
@@ -85,6 +87,8 @@ class Registry:
         """
         if not isinstance(name, str) or not _NAME.match(name):
             raise EgtaError(f"invalid {self.kind} name {name!r}: use lower case letters, digits, '-', '_' and '.'")
+        if name in RESERVED_NAMES:
+            raise EgtaError(f"{self.kind} name {name!r} is reserved (egta solve --solver all runs every solver)")
         if not callable(factory) and not (isinstance(factory, str) and ":" in factory):
             raise EgtaError(f"{self.kind} {name!r}: factory must be a callable or a 'module:attr' string")
         unknown = sorted(set(metadata) - self.metadata_keys)

@@ -19,6 +19,7 @@ least ``t + 256``) to follow, so a start that cycles does not hold the rest to
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from typing import Any
@@ -51,6 +52,29 @@ def batch_deviations(game: MetaGame | RoleSymmetricGame) -> Callable[[list[np.nd
         return game.deviation_costs_batch
     costs = np.ascontiguousarray(game.costs)
     return lambda batch: deviation_costs(costs, batch)
+
+
+#: The most starts an iterative solver runs side by side (each holds one profile per player: memory grows with it).
+MAX_STARTS = 100_000
+
+
+def _whole(name: str, value: object, minimum: int, maximum: int | None = None) -> int:
+    """``value`` as an int in ``[minimum, maximum]``; a ``ValueError`` naming the option otherwise."""
+    if isinstance(value, bool) or not isinstance(value, int | np.integer):
+        raise ValueError(f"{name} must be a whole number, got {value!r}")
+    if value < minimum or (maximum is not None and value > maximum):
+        bound = f"at least {minimum}" if maximum is None else f"between {minimum} and {maximum:,}"
+        raise ValueError(f"{name} must be {bound}, got {value!r}")
+    return int(value)
+
+
+def _number(name: str, value: object, *, strictly: bool) -> float:
+    """``value`` as a finite float ``> 0`` (``strictly``) or ``>= 0``; a ``ValueError`` naming the option otherwise."""
+    if isinstance(value, bool) or not isinstance(value, int | float | np.floating | np.integer):
+        raise ValueError(f"{name} must be a number, got {value!r}")
+    if not math.isfinite(value) or value < 0 or (strictly and value == 0):
+        raise ValueError(f"{name} must be a finite number {'> 0' if strictly else '>= 0'}, got {value!r}")
+    return float(value)
 
 
 class IterativeSolver:
@@ -90,16 +114,13 @@ class IterativeSolver:
         stall_iterations: int | None = None,
         uniform_start: bool = True,
     ) -> None:
-        if max_iterations < 1:
-            raise ValueError("max_iterations must be at least 1")
-        if starts < 1:
-            raise ValueError("starts must be at least 1")
-        self.max_iterations = max_iterations
-        self.tolerance = tolerance
-        self.starts = starts
-        self.check_every = max(1, check_every)
-        self.patience = patience
-        self.stall_iterations = self.default_stall_iterations if stall_iterations is None else stall_iterations
+        self.max_iterations = _whole("max_iterations", max_iterations, 1)
+        self.tolerance = _number("tolerance", tolerance, strictly=False)
+        self.starts = _whole("starts", starts, 1, MAX_STARTS)
+        self.check_every = _whole("check_every", check_every, 1)
+        self.patience = _number("patience", patience, strictly=True)
+        stall = self.default_stall_iterations if stall_iterations is None else stall_iterations
+        self.stall_iterations = _whole("stall_iterations", stall, 1)
         self.uniform_start = uniform_start
 
     def supports(self, game: MetaGame) -> bool:

@@ -7,10 +7,13 @@ prepared, timed, stopped and judged (:func:`egta_core.solving.judging.judge`) th
 
 from __future__ import annotations
 
+import math
 import multiprocessing
 import time
 import traceback
 from collections.abc import Sequence
+
+import numpy as np
 
 from egta_core.contracts import Preparable, PreparesForGame, SolutionConcept, SolvesRoleSymmetric, implements
 from egta_core.errors import EgtaError
@@ -115,6 +118,7 @@ def run_solver(
     -------
     SolverResult
     """
+    check_run_options(seed=seed, time_limit=time_limit, tolerance=tolerance)
     concept = solution_concept(solver)
     refused = preflight(solver, game, concept, full_game)
     if refused is not None:
@@ -156,6 +160,28 @@ def run_solver(
         bootstrap=bootstrap,
         confidence=confidence,
     )
+
+
+def check_run_options(*, seed: object, time_limit: object, tolerance: object) -> None:
+    """The options every run takes, checked in the one place the CLI and the Python API share: a whole ``seed``
+    ``>= 0``, a finite ``time_limit > 0`` (or None), a finite ``tolerance >= 0``; an :class:`EgtaError` naming
+    the option otherwise (a NaN time limit had meant no limit at all)."""
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise EgtaError(f"seed must be a whole number >= 0, got {seed!r}")
+    if time_limit is not None and (
+        isinstance(time_limit, bool)
+        or not isinstance(time_limit, int | float | np.floating | np.integer)
+        or not math.isfinite(time_limit)
+        or time_limit <= 0
+    ):
+        raise EgtaError(f"time_limit must be a finite number of seconds > 0 (or None), got {time_limit!r}")
+    if (
+        isinstance(tolerance, bool)
+        or not isinstance(tolerance, int | float | np.floating | np.integer)
+        or not math.isfinite(tolerance)
+        or tolerance < 0
+    ):
+        raise EgtaError(f"tolerance must be a finite number >= 0, got {tolerance!r}")
 
 
 def preflight(

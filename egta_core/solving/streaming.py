@@ -15,7 +15,7 @@ from egta_core.games.role_symmetric import RoleSymmetricGame
 from egta_core.solving.contract import DEDUPLICATION_DISTANCE, EQUILIBRIUM_TOLERANCE, Solver, Status
 from egta_core.solving.judging import deduplicate, failed_result, judge, solution_concept
 from egta_core.solving.results import Equilibrium, SolverResult
-from egta_core.solving.running import preflight, prepare, run_solver
+from egta_core.solving.running import check_run_options, preflight, prepare, run_solver
 
 
 class SolverStream:
@@ -59,6 +59,7 @@ class SolverStream:
         full_game: RoleSymmetricGame | None = None,
         bootstrap: int | None = None,
     ) -> None:
+        check_run_options(seed=seed, time_limit=time_limit, tolerance=tolerance)
         self.solver, self.game = solver, game
         self.seed, self.time_limit, self.tolerance = seed, time_limit, tolerance
         self.full_game, self.bootstrap = full_game, bootstrap

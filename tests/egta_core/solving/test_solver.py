@@ -4,6 +4,7 @@ import time
 import numpy as np
 import pytest
 
+from egta_core.errors import EgtaError
 from egta_core.games.metagame import MetaGame
 from egta_core.solving import Equilibrium, SolverOutput, deduplicate, run_solver, run_solvers, score_profile
 from tests.conftest import matching_pennies, prisoners_dilemma
@@ -270,3 +271,50 @@ def test_scored_answers_are_ordinary_equilibria(pd_game):
     assert dataclasses.replace(answer, full_regret=1.0).full_regret == 1.0
     with pytest.raises(dataclasses.FrozenInstanceError):
         answer.regret = 1.0  # type: ignore[misc]
+
+
+# ------------------------------------------------------------ options checked in the one place both front ends share
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        ({"tolerance": float("nan")}, "tolerance must be a finite number >= 0"),
+        ({"tolerance": -1.0}, "tolerance must be a finite number >= 0"),
+        ({"time_limit": float("nan")}, "time_limit must be a finite number of seconds > 0"),
+        ({"time_limit": 0}, "time_limit must be a finite number of seconds > 0"),
+        ({"seed": 1.5}, "seed must be a whole number >= 0"),
+        ({"seed": True}, "seed must be a whole number >= 0"),
+    ],
+)
+def test_the_python_api_refuses_what_the_command_line_refuses(options, message):
+    from egta_core import compare, solve
+
+    with pytest.raises(EgtaError, match=message):
+        solve(prisoners_dilemma(), "pure-equilibria", **options)
+    with pytest.raises(EgtaError, match=message):
+        compare(prisoners_dilemma(), ["pure-equilibria"], **options)
+
+
+@pytest.mark.parametrize(
+    ("option", "value"),
+    [
+        ("tolerance", -1.0),
+        ("tolerance", float("inf")),
+        ("patience", -1.0),
+        ("stall_iterations", float("nan")),
+        ("check_every", -5),
+        ("starts", 1_000_000_000),
+        ("max_iterations", 2.5),
+    ],
+)
+def test_an_iterative_solvers_bad_option_is_the_users_error_naming_it(option, value):
+    from egta_core.plugins.host import load_plugins
+
+    with pytest.raises(EgtaError, match=option):
+        load_plugins().solver("replicator-dynamics", **{option: value})
+
+
+def test_no_plugin_may_register_a_solver_named_all():
+    from egta_core.plugins.registry import SolverRegistry
+
+    with pytest.raises(EgtaError, match="reserved"):
+        SolverRegistry().add("all", FixedAnswer)
