@@ -594,6 +594,9 @@ def build_domain_game(
     state = domain.initial_state() if state is None else np.asarray(state, dtype=float)
     if samples < 1:
         raise EgtaError(f"samples must be at least 1, got {samples}")
+    profiles = math.prod(len(r) for r in domain.roles) ** k
+    # every sample is a build of its own: refuse the whole before the first one starts
+    check_build_size(profiles, len(domain.roles), k, force=force, samples=samples)
     source = domain_source(domain)
     if samples > 1 or (implements(source, Stochastic) and source.is_stochastic):
         # a noisy simulator is always built from seeded realizations (never the world's own noise)

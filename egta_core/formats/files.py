@@ -16,6 +16,8 @@ def read_utf8(path: str | Path, *, byte_order_mark: bool = False) -> str:
     :class:`GameFormatError` naming the file if it is unreadable or not UTF-8. ``byte_order_mark``: drop a
     leading UTF-8 BOM (spreadsheets write one before CSV)."""
     path = Path(path)
+    if path.exists() and not path.is_file():  # a FIFO or /dev/zero would be read for ever
+        raise GameFormatError("not a regular file (a folder, a pipe or a device)", source=str(path))
     try:
         with open(path, encoding="utf-8-sig" if byte_order_mark else "utf-8", newline="") as stream:
             return stream.read()

@@ -59,12 +59,15 @@ def check_game_size(strategy_counts: Sequence[int], *, source: str) -> None:
         )
 
 
-def check_build_size(profiles: int, players: int, k: int, *, force: bool = False) -> None:
-    """Refuse a build of more profiles than the limit unless ``force`` (estimated memory in the message)."""
+def check_build_size(profiles: int, players: int, k: int, *, force: bool = False, samples: int = 1) -> None:
+    """Refuse a build of more simulated profiles (profiles x samples) than the limit unless ``force``
+    (estimated memory in the message)."""
     limit = _limit(PROFILES_VARIABLE, MAX_BUILD_PROFILES)
-    if profiles > limit and not force:
-        memory = profiles * (k * players + 3 * 8 * players)  # schedules, costs, tensor
+    total = profiles * samples
+    if total > limit and not force:
+        memory = total * (k * players + 3 * 8 * players)  # schedules, costs, tensor
+        what = f"k={k} gives {profiles:,} profiles" + (f" x {samples:,} samples = {total:,}" if samples > 1 else "")
         raise EgtaError(
-            f"k={k} gives {profiles:,} profiles (about {memory / 2**30:,.1f} GiB to build), above the limit of "
-            f"{limit:,}; use a smaller --k, or --force (or {PROFILES_VARIABLE}) to go past it"
+            f"{what} (about {memory / 2**30:,.1f} GiB to build), above the limit of {limit:,}; use a smaller --k"
+            f"{' or fewer --samples' if samples > 1 else ''}, or --force (or {PROFILES_VARIABLE}) to go past it"
         )

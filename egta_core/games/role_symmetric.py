@@ -72,12 +72,12 @@ def count_profiles(players: Sequence[int], strategies: Sequence[int]) -> np.ndar
     Roles vary slowest-first (the last role fastest); within a role, lexicographically
     descending. This is the canonical row order of :class:`RoleSymmetricGame`.
     """
-    per_role = [_compositions(int(n), int(s)) for n, s in zip(players, strategies, strict=True)]
-    total = math.prod(len(t) for t in per_role)
-    if total > MAX_COUNT_PROFILES:
+    total = math.prod(num_count_profiles(int(n), int(s)) for n, s in zip(players, strategies, strict=True))
+    if total > MAX_COUNT_PROFILES:  # counted before any profile is made: 10^9 players is a number, not a list
         raise InvalidProfileError(
             f"{total:,} count profiles is more than egtakit holds densely ({MAX_COUNT_PROFILES:,})"
         )
+    per_role = [_compositions(int(n), int(s)) for n, s in zip(players, strategies, strict=True)]
     grids = np.meshgrid(*[np.arange(len(t)) for t in per_role], indexing="ij")
     index = [g.reshape(-1) for g in grids]
     return np.concatenate([t[i] for t, i in zip(per_role, index, strict=True)], axis=1)

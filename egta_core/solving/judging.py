@@ -626,6 +626,10 @@ def judge(
     return result
 
 
+#: The most memory the bootstrap's resampled means may take.
+MAX_BOOTSTRAP_BYTES = 2 * 2**30
+
+
 def _add_confidence(
     result: SolverResult, game: MetaGame, *, seed: int, bootstrap: int | None, confidence: float
 ) -> None:
@@ -635,6 +639,12 @@ def _add_confidence(
     if not 0 < confidence < 1:
         raise EgtaError(f"confidence must be strictly between 0 and 1, got {confidence!r}")
     draws = DEFAULT_BOOTSTRAP if bootstrap is None else int(bootstrap)
+    memory = draws * game.num_profiles * game.num_players * 8  # the resampled means, allocated at once
+    if memory > MAX_BOOTSTRAP_BYTES:
+        raise EgtaError(
+            f"bootstrap: {draws:,} resamples of {game.num_profiles:,} profiles need {memory / 2**30:,.1f} GiB "
+            f"(at most {MAX_BOOTSTRAP_BYTES / 2**30:g} GiB); use fewer (--bootstrap B, default {DEFAULT_BOOTSTRAP})"
+        )
     epsilon = hoeffding_epsilon(game, confidence=confidence)
     scored = []
     for e in result.equilibria:
