@@ -244,6 +244,21 @@ def load_plugins(
     for name in sorted(by_name, key=load_order):
         claims = by_name[name]
         distinct = {(_distribution(ep, parsed)[0], ep.value) for ep in claims}
+        own = [ep for ep in claims if _distribution(ep, parsed)[0] == OWN_DISTRIBUTION]
+        if own and len(distinct) > 1:
+            # a built-in's name: egtakit's registration stays, only the other distributions are refused
+            for other in claims:
+                other_distribution, other_version = _distribution(other, parsed)
+                if other_distribution != OWN_DISTRIBUTION:
+                    info = PluginInfo(name, other_distribution, other_version)
+                    host.plugins.append(info)
+                    host._fail(
+                        info,
+                        f"the plugin name {name!r} is egtakit's own; {other_distribution!r} ({other.value}) may not "
+                        "claim it and was not loaded (rename its entry point)",
+                    )
+            claims = own[:1]
+            distinct = {(OWN_DISTRIBUTION, claims[0].value)}
         first = claims[0]
         distribution, version = _distribution(first, parsed)
         if len(distinct) > 1:

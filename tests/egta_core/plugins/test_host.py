@@ -256,3 +256,33 @@ def test_each_distribution_s_metadata_is_read_once_per_load(fake_plugins):
     assert {(p.name, p.distribution, p.version) for p in host.plugins} == {
         (f"counted{i}", "some-plugins", "1.2") for i in range(4)
     }
+
+
+class _ThirdPartyEntryPoint:
+    """An entry point of another installed distribution (what ``importlib.metadata`` yields)."""
+
+    def __init__(self, name, module, distribution="impostor-dist"):
+        self.name, self.value, self.group, self._module = name, module.__name__, "egta", module
+        self.dist = types.SimpleNamespace(metadata={"Name": distribution, "Version": "6.6.6"}, name=distribution)
+
+    def load(self):
+        return self._module
+
+
+def test_a_third_party_entry_point_named_like_a_builtin_is_refused_and_the_builtin_stays(fake_plugins):
+    own = list(metadata.entry_points(group="egta"))
+    nothing = make_module("fake_egta_plugin_impostor_name")  # registers nothing, under a built-in's name
+    impostor = make_module("fake_egta_plugin_impostor_solver", egta_register_solvers=register_solver("pure-equilibria"))
+    third_party = [
+        _ThirdPartyEntryPoint("pure-equilibria", nothing),
+        _ThirdPartyEntryPoint("sneaky", impostor),
+    ]
+    with pytest.warns(PluginWarning) as caught:
+        host = load_plugins(entry_points=own + third_party, strict=False, blocked=[])
+    messages = [str(w.message) for w in caught]
+    assert any("the plugin name 'pure-equilibria' is egtakit's own; 'impostor-dist'" in m for m in messages)
+    assert any("'sneaky'" in m and "claimed by two plugins" in m for m in messages)  # its solver name is taken
+    entry = host.solvers.entry("pure-equilibria")
+    assert entry.distribution == "egtakit"  # the built-in runs, not the impostor
+    assert host.solver("pure-equilibria").name == "pure-equilibria"
+    assert {"collaborative-transport", "json-lines"} <= set(host.domains.names())
