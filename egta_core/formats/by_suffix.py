@@ -10,34 +10,17 @@ from egta_core.atomic import write_text_atomic
 from egta_core.errors import GameFormatError
 from egta_core.formats.files import SUFFIXES, read_utf8
 from egta_core.formats.gameanalysis_json import dumps_gameanalysis, game_from_gameanalysis, is_gameanalysis
-from egta_core.formats.json_file import dumps_json, game_from_dict, parse_json, read_json
-from egta_core.formats.nfg import dumps_nfg, loads_nfg, read_nfg
+from egta_core.formats.json_file import dumps_json, game_from_dict, parse_json
+from egta_core.formats.nfg import dumps_nfg, read_nfg
 from egta_core.formats.rs_table import dumps_rs_csv, is_role_symmetric_header, loads_rs_csv
-from egta_core.formats.table import dumps_csv, from_dataframe, loads_csv, read_csv, to_dataframe
+from egta_core.formats.table import dumps_csv, loads_csv
 from egta_core.games.metagame import MetaGame
 from egta_core.games.role_symmetric import RoleSymmetricGame
 
 #: Either kind of game a file can hold.
 AnyGame = MetaGame | RoleSymmetricGame
 
-__all__ = [
-    "SUFFIXES",
-    "AnyGame",
-    "dumps_csv",
-    "dumps_json",
-    "dumps_nfg",
-    "from_dataframe",
-    "load_game",
-    "loads_csv",
-    "loads_json",
-    "loads_nfg",
-    "loads_rs_csv",
-    "read_csv",
-    "read_json",
-    "read_nfg",
-    "save_game",
-    "to_dataframe",
-]
+__all__ = ["AnyGame", "load_game", "loads_json", "nfg_comment", "save_game"]
 
 
 def _suffix(path: Path) -> str:
