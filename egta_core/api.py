@@ -203,8 +203,13 @@ def run_many(
     full_game: RoleSymmetricGame | None = None,
     bootstrap: int | None = None,
     on_answer: Callable[[str, Equilibrium, float], None] | None = None,
+    on_progress: Callable[[str, str, str], None] | None = None,
 ) -> list[SolverResult]:
     """Run each solver once (a repeated name runs once); ``None``: every installed solver that supports the game.
+
+    With ``on_progress``, ``on_progress(event, solver name, detail)`` is called for each solver left out
+    because it does not take the game (``"skipped"``, its requirement: a missing package says how to install
+    it), before each solver runs (``"start"``, ``"3 of 12"``) and after (``"done"``, its status and seconds).
 
     With ``on_answer``, each answer is passed to ``on_answer(solver name, equilibrium, seconds since that
     solver started)`` as soon as it is found (:func:`~egta_core.solving.stream_solver`): while the solver
@@ -213,7 +218,11 @@ def run_many(
     host = host or default_host()
     game.require_complete("solving")
     if solvers is None:
-        chosen: list[Solver] = [s for s in (host.solver(e.name) for e in host.solvers) if _accepts(s, game)]
+        installed = [host.solver(e.name) for e in host.solvers]
+        chosen: list[Solver] = [s for s in installed if _accepts(s, game)]
+        for solver in installed:
+            if on_progress is not None and solver not in chosen:
+                on_progress("skipped", solver.name, solver.requirement)
         if not chosen:
             raise EgtaError("no installed solver supports this game (see 'egta solvers')")
     else:
@@ -224,23 +233,29 @@ def run_many(
                 continue
             seen.add(key)
             chosen.append(_solver(item, {}, host))
-    if on_answer is None:
-        return [
-            run_solver(
+    results = []
+    for position, s in enumerate(chosen, start=1):
+        if on_progress is not None:
+            on_progress("start", s.name, f"{position} of {len(chosen)}")
+        if on_answer is None:
+            result = run_solver(
                 s, game, seed=seed, time_limit=time_limit, tolerance=tolerance, full_game=full_game, bootstrap=bootstrap
             )
-            for s in chosen
-        ]
-    results = []
-    for s in chosen:
-        stream = stream_solver(
-            s, game, seed=seed, time_limit=time_limit, tolerance=tolerance, full_game=full_game, bootstrap=bootstrap
-        )
-        started = time.perf_counter()
-        for equilibrium in stream:
-            on_answer(s.name, equilibrium, time.perf_counter() - started)
-        assert stream.result is not None  # set when the iteration ends
-        results.append(stream.result)
+        else:
+            stream = stream_solver(
+                s, game, seed=seed, time_limit=time_limit, tolerance=tolerance, full_game=full_game, bootstrap=bootstrap
+            )
+            started = time.perf_counter()
+            for equilibrium in stream:
+                on_answer(s.name, equilibrium, time.perf_counter() - started)
+            assert stream.result is not None  # set when the iteration ends
+            result = stream.result
+        if on_progress is not None:
+            count = len(result.equilibria)
+            on_progress(
+                "done", s.name, f"{result.status}, {count} answer{'' if count == 1 else 's'}, {result.seconds:.2f} s"
+            )
+        results.append(result)
     return results
 
 

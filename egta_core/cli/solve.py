@@ -134,6 +134,7 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
         full_game=full_game,
         bootstrap=args.bootstrap,
         on_answer=_answer_printer(game) if args.stream else None,
+        on_progress=_progress if solvers is None else None,  # --solver all: which run, which are left out
     )
     status = EXIT_OK if any(r.equilibria for r in results) else EXIT_INCOMPLETE
     if args.format == "json":
@@ -150,6 +151,16 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
     if status != EXIT_OK:
         print("egta: no solver produced a profile (see the status and notes above)", file=sys.stderr)
     return status
+
+
+def _progress(event: str, solver: str, detail: str) -> None:
+    """``egta solve --solver all``: one stderr line per solver left out (and why), started and finished."""
+    if event == "skipped":
+        print(f"skipped {solver}: it needs {detail}", file=sys.stderr, flush=True)
+    elif event == "start":
+        print(f"running {solver} ({detail}) ...", file=sys.stderr, flush=True)
+    else:
+        print(f"  {solver}: {detail}", file=sys.stderr, flush=True)
 
 
 def _answer_printer(game: AnyGame) -> Callable[[str, Any, float], None]:

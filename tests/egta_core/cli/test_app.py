@@ -235,3 +235,20 @@ def test_solve_stream_prints_each_answer_as_found_and_keeps_stdout_as_it_is():
     assert [r["solver"] for r in results] == [r["solver"] for r in json.loads(plain.stdout)["results"]]
     assert any(line.startswith("found vertex-enumeration #3 after ") and "max regret" in line for line in found)
     assert "--stream" in run("solve", "--help").stdout
+
+
+def test_solver_all_says_which_solver_runs_and_which_are_left_out_and_why(tmp_path):
+    from egta_core.plugins.host import load_plugins
+
+    path = tmp_path / "pd.csv"
+    save_game(prisoners_dilemma(), path)
+    completed = run("solve", str(path), "--solver", "all", "--time-limit", "5")
+    lines = completed.stderr.splitlines()
+    ran = [line.split()[1] for line in lines if line.startswith("running ")]
+    skipped = [line.split()[1].rstrip(":") for line in lines if line.startswith("skipped ")]
+    assert sorted(ran + skipped) == sorted(load_plugins().solvers.names())  # every installed solver accounted for
+    assert all(
+        f"({k} of {len(ran)})" in line for k, line in enumerate((x for x in lines if x.startswith("running ")), 1)
+    )
+    assert all(": it needs " in line for line in lines if line.startswith("skipped "))
+    assert len([line for line in lines if line.startswith("  ") and " s" in line]) == len(ran)  # each one's verdict
