@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from egta_core.games.metagame import DEFAULT_TOLERANCE, MetaGame
+from egta_core.plugins.options import check_options
 from egta_core.solving.contract import SolverOutput
 
 from .pure_equilibria import PureEquilibria
@@ -31,6 +32,7 @@ class PureThenReplicator:
 
     def __init__(self, **replicator_parameters) -> None:
         self.pure = PureEquilibria()
+        check_options("solver", self.name, ReplicatorDynamics, replicator_parameters)  # it passes them on
         self.replicator = ReplicatorDynamics(**replicator_parameters)
 
     def supports(self, game: MetaGame) -> bool:

@@ -29,6 +29,7 @@ import numpy as np
 
 from egta_core.errors import EgtaError
 from egta_core.games.metagame import MetaGame, deviation_costs, pair_costs
+from egta_core.plugins.options import check_options
 from egta_core.solving.contract import SolverOutput
 
 from .replicator_dynamics import ReplicatorDynamics
@@ -105,6 +106,7 @@ class ReplicatorNewton:
         self.support = float(support)
         self.max_iterations = int(max_iterations)
         self.every = int(every)
+        check_options("solver", self.name, ReplicatorDynamics, replicator)  # the options it passes on
         self.dynamics = ReplicatorDynamics(starts=starts, **replicator)
 
     def supports(self, game: MetaGame) -> bool:

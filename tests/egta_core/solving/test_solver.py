@@ -318,3 +318,13 @@ def test_no_plugin_may_register_a_solver_named_all():
 
     with pytest.raises(EgtaError, match="reserved"):
         SolverRegistry().add("all", FixedAnswer)
+
+
+@pytest.mark.parametrize("name", ["replicator-newton", "pure-then-replicator"])
+def test_an_unknown_option_a_solver_passes_on_is_the_users_error_not_a_plugin_bug(name):
+    from egta_core.errors import UnknownNameError
+    from egta_core.plugins.host import load_plugins
+
+    with pytest.raises(UnknownNameError, match="'toleranc'; did you mean 'tolerance'"):
+        load_plugins().solver(name, toleranc=1e-6)
+    assert load_plugins().solver(name, tolerance=1e-6) is not None  # a real option still passes through
