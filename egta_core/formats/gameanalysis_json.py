@@ -96,6 +96,11 @@ def game_from_gameanalysis(data: Any, *, source: str = "<json>") -> RoleSymmetri
                     raise GameFormatError(f"{where}: role {role!r} has no strategy {label!r}", source=source)
                 if isinstance(count, bool) or not isinstance(count, int) or count < 0:
                     raise GameFormatError(f"{where}: count {count!r} of {label!r} is not a whole number", source=source)
+                if count > players[role]:
+                    raise GameFormatError(
+                        f"{where}: role {role!r} has {players[role]} players, the counts give {_short(count)}",
+                        source=source,
+                    )
                 index = column[role, label]
                 if counts[k, index]:
                     raise GameFormatError(f"{where}: strategy {label!r} is listed twice", source=source)
@@ -111,16 +116,36 @@ def game_from_gameanalysis(data: Any, *, source: str = "<json>") -> RoleSymmetri
 
 
 def _payoff(value: Any, *, where: str, source: str) -> float:
-    if isinstance(value, list):  # a sample game: the mean of the samples
+    if isinstance(value, list):  # a sample game: the mean of a flat list of samples
         if not value:
             raise GameFormatError(f"{where}: no payoff samples", source=source)
-        samples = [_payoff(v, where=where, source=source) for v in value]
-        return float(np.mean(samples))
+        for sample in value:
+            if isinstance(sample, list) or sample is None:
+                raise GameFormatError(
+                    f"{where}: payoff sample {_short(sample)} is not a number (samples are a flat list of numbers)",
+                    source=source,
+                )
+        return float(np.mean([_number(v, where=where, source=source) for v in value]))
     if value is None:
         return math.nan
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        raise GameFormatError(f"{where}: payoff {value!r} is not a finite number", source=source)
+    return _number(value, where=where, source=source)
+
+
+def _number(value: Any, *, where: str, source: str) -> float:
+    finite = False
+    if not isinstance(value, bool) and isinstance(value, int | float):
+        try:
+            finite = math.isfinite(float(value))
+        except OverflowError:
+            finite = False
+    if not finite:
+        raise GameFormatError(f"{where}: payoff {_short(value)} is not a finite number", source=source)
     return float(value)
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
 
 
 def game_to_gameanalysis(game: RoleSymmetricGame) -> dict[str, Any]:

@@ -24,6 +24,7 @@ A sampled game (:attr:`MetaGame.samples`) adds ``"samples": {"profiles": [[s1, .
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Any
 
@@ -118,13 +119,7 @@ def game_from_dict(data: Any, *, source: str = "<json>") -> MetaGame:
             sampled = data["samples"]
             if not isinstance(sampled, dict) or set(sampled) != {"profiles", "costs"}:
                 raise GameFormatError("'samples' must hold 'profiles' and 'costs'", source=source)
-            try:
-                rows = np.array(sampled["profiles"], dtype=np.int64).reshape(-1, len(players))
-                values = np.array(sampled["costs"], dtype=float).reshape(-1, len(players))
-            except (ValueError, TypeError):
-                raise GameFormatError(
-                    "'samples' must be lists of N strategy indices and N costs", source=source
-                ) from None
+            rows, values = _sample_rows(sampled["profiles"], sampled["costs"], costs.shape[:-1], source=source)
             game = MetaGame.from_samples(
                 costs.shape[:-1], rows, values, strategies, players, str(data.get("title", ""))
             )
@@ -138,6 +133,48 @@ def game_from_dict(data: Any, *, source: str = "<json>") -> MetaGame:
         raise GameFormatError(str(error), source=source) from None
 
 
+def _sample_rows(profiles: Any, costs: Any, shape: tuple[int, ...], *, source: str) -> tuple[np.ndarray, np.ndarray]:
+    """Validate ``samples``' lists cell by cell: whole indices in range, finite numeric costs.
+
+    ``np.array`` alone would read 0.9 as strategy 0, ``true`` as 1 and ``"3"`` as a cost.
+    """
+    n = len(shape)
+    if not isinstance(profiles, list) or not isinstance(costs, list) or len(profiles) != len(costs):
+        raise GameFormatError(
+            "'samples' must hold two lists of equal length: 'profiles' (N strategy indices each) and "
+            "'costs' (N costs each)",
+            source=source,
+        )
+    for k, (profile, cost) in enumerate(zip(profiles, costs, strict=True)):
+        where = f"samples[{k}]"
+        if not isinstance(profile, list) or len(profile) != n:
+            raise GameFormatError(f"{where}: profile {profile!r} is not a list of {n} strategy indices", source=source)
+        for player, index in enumerate(profile):
+            if isinstance(index, bool) or not isinstance(index, int):
+                raise GameFormatError(
+                    f"{where}: strategy index {index!r} of player {player + 1} is not a whole number", source=source
+                )
+            if not 0 <= index < shape[player]:
+                raise GameFormatError(
+                    f"{where}: strategy index {index} of player {player + 1} is outside 0..{shape[player] - 1}",
+                    source=source,
+                )
+        if not isinstance(cost, list) or len(cost) != n:
+            raise GameFormatError(f"{where}: costs {cost!r} are not a list of {n} numbers", source=source)
+        for player, value in enumerate(cost):
+            if isinstance(value, bool) or not isinstance(value, int | float):
+                raise GameFormatError(f"{where}: cost {value!r} of player {player + 1} is not a number", source=source)
+            try:
+                finite = math.isfinite(float(value))
+            except OverflowError:
+                finite = False
+            if not finite:
+                raise GameFormatError(f"{where}: cost {value!r} of player {player + 1} is not finite", source=source)
+    rows = np.array(profiles, dtype=np.int64).reshape(-1, n)
+    values = np.array(costs, dtype=float).reshape(-1, n)
+    return rows, values
+
+
 def dumps_json(game: MetaGame) -> str:
     """The JSON text of ``game``."""
     return json.dumps(game_to_dict(game), indent=1) + "\n"
@@ -145,12 +182,26 @@ def dumps_json(game: MetaGame) -> str:
 
 def parse_json(text: str, *, source: str = "<json>") -> Any:
     """``json.loads`` with its failures as one-line :class:`GameFormatError` naming ``source`` (and the line)."""
+
+    def whole(digits: str) -> int:
+        value = int(digits)
+        if len(digits) > 300:
+            try:
+                float(value)
+            except OverflowError:
+                raise GameFormatError(
+                    f"the number {digits[:12]}... ({len(digits)} digits) is beyond the range of a float", source=source
+                ) from None
+        return value
+
     try:
-        return json.loads(text)
+        return json.loads(text, parse_int=whole)
     except json.JSONDecodeError as error:
         raise GameFormatError(f"not valid JSON: {error.msg}", source=source, row=error.lineno) from None
     except RecursionError:
         raise GameFormatError("nested too deeply to be a game", source=source) from None
+    except ValueError as error:  # Python's own limit on digits in an integer literal
+        raise GameFormatError(f"not a usable number: {error}", source=source) from None
 
 
 def loads_json(text: str, *, source: str = "<json>") -> MetaGame:

@@ -108,12 +108,19 @@ def parse_number(text: str) -> float:
         raise ValueError(f"exponent out of range (at most {MAX_EXPONENT})")
     if len(text) > 1000:
         raise ValueError("more than 1000 characters")
-    if "/" in text:
-        numerator, denominator = text.split("/")
-        if int(denominator) == 0:
-            raise ZeroDivisionError(text)
-        return float(Fraction(Fraction(numerator), int(denominator)))
-    return float(text)
+    try:
+        if "/" in text:
+            numerator, denominator = text.split("/")
+            if int(denominator) == 0:
+                raise ZeroDivisionError(text)
+            return float(Fraction(Fraction(numerator), int(denominator)))
+        return float(text)
+    except OverflowError:
+        raise ValueError("beyond the range of a float (about 1.8e308)") from None
+
+
+def _shown(text: str) -> str:
+    return repr(text) if len(text) <= 40 else repr(text[:37] + "...")
 
 
 class _Parser:
@@ -143,8 +150,13 @@ class _Parser:
         token = self.take("number", what)
         try:
             value = parse_number(token.text)
-        except (ValueError, ZeroDivisionError):
-            raise self.error(f"{token.text!r} is not a valid number", token) from None
+        except ZeroDivisionError:
+            raise self.error(f"{_shown(token.text)} is not a valid number (it divides by zero)", token) from None
+        except ValueError as error:
+            reason = str(error) if str(error).startswith(("beyond", "exponent", "more than")) else ""
+            raise self.error(
+                f"{_shown(token.text)} is not a valid number" + (f" ({reason})" if reason else ""), token
+            ) from None
         if not math.isfinite(value):
             raise self.error(f"{token.text!r} is not finite", token)
         return value

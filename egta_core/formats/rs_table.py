@@ -38,6 +38,8 @@ if TYPE_CHECKING:
     import pandas
 
 COUNT_PREFIX = "count:"
+#: The largest player count a table may hold (counts are int64; profiles are sized before use).
+MAX_COUNT = 2**62
 COST_PREFIX = "cost:"
 
 
@@ -47,7 +49,21 @@ def is_role_symmetric_header(header: Sequence[str]) -> bool:
 
 
 def rs_table_rows(game: RoleSymmetricGame) -> tuple[list[str], list[list[object]]]:
-    """Header and rows (known profiles only) of ``game``'s table."""
+    """Header and rows (known profiles only) of ``game``'s table.
+
+    Raises
+    ------
+    GameFormatError
+        If a role name contains ``:``: the reader splits ``count:<role>:<strategy>`` at the
+        first colon after the prefix, so such a role could not be read back as written.
+    """
+    for role in game.roles:
+        if ":" in role:
+            raise GameFormatError(
+                f"role {role!r} contains ':', which a count-column table cannot hold (columns are "
+                "count:<role>:<strategy>, split at the first colon); rename the role or write .json",
+                source="count-column table",
+            )
     names = [f"{role}:{label}" for role, labels in zip(game.roles, game.strategies, strict=True) for label in labels]
     header = [COUNT_PREFIX + n for n in names] + [COST_PREFIX + n for n in names]
     rows: list[list[object]] = []
@@ -143,13 +159,31 @@ def rs_game_from_rows(
 
 def _whole(value: object, *, source: str, row: int | str, column: str) -> int:
     text = str(value).strip() if value is not None else ""
+    shown = text if len(text) <= 30 else text[:27] + "..."
     try:
-        number = float(text)
+        number = int(text)  # exact, however many digits ("9007199254740993" is not rounded)
     except ValueError:
-        raise GameFormatError(f"count {text!r} is not a whole number", source=source, row=row, column=column) from None
-    if not math.isfinite(number) or number != int(number) or number < 0:
-        raise GameFormatError(f"count {text!r} is not a whole number >= 0", source=source, row=row, column=column)
-    return int(number)
+        try:
+            decimal = float(text)
+        except ValueError:
+            raise GameFormatError(
+                f"count {shown!r} is not a whole number", source=source, row=row, column=column
+            ) from None
+        if not math.isfinite(decimal) or decimal != int(decimal):
+            raise GameFormatError(
+                f"count {shown!r} is not a whole number >= 0", source=source, row=row, column=column
+            ) from None
+        number = int(decimal)
+    if number < 0:
+        raise GameFormatError(f"count {shown!r} is not a whole number >= 0", source=source, row=row, column=column)
+    if number > MAX_COUNT:
+        raise GameFormatError(
+            f"count {shown!r} is more players than egtakit can count (at most {MAX_COUNT:,})",
+            source=source,
+            row=row,
+            column=column,
+        )
+    return number
 
 
 def _number(value: object, *, source: str, row: int | str, column: str) -> float:

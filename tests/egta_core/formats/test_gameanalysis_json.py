@@ -98,3 +98,34 @@ def test_egtakit_json_still_reads_as_a_normal_form_game(tmp_path):
     game = MetaGame(np.zeros((2, 2, 2)))
     save_game(game, tmp_path / "g.json")
     assert load_game(tmp_path / "g.json") == game
+
+
+def _sample_game(payoff, count=2):
+    return json.dumps(
+        {
+            "type": "samplegame.1",
+            "players": {"r": 2},
+            "strategies": {"r": ["a", "b"]},
+            "profiles": [{"r": [["a", count, payoff]]}],
+        }
+    )
+
+
+def test_sample_lists_are_flat_lists_of_numbers():
+    # [[1, 3], [5]] was read as the mean of means (-3.5, not -3); 900 levels deep was a RecursionError
+    with pytest.raises(GameFormatError, match=r"payoff sample \[1, 3\] is not a number \(samples are a flat list"):
+        loads_json(_sample_game([[1, 3], [5]]))
+    deep: object = 1.0
+    for _ in range(900):
+        deep = [deep]
+    with pytest.raises(GameFormatError, match="is not a number"):
+        loads_json(_sample_game(deep))
+    with pytest.raises(GameFormatError, match="payoff sample None is not a number"):
+        loads_json(_sample_game([1.0, None]))
+    game = loads_json(_sample_game([1, 3, 5]))
+    assert game.costs[0, 0] == -3.0
+
+
+def test_a_count_beyond_the_role_is_refused_not_overflowed():
+    with pytest.raises(GameFormatError, match=r"role 'r' has 2 players, the counts give 1180591620717411303424"):
+        loads_json(_sample_game(1.0, count=2**70))

@@ -88,3 +88,18 @@ def test_nfg_round_trip_is_exact(shape, seed):
     for version in ("payoff", "outcome"):
         again = loads_nfg(dumps_nfg(game, version=version))
         np.testing.assert_array_equal(again.costs, game.costs)
+
+
+@pytest.mark.parametrize(
+    ("number", "message"),
+    [
+        ("1e400/1", r"'1e400/1' is not a valid number \(beyond the range of a float"),
+        ("1" + "0" * 400 + "/1", r"'10000.*\.\.\.' is not a valid number \(beyond the range of a float"),
+        ("1/0", r"'1/0' is not a valid number \(it divides by zero\)"),
+    ],
+)
+def test_a_number_beyond_a_float_is_refused_with_its_row(number, message):
+    # Fraction -> float raised OverflowError (a traceback) for these
+    text = 'NFG 1 R "" { "1" "2" } { 1 1 }\n""\n' + number + " 2\n"
+    with pytest.raises(GameFormatError, match="row 3: " + message):
+        loads_nfg(text)

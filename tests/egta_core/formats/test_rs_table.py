@@ -68,3 +68,25 @@ def test_nfg_export_is_the_full_normal_form(tmp_path):
     full = load_game(tmp_path / "g.nfg")
     assert full.num_players == 6 and full.num_profiles == 3**6
     np.testing.assert_allclose(full.costs, game.to_metagame().costs)
+
+
+def test_a_role_name_with_a_colon_is_refused_on_write_not_misread(tmp_path):
+    # count:<role>:<strategy> is split at the first colon: role "x:y" would come back as
+    # role "x" with strategies "y:s", "y:t" (and role "a" / strategy "b:c" would share a header).
+    game = RoleSymmetricGame(["x:y"], [2], [["s", "t"]], [[2, 0], [1, 1], [0, 2]], [[1.0, 0], [2.0, 3.0], [0, 4.0]])
+    with pytest.raises(GameFormatError, match=r"role 'x:y' contains ':'.*\.json"):
+        save_game(game, tmp_path / "g.csv")
+    assert not (tmp_path / "g.csv").exists()
+    save_game(game, tmp_path / "g.json")
+    assert load_game(tmp_path / "g.json") == game
+    fine = RoleSymmetricGame(["x"], [2], [["y:s", "y:t"]], [[2, 0], [1, 1], [0, 2]], [[1.0, 0], [2.0, 3.0], [0, 4.0]])
+    save_game(fine, tmp_path / "fine.csv")
+    assert load_game(tmp_path / "fine.csv") == fine
+
+
+def test_counts_are_read_exactly_and_bounded():
+    header = "count:r:a,count:r:b,cost:r:a,cost:r:b\n"
+    with pytest.raises(GameFormatError, match=r"row 2, column 'count:r:a': count '1180591620717411303424' is more"):
+        loads_rs_csv(header + f"{2**70},0,1,\n")
+    game = loads_rs_csv(header + "2.0,0,1,\n1,1,2,3\n")
+    assert game.counts.tolist()[0] == [2, 0]
