@@ -67,11 +67,18 @@ class SQLiteCache:
         self.hits = 0
         self.misses = 0
         self.written = 0
-        existed = self.path.exists() and self.path.stat().st_size > 0
+        try:
+            existed = self.path.exists() and self.path.stat().st_size > 0
+            if existed and not self.path.is_file():
+                raise CacheError(f"{self.path}: is not a regular file; choose another --cache path")
+            if not existed:
+                self.path.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as error:
+            blocking = next((p for p in self.path.parents if p.exists() and not p.is_dir()), None)
+            reason = f"{blocking} is a file, not a folder" if blocking else (error.strerror or str(error))
+            raise CacheError(f"{self.path}: cannot create the cache ({reason}); choose another --cache path") from None
         if existed:
             self._refuse_unless_ours()  # read-only: a foreign file is never written, not even its header
-        else:
-            self.path.parent.mkdir(parents=True, exist_ok=True)
         try:
             self._connection = sqlite3.connect(str(self.path), timeout=60.0, isolation_level=None)
             self._connection.execute("PRAGMA busy_timeout = 60000")
@@ -96,7 +103,8 @@ class SQLiteCache:
     def _refuse_unless_ours(self) -> None:
         """Open the existing file read-only and refuse it unless it carries our application id and schema.
 
-        A blank SQLite file (no tables, id 0: one another egtakit process is creating) is accepted;
+        A blank SQLite file (no tables, id 0, user_version 0: one another egtakit process is
+        creating) is accepted; another tool's file that set only its ``user_version`` is not;
         our id and tables are committed in one transaction, so a file is blank or complete.
         """
         uri = f"{self.path.resolve().as_uri()}?mode=ro"
@@ -106,6 +114,7 @@ class SQLiteCache:
             raise CacheError(f"{self.path}: not an egtakit profile cache ({error}); left untouched") from None
         try:
             application = probe.execute("PRAGMA application_id").fetchone()[0]
+            user_version = probe.execute("PRAGMA user_version").fetchone()[0]
             tables = {row[0] for row in probe.execute("SELECT name FROM sqlite_master WHERE type='table'")}
             schema = None
             if application == APPLICATION_ID and {"meta", "profiles"} <= tables:
@@ -115,11 +124,12 @@ class SQLiteCache:
             raise CacheError(f"{self.path}: not an egtakit profile cache ({error}); left untouched") from None
         finally:
             probe.close()
-        if application == 0 and not tables:
+        if application == 0 and user_version == 0 and not tables:
             return
-        if application != APPLICATION_ID or schema is None or tables - {"meta", "profiles"}:
+        if application != APPLICATION_ID or schema is None or tables - {"meta", "profiles"} or user_version:
+            version = f", user_version {user_version}" if user_version else ""
             raise CacheError(
-                f"{self.path}: not an egtakit profile cache (application id {application:#x}, tables "
+                f"{self.path}: not an egtakit profile cache (application id {application:#x}{version}, tables "
                 f"{sorted(tables)}); left untouched — choose another --cache path"
             )
 

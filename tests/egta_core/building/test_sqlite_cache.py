@@ -53,6 +53,19 @@ def test_an_sqlite_file_of_another_application_is_refused(tmp_path):
         SQLiteCache(path)
 
 
+def test_another_tools_empty_sqlite_file_is_not_adopted(tmp_path):
+    # only PRAGMA user_version = 7, no tables: it was taken for a blank cache and written
+    path = tmp_path / "other.sqlite"
+    connection = sqlite3.connect(path)
+    connection.execute("PRAGMA user_version = 7")
+    connection.commit()
+    connection.close()
+    before = path.read_bytes()
+    with pytest.raises(CacheError, match=r"not an egtakit profile cache \(application id 0x0, user_version 7"):
+        SQLiteCache(path)
+    assert path.read_bytes() == before
+
+
 def test_a_corrupted_cache_is_reported(tmp_path):
     path = tmp_path / "c.sqlite"
     with SQLiteCache(path) as cache:
