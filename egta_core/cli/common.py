@@ -13,6 +13,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from egta_core.atomic import check_name_length, check_writable
 from egta_core.errors import EgtaError, GameFormatError
 from egta_core.formats.files import SUFFIXES
 
@@ -123,6 +124,14 @@ def check_output_file(path: str | Path) -> Path:
         raise GameFormatError(
             f"unknown file type {path.suffix or '(no suffix)'!r}; use one of {', '.join(SUFFIXES)}", source=str(path)
         )
+    try:
+        return _check_output_location(path)
+    except OSError as error:
+        raise EgtaError(f"{path}: cannot be written ({error.strerror or error})") from None
+
+
+def _check_output_location(path: Path) -> Path:
+    check_name_length(path)
     if path.is_dir():
         raise EgtaError(f"{path}: is a folder; give a file name")
     parent = path.parent if str(path.parent) else Path(".")
@@ -132,11 +141,20 @@ def check_output_file(path: str | Path) -> Path:
         raise EgtaError(f"{path}: the folder {parent} is not writable")
     if path.exists() and not os.access(path, os.W_OK):
         raise EgtaError(f"{path}: exists and is not writable")
+    check_writable(path)
     return path
 
 
 def prepare_output_folder(path: Path) -> Path:
     """Create the output folder now (or refuse in one line), before any work is done."""
+    try:
+        return _prepare_output_folder(path)
+    except OSError as error:
+        raise EgtaError(f"--out {path}: cannot be used ({error.strerror or error})") from None
+
+
+def _prepare_output_folder(path: Path) -> Path:
+    check_name_length(path)
     if path.exists() and not path.is_dir():
         raise EgtaError(f"--out {path}: exists and is not a folder")
     try:
@@ -145,6 +163,10 @@ def prepare_output_folder(path: Path) -> Path:
         raise EgtaError(f"--out {path}: cannot create the folder ({error.strerror or error})") from None
     if not os.access(path, os.W_OK | os.X_OK):
         raise EgtaError(f"--out {path}: the folder is not writable")
+    try:
+        check_writable(path / "egta-run.json")
+    except OSError as error:
+        raise EgtaError(f"--out {path}: files cannot be written there ({error.strerror or error})") from None
     return path
 
 

@@ -19,7 +19,7 @@ from egta_core.formats import save_game
 from egta_core.plugins import host as plugin_host
 from egta_core.plugins.hookspecs import hookimpl
 from egta_core.plugins.host import PluginHost, load_plugins
-from tests.conftest import EGTA, alive, descendants, game_command, prisoners_dilemma, run_egta
+from tests.conftest import EGTA, GAMBIT_DIR, alive, descendants, game_command, prisoners_dilemma, run_egta
 
 SIMULATOR = Path(__file__).resolve().parents[2] / "data" / "external_simulator.py"
 
@@ -70,6 +70,31 @@ def test_plan_and_reproduce_refuse_an_out_that_is_a_file_or_cannot_be_created(tm
     for command in (["plan", "collaborative-transport", "--no-cache"], ["reproduce", "--seeds", "1"]):
         assert "not a folder" in _fails_fast(*command, "--out", str(blocker)).stderr
         assert "cannot create" in _fails_fast(*command, "--out", str(blocker / "sub")).stderr
+
+
+@pytest.mark.skipif(not Path("/proc/self").is_dir(), reason="needs Linux's /proc")
+def test_output_paths_the_folder_checks_miss_are_one_line(tmp_path):
+    # /proc is a writable-looking folder where no file can be created; 300 characters is longer
+    # than a name may be: both were tracebacks from the writer after the work was done
+    game = tmp_path / "g.json"
+    run_egta("convert", str(GAMBIT_DIR / "asym_5x4.nfg"), str(game))
+    assert "/proc/x.json: cannot be written" in _fails_fast("convert", str(game), "/proc/x.json").stderr
+    long_name = tmp_path / ("a" * 300 + ".json")
+    assert "the file name is 305 bytes" in _fails_fast("convert", str(game), str(long_name)).stderr
+    assert (
+        "cannot be used (the file name is 300 bytes"
+        in _fails_fast("plan", "collaborative-transport", "--no-cache", "--out", str(tmp_path / ("b" * 300))).stderr
+    )
+    fits = tmp_path / ("c" * 250 + ".json")  # fits, and so must its temporary file
+    run_egta("convert", str(game), str(fits))
+    assert fits.is_file()
+
+
+def test_a_cache_below_a_regular_file_is_one_line(tmp_path):
+    (tmp_path / "reg").write_text("x")
+    cache = str(tmp_path / "reg" / "c.sqlite")
+    out = _fails_fast("game", "collaborative-transport", "--k", "1", "--cache", cache, "-o", str(tmp_path / "g.json"))
+    assert "cannot create the cache (" in out.stderr and "reg is a file, not a folder" in out.stderr
 
 
 def test_convert_checks_the_output_before_reading(tmp_path):
