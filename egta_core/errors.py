@@ -92,6 +92,14 @@ class PluginLoadError(EgtaError):
     """A plugin failed to import or register (raised in strict mode only)."""
 
 
+class SimulatorUnavailableError(EgtaError):
+    """A simulator cannot run at all (its program does not exist or cannot be started).
+
+    Not a per-profile failure: the build stops at the first one and says so once (exit 2),
+    instead of failing and retrying every profile with the same message.
+    """
+
+
 class PluginBugError(EgtaError):
     """A plugin's own code failed while egtakit used it as documented (not the user's fault).
 

@@ -35,7 +35,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from egta_core.errors import EgtaError
+from egta_core.errors import EgtaError, SimulatorUnavailableError
 
 
 class ProfileError(Exception):
@@ -135,7 +135,9 @@ class JsonLinesSimulator:
                     preexec_fn=_own_session,
                 )
             except OSError as error:
-                raise EgtaError(f"cannot start the external simulator {self.command[0]!r}: {error.strerror}") from None
+                raise SimulatorUnavailableError(
+                    f"cannot start the external simulator {self.command[0]!r}: {error.strerror or error}"
+                ) from None
             self._buffer = b""
         return self._process
 

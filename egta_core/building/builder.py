@@ -53,7 +53,13 @@ from egta_core.contracts import (
     Versioned,
     implements,
 )
-from egta_core.errors import EgtaError, InvalidCacheRowWarning, PluginBugError, ProfileCacheWarning
+from egta_core.errors import (
+    EgtaError,
+    InvalidCacheRowWarning,
+    PluginBugError,
+    ProfileCacheWarning,
+    SimulatorUnavailableError,
+)
 from egta_core.games.limits import check_build_size
 from egta_core.games.metagame import MetaGame
 
@@ -175,7 +181,7 @@ def evaluate_unit(
         if len(errors) != len(leaves):
             errors = (errors + ["the evaluator returned no result for this profile"] * len(leaves))[: len(leaves)]
         return check_costs(evaluator, "evaluate", costs, len(leaves), n_players), errors
-    except PluginBugError:  # a wrong shape is a bug in the plugin: reported, never retried into a game
+    except (PluginBugError, SimulatorUnavailableError):  # a plugin's bug, or nothing could run: never retried
         raise
     except Exception as error:  # a simulator's failure becomes a per-profile failure, retried
         message = f"{type(error).__name__}: {error}"
@@ -281,7 +287,7 @@ def _run_units(
             unit = futures[future]
             try:
                 result = future.result()
-            except PluginBugError:
+            except (PluginBugError, SimulatorUnavailableError):
                 raise
             except Exception as error:  # a worker died or the task could not run
                 message = f"{type(error).__name__}: {error}"

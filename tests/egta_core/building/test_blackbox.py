@@ -8,6 +8,7 @@ import pytest
 
 from egta_core.building.blackbox import JsonLinesSimulator, ProfileError
 from egta_core.errors import EgtaError
+from tests.conftest import run_egta
 
 SIMULATOR = Path(__file__).resolve().parents[2] / "data" / "external_simulator.py"
 ROLES = [["leader", "follower"], ["leader", "follower"]]
@@ -62,6 +63,18 @@ def test_a_missing_program_is_a_clear_error():
     sim = JsonLinesSimulator(["/no/such/program"], ROLES)
     with pytest.raises(EgtaError, match="cannot start the external simulator '/no/such/program'"):
         sim.evaluate_one(np.array([0.0]), np.array([[0, 0]]), 1)
+
+
+@pytest.mark.parametrize("workers", [[], ["--workers", "2"]])
+def test_a_program_that_cannot_start_stops_the_build_once_with_exit_2(tmp_path, workers):
+    # it failed every profile, each retried twice, with the same line 16 times (exit 1)
+    completed = run_egta(
+        "game", "json-lines", "--param", "command=/no/such/program", "--param", "roles=leader,follower;leader,follower",
+        "--k", "2", "--steps-per-role", "10", "--no-cache", "-o", str(tmp_path / "g.json"), *workers, check=False,
+    )  # fmt: skip
+    assert completed.returncode == 2, completed.stderr
+    assert completed.stderr.count("cannot start the external simulator '/no/such/program'") == 1, completed.stderr
+    assert "failed profile" not in completed.stderr and not (tmp_path / "g.json").exists()
 
 
 # ------------------------------------------------------------------ untrusted peers
