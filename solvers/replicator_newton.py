@@ -27,10 +27,10 @@ import time
 
 import numpy as np
 
-from egta_core.errors import EgtaError
 from egta_core.games.metagame import MetaGame, deviation_costs, pair_costs
 from egta_core.plugins.options import check_options
 from egta_core.solving.contract import SolverOutput
+from egta_core.solving.iterative import MAX_STARTS, number_option, whole_option
 
 from .replicator_dynamics import ReplicatorDynamics
 
@@ -101,11 +101,12 @@ class ReplicatorNewton:
     def __init__(
         self, *, support: float = 1e-2, starts: int = 16, max_iterations: int = 20_000, every: int = 25, **replicator
     ) -> None:
-        if not 0 < support < 1 or starts < 1 or max_iterations < 1 or every < 1:
-            raise EgtaError("support must be in (0, 1); starts, max_iterations and every at least 1")
-        self.support = float(support)
-        self.max_iterations = int(max_iterations)
-        self.every = int(every)
+        self.support = number_option("support", support, strictly=True)
+        if not self.support < 1:
+            raise ValueError(f"support must be in (0, 1), got {support!r}")
+        starts = whole_option("starts", starts, 1, MAX_STARTS)
+        self.max_iterations = whole_option("max_iterations", max_iterations, 1)
+        self.every = whole_option("every", every, 1)
         check_options("solver", self.name, ReplicatorDynamics, replicator)  # the options it passes on
         self.dynamics = ReplicatorDynamics(starts=starts, **replicator)
 

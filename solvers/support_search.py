@@ -35,6 +35,7 @@ import numpy as np
 
 from egta_core.games.metagame import MetaGame, pure_equilibrium_indices
 from egta_core.solving.contract import SolverOutput
+from egta_core.solving.iterative import flag_option
 
 #: A candidate is kept when every player's regret is at most this fraction of the cost range.
 ACCEPT = 1e-9
@@ -288,8 +289,12 @@ class SupportSearch:
     checks_deadline = True
 
     def __init__(self, *, fallback: bool = True, **fallback_parameters) -> None:
-        self.fallback = bool(fallback)
+        from .replicator_newton import ReplicatorNewton
+
+        self.fallback = flag_option("fallback", fallback)
         self.fallback_parameters = fallback_parameters
+        # built now, so a bad fallback option (starts=0) is refused before any solve, not when used
+        self.fallback_solver = ReplicatorNewton(**fallback_parameters)
 
     def supports(self, game: MetaGame) -> bool:
         """Games of 2 or more players (a 1-player game's answers are its pure optima)."""
@@ -310,8 +315,6 @@ class SupportSearch:
         note = "no equilibrium with pure players and at most 3 players mixing 2 strategies each"
         if not self.fallback:
             return SolverOutput([], converged=False, notes=[note])
-        from .replicator_newton import ReplicatorNewton
-
-        output = ReplicatorNewton(**self.fallback_parameters).solve(game, seed=seed, deadline=deadline)
+        output = self.fallback_solver.solve(game, seed=seed, deadline=deadline)
         output.notes.insert(0, f"{note}: replicator-newton was used")
         return output

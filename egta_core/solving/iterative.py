@@ -58,7 +58,7 @@ def batch_deviations(game: MetaGame | RoleSymmetricGame) -> Callable[[list[np.nd
 MAX_STARTS = 100_000
 
 
-def _whole(name: str, value: object, minimum: int, maximum: int | None = None) -> int:
+def whole_option(name: str, value: object, minimum: int, maximum: int | None = None) -> int:
     """``value`` as an int in ``[minimum, maximum]``; a ``ValueError`` naming the option otherwise."""
     if isinstance(value, bool) or not isinstance(value, int | np.integer):
         raise ValueError(f"{name} must be a whole number, got {value!r}")
@@ -68,13 +68,20 @@ def _whole(name: str, value: object, minimum: int, maximum: int | None = None) -
     return int(value)
 
 
-def _number(name: str, value: object, *, strictly: bool) -> float:
+def number_option(name: str, value: object, *, strictly: bool) -> float:
     """``value`` as a finite float ``> 0`` (``strictly``) or ``>= 0``; a ``ValueError`` naming the option otherwise."""
     if isinstance(value, bool) or not isinstance(value, int | float | np.floating | np.integer):
         raise ValueError(f"{name} must be a number, got {value!r}")
     if not math.isfinite(value) or value < 0 or (strictly and value == 0):
         raise ValueError(f"{name} must be a finite number {'> 0' if strictly else '>= 0'}, got {value!r}")
     return float(value)
+
+
+def flag_option(name: str, value: object) -> bool:
+    """``value`` as a bool (``True``/``False`` only: ``"maybe"`` or ``1`` is a ``ValueError`` naming the option)."""
+    if not isinstance(value, bool | np.bool_):
+        raise ValueError(f"{name} must be true or false, got {value!r}")
+    return bool(value)
 
 
 class IterativeSolver:
@@ -114,14 +121,14 @@ class IterativeSolver:
         stall_iterations: int | None = None,
         uniform_start: bool = True,
     ) -> None:
-        self.max_iterations = _whole("max_iterations", max_iterations, 1)
-        self.tolerance = _number("tolerance", tolerance, strictly=False)
-        self.starts = _whole("starts", starts, 1, MAX_STARTS)
-        self.check_every = _whole("check_every", check_every, 1)
-        self.patience = _number("patience", patience, strictly=True)
+        self.max_iterations = whole_option("max_iterations", max_iterations, 1)
+        self.tolerance = number_option("tolerance", tolerance, strictly=False)
+        self.starts = whole_option("starts", starts, 1, MAX_STARTS)
+        self.check_every = whole_option("check_every", check_every, 1)
+        self.patience = number_option("patience", patience, strictly=True)
         stall = self.default_stall_iterations if stall_iterations is None else stall_iterations
-        self.stall_iterations = _whole("stall_iterations", stall, 1)
-        self.uniform_start = uniform_start
+        self.stall_iterations = whole_option("stall_iterations", stall, 1)
+        self.uniform_start = flag_option("uniform_start", uniform_start)
 
     def supports(self, game: MetaGame) -> bool:
         """Iterative dynamics apply to any complete game with any number of players."""

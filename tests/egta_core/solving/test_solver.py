@@ -313,6 +313,24 @@ def test_an_iterative_solvers_bad_option_is_the_users_error_naming_it(option, va
         load_plugins().solver("replicator-dynamics", **{option: value})
 
 
+@pytest.mark.parametrize(
+    ("name", "options", "message"),
+    [
+        ("support-search", {"fallback": "maybe"}, "fallback must be true or false, got 'maybe'"),
+        ("support-search", {"starts": 0}, "starts must be between 1 and 100,000, got 0"),  # its fallback's option
+        ("replicator-dynamics", {"uniform_start": "no"}, "uniform_start must be true or false"),
+        ("replicator-newton", {"support": 2.0}, r"solver 'replicator-newton': support must be in \(0, 1\)"),
+        ("replicator-newton", {"every": 1.5}, "every must be a whole number"),
+    ],
+)
+def test_options_accepted_silently_before_are_refused_when_the_solver_is_made(name, options, message):
+    # bool("maybe") was True, and support-search kept its fallback's options unchecked until used
+    from egta_core.plugins.host import load_plugins
+
+    with pytest.raises(EgtaError, match=message):
+        load_plugins().solver(name, **options)
+
+
 def test_no_plugin_may_register_a_solver_named_all():
     from egta_core.plugins.registry import SolverRegistry
 
