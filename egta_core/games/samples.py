@@ -31,7 +31,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from egta_core.errors import InvalidProfileError
-from egta_core.games.arrays import deviation_costs
 
 #: Bootstrap resamples ``egta solve`` draws by default for a sampled game.
 DEFAULT_BOOTSTRAP = 200
@@ -142,17 +141,36 @@ def bootstrap_regret(
     (:func:`resampled_means`; ``joint`` chooses how they are resampled)."""
     if game.samples is None:
         raise InvalidProfileError("the game holds no samples to bootstrap")
-    size = game.num_profiles
-    means = resampled_means(game.samples, size, draws, seed, joint=joint)
-    mixed = game.mixed_profile(profile)
-    regrets = np.empty(draws)
-    for b in range(draws):
-        costs = means[b].reshape(*game.shape, game.num_players)
-        deviations = deviation_costs(costs, mixed)
-        regrets[b] = max(max(0.0, float(d @ m - d.min())) for d, m in zip(deviations, mixed, strict=True))
+    means = resampled_means(game.samples, game.num_profiles, draws, seed, joint=joint)
+    return regret_interval(game, profile, means, confidence=confidence)
+
+
+def regret_interval(
+    game, profile: Sequence[np.ndarray], means: np.ndarray, *, confidence: float = DEFAULT_CONFIDENCE
+) -> tuple[float, float]:
+    """Percentile interval of ``profile``'s regret over resampled mean games ``means`` ``(draws, size, N)``
+    (from :func:`resampled_means`: compute them once and score every answer against the same draws)."""
+    regrets = resampled_regrets(means.reshape(len(means), *game.shape, game.num_players), game.mixed_profile(profile))
     tail = (1.0 - confidence) / 2
     low, high = np.quantile(regrets, [tail, 1.0 - tail])
     return float(low), float(high)
+
+
+def resampled_regrets(costs: np.ndarray, mixed: Sequence[np.ndarray]) -> np.ndarray:
+    """The regret of one mixed profile in each of a batch of games ``costs`` ``(draws, *shape, N)``: ``(draws,)``.
+
+    One contraction per player over the whole batch (the draws ride along as a leading axis)."""
+    players = costs.ndim - 2
+    worst = np.zeros(len(costs))
+    for i in range(players):
+        table = costs[..., i]  # (draws, s_1, ..., s_N)
+        for k in range(players - 1, -1, -1):  # the last axis first, so earlier axes keep their positions
+            if k != i:
+                table = np.tensordot(table, mixed[k], axes=([k + 1], [0]))
+        # table: (draws, s_i), player i's deviation costs in each draw
+        regret = table @ mixed[i] - table.min(axis=1)
+        worst = np.maximum(worst, regret)
+    return worst
 
 
 def hoeffding_epsilon(

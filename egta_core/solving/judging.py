@@ -617,7 +617,8 @@ def judge(
         notes.append("found no equilibrium")
     result = SolverResult(solver.name, equilibria, converged, seconds, status=status, notes=notes, concept=concept.name)
     if is_normal_form(game) and game.sampled:
-        _add_confidence(result, game, seed=seed, bootstrap=bootstrap, confidence=confidence)
+        deadline = None if time_limit is None else start + time_limit
+        _add_confidence(result, game, seed=seed, bootstrap=bootstrap, confidence=confidence, deadline=deadline)
     elif game.samples is not None and equilibria:
         result.notes.append(
             "every profile has a single sample: no regret interval or certified bound (one sample says nothing "
@@ -631,10 +632,21 @@ MAX_BOOTSTRAP_BYTES = 2 * 2**30
 
 
 def _add_confidence(
-    result: SolverResult, game: MetaGame, *, seed: int, bootstrap: int | None, confidence: float
+    result: SolverResult,
+    game: MetaGame,
+    *,
+    seed: int,
+    bootstrap: int | None,
+    confidence: float,
+    deadline: float | None = None,
 ) -> None:
-    """Each answer's bootstrap regret interval and certified bound (:mod:`egta_core.games.samples`)."""
-    from egta_core.games.samples import DEFAULT_BOOTSTRAP, bootstrap_regret, hoeffding_epsilon
+    """Each answer's bootstrap regret interval and certified bound (:mod:`egta_core.games.samples`).
+
+    The resampled means are drawn once and every answer is scored against the same draws. The
+    bootstrap counts against the solver's time limit (``deadline``, on the ``perf_counter`` clock):
+    answers it does not reach in time keep their certified bound and get no interval, with a note.
+    """
+    from egta_core.games.samples import DEFAULT_BOOTSTRAP, hoeffding_epsilon, regret_interval, resampled_means
 
     if not 0 < confidence < 1:
         raise EgtaError(f"confidence must be strictly between 0 and 1, got {confidence!r}")
@@ -646,13 +658,29 @@ def _add_confidence(
             f"(at most {MAX_BOOTSTRAP_BYTES / 2**30:g} GiB); use fewer (--bootstrap B, default {DEFAULT_BOOTSTRAP})"
         )
     epsilon = hoeffding_epsilon(game, confidence=confidence)
+    assert game.samples is not None  # checked by the caller
+    late = deadline is not None and time.perf_counter() >= deadline
+    means = (
+        resampled_means(game.samples, game.num_profiles, draws, seed)
+        if draws and result.equilibria and not late
+        else None
+    )
     scored = []
+    skipped = 0
     for e in result.equilibria:
-        interval = (
-            bootstrap_regret(game, e.strategies, draws=draws, seed=seed, confidence=confidence) if draws else None
-        )
+        interval = None
+        if draws:
+            if means is None or (deadline is not None and time.perf_counter() >= deadline):
+                skipped += 1
+            else:
+                interval = regret_interval(game, e.strategies, means, confidence=confidence)
         scored.append(dataclasses.replace(e, regret_interval=interval, regret_bound=e.regret + 2 * epsilon))
     result.equilibria = scored
+    if skipped:
+        result.notes.append(
+            f"the time limit passed before the bootstrap reached {skipped} of {len(scored)} answers: they have the "
+            "certified bound but no interval (raise --time-limit, or lower --bootstrap)"
+        )
     assert game.samples is not None  # checked by the caller
     single = int((game.samples.counts(game.num_profiles) == 1).sum())
     if single and draws:

@@ -204,3 +204,44 @@ def test_egta_solve_shows_no_interval_columns_for_a_single_sample_game(tmp_path)
     out = run_egta("solve", str(path), "--solver", "pure-equilibria").stdout
     assert "regret 95% CI" not in out and "certified <=" not in out  # the sampled game's columns
     assert "single sample" in out
+
+
+def _zero_game(n=40):
+    shape = (n, n)
+    profiles = np.repeat(np.arange(n * n), 2)
+    rows = np.array(np.unravel_index(profiles, shape)).T
+    return MetaGame.from_samples(shape, rows, np.zeros((2 * n * n, 2)))
+
+
+def test_the_bootstrap_counts_against_the_time_limit_and_says_what_it_skipped():
+    # all-zero 40x40 with two samples: 1,600 pure equilibria, each bootstrapped after the limit (212 s on 1 s)
+    from egta_core.plugins.host import load_plugins
+    from egta_core.solving import run_solver
+
+    solver = load_plugins().solver("pure-equilibria")
+    late = run_solver(solver, _zero_game(), time_limit=1e-9)
+    assert len(late.equilibria) == 1600 and all(e.regret_interval is None for e in late.equilibria)
+    assert all(e.regret_bound is not None for e in late.equilibria)
+    assert any("time limit passed before the bootstrap reached 1600 of 1600 answers" in n for n in late.notes)
+    full = run_solver(solver, _zero_game(10))
+    assert all(e.regret_interval == (0.0, 0.0) for e in full.equilibria)
+    assert not any("time limit" in n for n in full.notes)
+
+
+def test_one_set_of_resampled_means_scores_every_answer_as_before():
+    from egta_core.games.arrays import deviation_costs
+    from egta_core.games.samples import regret_interval
+
+    rng = np.random.default_rng(5)
+    shape = (3, 2, 2)
+    rows = np.array(np.unravel_index(np.repeat(np.arange(12), 3), shape)).T
+    game = MetaGame.from_samples(shape, rows, rng.normal(size=(36, 3)))
+    profile = [rng.dirichlet(np.ones(s)) for s in shape]
+    means = resampled_means(game.samples, game.num_profiles, 50, 7)
+    regrets = []
+    for b in range(50):  # the per-draw loop the batched contraction replaced
+        deviations = deviation_costs(means[b].reshape(*shape, 3), profile)
+        regrets.append(max(max(0.0, float(d @ m - d.min())) for d, m in zip(deviations, profile, strict=True)))
+    expected = tuple(np.quantile(regrets, [0.025, 0.975]))
+    assert regret_interval(game, profile, means) == pytest.approx(expected, abs=1e-12)
+    assert bootstrap_regret(game, profile, draws=50, seed=7) == pytest.approx(expected, abs=1e-12)
