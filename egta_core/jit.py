@@ -3,7 +3,9 @@
 egtakit's compiled code (the transport kernel, Lemke–Howson's pivoting, vertex enumeration's walk, the
 pure-profile scorer) is written so the same function also runs as plain Python. :func:`njit` marks such
 a function a :class:`Kernel`: it runs as plain Python until compiled code is switched on in the process,
-then as numba's compiled function. Both give the same numbers (tests compare them bit for bit).
+then as numba's compiled function. Both give the same answers to rounding: usually bit for bit, but
+compiled loops may round differently (vertex enumeration has differed by 3e-15), so tests compare
+them to within 1e-12.
 
 Why not always compile: importing numba and loading its first compiled function costs about a second
 (numba's own modules, its compiler's target set-up, scipy's BLAS bindings), far more than a one-off
@@ -25,12 +27,13 @@ written).
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
 import os
 import sys
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import Any
 
 
@@ -110,14 +113,79 @@ def njit(*args: Any, **options: Any) -> Any:
 
     def wrap(function: Callable[..., Any]) -> Any:
         if _active:
-            import numba
-
-            return numba.njit(*args, **options)(function)
+            return _compile(function, args, options)
         kernel = Kernel(function, options, args)
         _kernels.append(kernel)
         return kernel
 
     return wrap
+
+
+_cache_warned = False
+
+#: Seconds switching compiled code on may take in a fresh process: importing numba, its target set-up
+#: and loading (or compiling) the kernels a solver calls first (3.1 s measured on a fresh install).
+COMPILE_SECONDS = 3.0
+
+
+class _Hold(threading.local):
+    depth = 0
+
+
+_held = _Hold()
+
+
+@contextlib.contextmanager
+def held() -> Iterator[None]:
+    """Keep compiled code off inside the block (this thread): :func:`activate` returns False.
+
+    :func:`egta_core.solving.run_solver` holds it when a time limit is shorter than
+    :data:`COMPILE_SECONDS` and compiled code is not on yet: a solve that must finish in 0.05 s runs
+    plain rather than spend 3 s compiling first. :func:`is_held` lets a solver say so in a note.
+    """
+    _held.depth += 1
+    try:
+        yield
+    finally:
+        _held.depth -= 1
+
+
+def is_held() -> bool:
+    """Whether compiled code is being kept off here (:func:`held`)."""
+    return _held.depth > 0
+
+
+def would_compile() -> bool:
+    """Whether switching compiled code on now could cost :data:`COMPILE_SECONDS` (numba present, not yet on)."""
+    return COMPILED and not _active
+
+
+def _compile(function: Callable[..., Any], args: tuple, options: dict[str, Any], numba: Any = None) -> Any:
+    """numba's ``njit`` of ``function``; uncached, with one warning, where numba cannot write its cache.
+
+    A read-only install with no writable home has no cache locator, and ``njit(cache=True)`` raises
+    at decoration: that must not take a command down when the same code runs fine uncached.
+    """
+    global _cache_warned
+    if numba is None:
+        import numba
+    try:
+        return numba.njit(*args, **options)(function)
+    except Exception as error:
+        if not options.get("cache"):
+            raise
+        compiled = numba.njit(*args, **{**options, "cache": False})(function)
+        if not _cache_warned:
+            _cache_warned = True
+            import warnings
+
+            warnings.warn(
+                f"numba cannot cache compiled code ({str(error).splitlines()[0]}); compiling without a cache "
+                "(set NUMBA_CACHE_DIR to a writable folder to keep it)",
+                RuntimeWarning,
+                stacklevel=3,
+            )
+        return compiled
 
 
 def active() -> bool:
@@ -135,14 +203,18 @@ def activate() -> bool:
     global _active
     if _active:
         return True
-    if not COMPILED:
+    if not COMPILED or _held.depth:
         return False
     try:
         import numba
     except ImportError:  # installed but broken: stay plain
         return False
-    for kernel in _kernels:
-        kernel.compiled = numba.njit(*kernel.signatures, **kernel.options)(kernel.py_func)
+    try:
+        compiled = [_compile(k.py_func, k.signatures, k.options, numba) for k in _kernels]
+    except Exception:  # numba cannot compile here at all: stay plain
+        return False
+    for kernel, function in zip(_kernels, compiled, strict=True):
+        kernel.compiled = function
     for name in {kernel.__module__ for kernel in _kernels}:
         namespace = vars(sys.modules[name]) if name in sys.modules else {}
         for key, value in list(namespace.items()):
@@ -157,4 +229,16 @@ def plain_seconds() -> float:
     return _plain_seconds
 
 
-__all__ = ["COMPILED", "PLAIN_SECONDS", "Kernel", "activate", "active", "njit", "plain_seconds"]
+__all__ = [
+    "COMPILED",
+    "COMPILE_SECONDS",
+    "PLAIN_SECONDS",
+    "Kernel",
+    "activate",
+    "active",
+    "held",
+    "is_held",
+    "njit",
+    "plain_seconds",
+    "would_compile",
+]

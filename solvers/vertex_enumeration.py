@@ -45,7 +45,7 @@ from collections.abc import Iterator
 import numpy as np
 
 from egta_core.games.metagame import MetaGame
-from egta_core.jit import COMPILED, activate, active, njit  # noqa: F401 - COMPILED: whether the walk can be compiled
+from egta_core.jit import COMPILE_SECONDS, COMPILED, activate, active, is_held, njit
 from egta_core.solving.contract import SolverOutput
 
 from .lemke_howson import leaving_row
@@ -57,12 +57,29 @@ TOLERANCE = 1e-9
 PIVOT = 1e-12
 #: Bases processed per compiled call between two looks at the deadline.
 SLICE = 256
+#: The same as plain Python (about 1 ms a base on 10 x 10), so a short time limit is kept to ~0.02 s.
+PLAIN_SLICE = 16
 #: Bases walked per polytope at most (memory: ~(m + n + 2) * 8 bytes each).
 MAX_BASES = 2_000_000
 #: Games with more profiles than this switch compiled code on (:func:`egta_core.jit.activate`) before
 #: walking: as plain Python the walk takes ~0.6 s on a random 10 x 10 game and ~4 s on 12 x 12, against
 #: about a second to load numba; smaller games run plain (8 x 8: ~0.09 s) unless compiled code is on.
 COMPILE_ABOVE = 100
+
+
+def plain_code_note(m: int, n: int) -> list[str]:
+    """One line when an ``m x n`` game above :data:`COMPILE_ABOVE` profiles was walked as plain Python
+    (about 50x slower there: 1.5 s against 0.03 s on a random 10 x 10 game): why, and what would compile it."""
+    if m * n <= COMPILE_ABOVE or active():
+        return []
+    if is_held():
+        return [
+            f"ran as plain Python: compiling (about {COMPILE_SECONDS:g} s once per process) would not fit the "
+            "time limit; with a longer limit the walk is compiled, about 50x faster on games this size"
+        ]
+    if not COMPILED:
+        return ["ran as plain Python, about 50x slower on games this size: pip install 'egtakit[fast]' (numba)"]
+    return []
 
 
 def _compiled_if_it_pays(m: int, n: int) -> bool:
@@ -353,13 +370,14 @@ class Enumeration:
         walks = (p.walk, q.walk)
         started = last = time.monotonic()
         matched_at = 1
+        size = SLICE if active() else PLAIN_SLICE
         while not all(w.done for w in walks):
             if self.deadline is not None and time.monotonic() > self.deadline:
                 self.complete = False
                 break
             for w in walks:
                 if not w.done:
-                    w.advance(SLICE)
+                    w.advance(size)
             if all(w.done for w in walks):
                 break  # the final matching below takes everything
             walked = walks[0].count + walks[1].count
@@ -522,7 +540,8 @@ class VertexEnumeration:
         if batches:
             xs, ys = _by_support(np.concatenate([x for x, _ in batches]), np.concatenate([y for _, y in batches]))
             profiles = [[x, y] for x, y in zip(xs, ys, strict=True)]
-        return SolverOutput(profiles, converged=enumeration.complete, notes=self._notes(enumeration, len(profiles)))
+        notes = self._notes(enumeration, len(profiles)) + plain_code_note(*game.shape)
+        return SolverOutput(profiles, converged=enumeration.complete, notes=notes)
 
     def solve_stream(self, game: MetaGame, *, seed: int = 0, deadline: float | None = None) -> Iterator[SolverOutput]:
         """:meth:`solve` in parts: each batch of new equilibria as the walks find them (``StreamsAnswers``).
@@ -536,7 +555,8 @@ class VertexEnumeration:
         for xs, ys in enumeration.batches():
             found += len(xs)
             yield SolverOutput([[x, y] for x, y in zip(xs, ys, strict=True)], converged=True)
-        yield SolverOutput([], converged=enumeration.complete, notes=self._notes(enumeration, found))
+        notes = self._notes(enumeration, found) + plain_code_note(*game.shape)
+        yield SolverOutput([], converged=enumeration.complete, notes=notes)
 
     def _notes(self, enumeration: Enumeration, found: int) -> list[str]:
         notes = []

@@ -7,6 +7,7 @@ prepared, timed, stopped and judged (:func:`egta_core.solving.judging.judge`) th
 
 from __future__ import annotations
 
+import contextlib
 import math
 import multiprocessing
 import time
@@ -15,6 +16,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from egta_core import jit
 from egta_core.contracts import Preparable, PreparesForGame, SolutionConcept, SolvesRoleSymmetric, implements
 from egta_core.errors import EgtaError
 from egta_core.games.metagame import MetaGame
@@ -127,20 +129,25 @@ def run_solver(
     def failed(status: Status, seconds: float, message: str) -> SolverResult:
         return failed_result(solver, concept, status, seconds, message)
 
-    prepare(solver, game)  # imports and set-up, outside the timed call and before any fork
+    # The limit bounds the wall time including set-up (imports, compiling): the clock starts before
+    # prepare, and a limit too short to compile in keeps compiled code off (plain code, said in a note).
     start = time.perf_counter()
+    deadline = None if time_limit is None else time.monotonic() + time_limit
+    hold = time_limit is not None and time_limit < jit.COMPILE_SECONDS and jit.would_compile()
     try:
-        if time_limit is not None and not solver.checks_deadline:
-            output = _solve_in_child(solver, game, seed, time_limit)
-            if output is None:
-                return failed(
-                    "timeout",
-                    time.perf_counter() - start,
-                    f"{solver.name} did not return within {time_limit:g} s and was stopped",
-                )
-        else:
-            deadline = None if time_limit is None else time.monotonic() + time_limit
-            output = _call(solver, game, seed, deadline)
+        with jit.held() if hold else contextlib.nullcontext():
+            prepare(solver, game)  # before any fork
+            if time_limit is not None and not solver.checks_deadline:
+                assert deadline is not None
+                output = _solve_in_child(solver, game, seed, max(deadline - time.monotonic(), 1e-3))
+                if output is None:
+                    return failed(
+                        "timeout",
+                        time.perf_counter() - start,
+                        f"{solver.name} did not return within {time_limit:g} s and was stopped",
+                    )
+            else:
+                output = _call(solver, game, seed, deadline)
     except EgtaError as error:
         return failed("error", time.perf_counter() - start, str(error))
     except Exception as error:  # a plugin's bug must not take the other solvers down

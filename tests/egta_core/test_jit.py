@@ -72,8 +72,33 @@ def test_a_small_game_is_solved_in_plain_python_without_importing_numba_and_with
     costs = game_costs(4, 6)
     plain = fresh(SOLVE.format(costs=costs))
     assert not plain["numba"] and not plain["active"]
-    assert plain["answers"] == in_process_answers(costs)  # bit for bit
+    assert plain["answers"] == in_process_answers(costs)  # bit for bit on this game (to rounding in general)
     assert len(plain["answers"]["vertex-enumeration"]) >= 1
+
+
+@NUMBA
+def test_plain_and_compiled_answers_agree_to_rounding_not_always_bit_for_bit():
+    # the docs promised "the same numbers bit for bit"; compiled loops may round differently
+    # (vertex enumeration 3.1e-15 apart on one 12x12 game), so the promise is: the same answers, to 1e-12
+    games = [game_costs(seed, 8) for seed in range(2)] + [game_costs(seed, 5) for seed in range(3)]
+    code = (
+        "import json\nimport numpy as np\nfrom egta_core.games.metagame import MetaGame\n"
+        "from egta_core.plugins.host import load_plugins\nfrom egta_core.solving import run_solver\n"
+        "host = load_plugins()\nout = []\n"
+        f"for costs in {games!r}:\n"
+        "    game = MetaGame(np.array(costs))\n"
+        "    out.append({n: sorted(np.concatenate(e.strategies).tolist()"
+        " for e in run_solver(host.solver(n), game).equilibria)"
+        " for n in ('lemke-howson', 'vertex-enumeration', 'pure-equilibria')})\n"
+        "print(json.dumps({'answers': out}))\n"
+    )
+    plain = fresh(code, EGTA_NO_NUMBA="1")["answers"]
+    for costs, answers in zip(games, plain, strict=True):
+        compiled = in_process_answers(costs)
+        for name, found in answers.items():
+            assert len(found) == len(compiled[name]), name
+            for a, b in zip(found, sorted(compiled[name]), strict=True):
+                np.testing.assert_allclose(a, b, rtol=0, atol=1e-12, err_msg=name)
 
 
 @NUMBA
@@ -215,3 +240,62 @@ def test_egta_solve_of_an_8x8_game_does_not_load_numba(tmp_path):
         """
     )
     assert out == {"code": 0, "numba": False, "table": True}
+
+
+@NUMBA
+def test_numba_unable_to_write_its_cache_compiles_uncached_instead_of_crashing(monkeypatch):
+    # a read-only install with no writable home: numba.njit(cache=True) raises "no locator available"
+    # at decoration, which crashed core commands; every compile (activate, and kernels defined after it)
+    # goes through jit._compile, simulated here by numba's own error at the same place
+    import numba
+
+    real = numba.njit
+
+    def njit(*args, **options):
+        if options.get("cache"):
+            raise RuntimeError("cannot cache function 'walk': no locator available for file '/ro/x.py'")
+        return real(*args, **options)
+
+    def double(x):
+        return 2 * x
+
+    monkeypatch.setattr(numba, "njit", njit)
+    monkeypatch.setattr(jit, "_cache_warned", False)
+    with pytest.warns(RuntimeWarning, match="numba cannot cache compiled code .*no locator available"):
+        compiled = jit._compile(double, (), {"cache": True})
+    assert compiled(21) == 42 and compiled.py_func is double
+    monkeypatch.setattr(numba, "njit", lambda *a, **o: (_ for _ in ()).throw(RuntimeError("no compiler")))
+    with pytest.raises(RuntimeError, match="no compiler"):  # activate() catches this and stays plain
+        jit._compile(double, (), {})
+
+
+_SHORT_LIMIT = """
+    import json, sys
+    import numpy as np
+    from egta_core import jit
+    from egta_core.games.metagame import MetaGame
+    from egta_core.plugins.host import load_plugins
+    from egta_core.solving import run_solver
+
+    game = MetaGame(np.random.default_rng(1).normal(size=(12, 12, 2)))
+    result = run_solver(load_plugins().solver("vertex-enumeration"), game, time_limit={limit})
+    print(json.dumps({{"notes": result.notes, "active": jit.active(), "numba": "numba" in sys.modules,
+                      "status": result.status}}))
+"""
+
+
+@NUMBA
+def test_a_time_limit_too_short_to_compile_in_runs_plain_and_says_so():
+    # --time-limit 0.05 on a fresh process spent ~3 s compiling first (excluded from the limit)
+    answer = fresh(_SHORT_LIMIT.format(limit=0.05))
+    assert not answer["active"] and not answer["numba"], answer
+    assert any("ran as plain Python: compiling" in n and "would not fit the time limit" in n for n in answer["notes"])
+    long = fresh(_SHORT_LIMIT.format(limit=60.0))  # a limit compiling fits in: compiled, no note
+    assert long["active"] and not any("plain Python" in n for n in long["notes"]), long
+
+
+def test_without_numba_a_large_walk_names_the_extra_that_would_speed_it_up():
+    answer = fresh(_SHORT_LIMIT.format(limit=0.05), EGTA_NO_NUMBA="1")
+    assert any("pip install 'egtakit[fast]'" in n for n in answer["notes"]), answer
+    small = fresh(_SHORT_LIMIT.replace("(12, 12, 2)", "(5, 5, 2)").format(limit=5.0), EGTA_NO_NUMBA="1")
+    assert not any("plain Python" in n for n in small["notes"]), small  # small games lose nothing plain
