@@ -155,8 +155,9 @@ def claims_markdown(
             else "No scenario suite was run. "
         )
         + (
-            f"**±20 %**: under how many of the {survival[0][1]} one-parameter changes of the paper's scenario "
-            "it still holds (sensitivity.csv)."
+            "**±20 %**: under how many of the one-parameter changes of the paper's scenario it still holds, "
+            "of those where it applies (sensitivity.csv). **n/a**: the claim does not apply (no random run "
+            "collided, so there is nothing to avoid)."
             if survival
             else ""
         ),
@@ -169,10 +170,12 @@ def claims_markdown(
         if fractions:
             f = fractions[index]
             suite = f"{f['holds']} of {f['applies']} ({f['holds'] / f['applies']:.0%})" if f["applies"] else "n/a"
-        survived = f"{survival[index][0]} of {survival[index][1]}" if survival else "–"
-        lines.append(
-            f"| {c['claim']} | {'holds' if c['holds'] else 'fails'} | {suite} | {survived} | {c['evidence']} |"
-        )
+        survived = "–"
+        if survival:
+            held, applied = survival[index]
+            survived = f"{held} of {applied}" if applied else "n/a"
+        verdict = ("holds" if c["holds"] else "fails") if c.get("applies", True) else "n/a"
+        lines.append(f"| {c['claim']} | {verdict} | {suite} | {survived} | {c['evidence']} |")
     value, count = margin
     lines += [
         "",

@@ -359,10 +359,15 @@ def _sensitivity_rows(results: Sequence[ScenarioResult]) -> list[dict]:
 
 
 def _survival(results: Sequence[ScenarioResult]) -> list[tuple[int, int]]:
-    """Per claim: (changes under which it holds, changes)."""
+    """Per claim: (changes under which it holds, changes under which it applies) — a claim that does
+    not apply under a change (no random run collided) is not counted against it."""
     if not results:
         return []
-    return [(sum(r.claims[i]["holds"] for r in results), len(results)) for i in range(len(CLAIMS))]
+    out = []
+    for i in range(len(CLAIMS)):
+        applies = [r.claims[i] for r in results if r.claims[i]["applies"]]
+        out.append((sum(c["holds"] for c in applies), len(applies)))
+    return out
 
 
 def _interval(row: Mapping[str, Any], key: str, digits: int = 1) -> str:

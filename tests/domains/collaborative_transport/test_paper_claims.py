@@ -66,7 +66,9 @@ def test_reproduce_writes_claims_with_evidence_for_every_claim(small_case_study)
     tmp_path, _ = small_case_study  # egta reproduce --seeds 2 --scenarios 2 --no-gif
     text = (tmp_path / "claims.md").read_text()
     rows = [
-        line for line in text.splitlines() if line.startswith("| ") and ("| holds |" in line or "| fails |" in line)
+        line
+        for line in text.splitlines()
+        if line.startswith("| ") and any(f"| {verdict} |" in line for verdict in ("holds", "fails", "n/a"))
     ]
     assert len(rows) == len(CLAIMS)
     assert "in how many of the 2 seeded scenarios it holds" in text
@@ -81,3 +83,28 @@ def test_claims_without_a_suite_say_so_and_leave_its_column_empty():
     text = claims_markdown(claims, (0.5, 3))  # egta reproduce --scenarios 0: no fractions, no survival
     assert "No scenario suite was run" in text
     assert "| a claim | holds | – | – | why |" in text
+
+
+def test_a_claim_that_does_not_apply_is_na_and_not_counted_against_it():
+    # "planners avoid the humans where random roles collide" was marked fails with no collision,
+    # and the ±20 % column counted the changes where it did not apply against it (39 of 42)
+    from types import SimpleNamespace
+
+    from egtakit_domains.collaborative_transport.claims import CLAIMS, claims_markdown
+    from egtakit_domains.collaborative_transport.reproduce import _survival
+
+    def claims(applies_last: bool, holds_last: bool) -> list[dict]:
+        out = [{"claim": c, "holds": True, "applies": True, "evidence": "e"} for c in CLAIMS]
+        out[5] = {"claim": CLAIMS[5], "holds": holds_last, "applies": applies_last, "evidence": "no collisions"}
+        return out
+
+    changes = [SimpleNamespace(claims=claims(False, False))] * 39 + [SimpleNamespace(claims=claims(True, True))] * 3
+    survival = _survival(changes)
+    assert survival[5] == (3, 3) and survival[0] == (42, 42)
+    text = claims_markdown(claims(False, False), (None, 1), survival=survival)
+    row = next(line for line in text.splitlines() if line.startswith(f"| {CLAIMS[5]} |"))
+    assert row.split(" | ")[1:4] == ["n/a", "–", "3 of 3"], row
+    none_apply = _survival([SimpleNamespace(claims=claims(False, False))] * 2)
+    text = claims_markdown(claims(False, False), (None, 1), survival=none_apply)
+    row = next(line for line in text.splitlines() if line.startswith(f"| {CLAIMS[5]} |"))
+    assert row.split(" | ")[3] == "n/a", row
