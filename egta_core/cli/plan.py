@@ -68,6 +68,16 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     plan.add_argument(
         "--seed", type=count(0), default=0, help="seed of the solver and the random baseline (default: 0)"
     )
+    plan.add_argument(
+        "--samples",
+        type=count(1),
+        default=1,
+        metavar="N",
+        help="a noisy domain: at every replan each robot builds its meta-game from N noise realizations "
+        "seeded by the state it observes and the step, so robots that see the same state agree (default: 1). "
+        "The world is the domain's own simulator, one realization of its own (collaborative-transport: "
+        "noise_seed 0), which the robots' samples do not share",
+    )
     plan.add_argument("--no-gif", action="store_true", help="skip the animation (faster)")
     plan.add_argument("--out", required=True, type=Path, metavar="DIR", help="output folder")
     cache_options(plan)
@@ -102,6 +112,7 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
             seed=args.seed,
             cache=open_cache(args),  # each robot its own connection (and, on real robots, its own file)
             search=args.search,
+            samples=args.samples,
         )
         for i in range(len(world.roles))
     ]

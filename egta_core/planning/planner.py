@@ -219,6 +219,17 @@ class RecedingHorizonPlanner:
         if self.sample_seeds not in ("shared", "own"):
             raise EgtaError(f"unknown sample_seeds {self.sample_seeds!r}; use shared or own")
         self._noise: bool | None = None  # whether the domain's simulator is noisy, found at the first plan
+        if self.samples > 1:  # never silently one realization
+            source = domain_source(self.domain)
+            if not (implements(source, Stochastic) and bool(source.is_stochastic)):
+                raise EgtaError(
+                    f"domain {self.domain.name!r} is deterministic with these parameters: every sample would be "
+                    "the same, so samples must be 1"
+                )
+            if self.search == "best-response":
+                raise EgtaError(
+                    "samples > 1 needs search='full': best-response exploration evaluates one noise realization"
+                )
 
     @property
     def roles(self) -> tuple[str, ...]:

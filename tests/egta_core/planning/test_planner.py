@@ -72,6 +72,27 @@ def test_unknown_mode_is_refused():
         RecedingHorizonPlanner(CollaborativeTransport(), 0, solver=HOST.solver("pure-equilibria"), mode="sideways")
 
 
+def test_samples_are_never_silently_one_realization():
+    # a deterministic domain, or best-response search, ignored samples > 1 without a word
+    solver = HOST.solver("pure-equilibria")
+    with pytest.raises(EgtaError, match=r"deterministic with these parameters.*samples must be 1"):
+        RecedingHorizonPlanner(CollaborativeTransport(), 0, solver=solver, samples=3)
+    noisy = CollaborativeTransport(human_noise=1.0)
+    with pytest.raises(EgtaError, match="samples > 1 needs search='full'"):
+        RecedingHorizonPlanner(noisy, 0, solver=solver, samples=3, search="best-response")
+    assert RecedingHorizonPlanner(noisy, 0, solver=solver, samples=3).samples == 3
+
+
+def test_egta_plan_takes_samples_for_a_noisy_domain(tmp_path):
+    from tests.conftest import run_egta
+
+    common = ["plan", "collaborative-transport", "--no-cache", "--no-gif", "--horizon", "10", "--samples", "2"]
+    refused = run_egta(*common, "--out", str(tmp_path / "a"), check=False)
+    assert refused.returncode == 2 and "samples must be 1" in refused.stderr
+    run_egta(*common, "--param", "human_noise=1", "--out", str(tmp_path / "b"))
+    assert (tmp_path / "b" / "summary.json").is_file()
+
+
 def _robot_process(player, connection):
     planner = RecedingHorizonPlanner(
         CollaborativeTransport(),
