@@ -80,3 +80,13 @@ def test_every_contract_is_named_in_a_test(name):
     tests = "".join(p.read_text() for p in (ROOT / "tests").rglob("test_*.py") if p.name != "test_docs_run.py")
     kit = (ROOT / "egta_core" / "testing.py").read_text()
     assert name in tests or name in kit, f"no test or conformance check uses {name}"
+
+
+def test_every_link_between_pages_points_at_a_page_that_exists():
+    # solvers.md linked to a plugins.md that never existed
+    broken = []
+    for page in [ROOT / "README.md", *PAGES]:
+        for target in re.findall(r"\]\(([^)#\s]+\.md)(?:#[^)]*)?\)", page.read_text(encoding="utf-8")):
+            if "://" not in target and not (page.parent / target).is_file():
+                broken.append(f"{page.relative_to(ROOT)} -> {target}")
+    assert not broken, broken
