@@ -60,7 +60,7 @@ from egta_core.errors import (
     ProfileCacheWarning,
     SimulatorUnavailableError,
 )
-from egta_core.games.limits import check_build_size
+from egta_core.games.limits import check_build_size, check_game_size
 from egta_core.games.metagame import MetaGame
 
 #: Largest number of states advanced in one simulator call (bounds memory on big trees).
@@ -114,6 +114,20 @@ def schedules_of(leaves: np.ndarray, sizes: Sequence[int], k: int) -> np.ndarray
         digits[:, d] = rest % n_joint
         rest = rest // n_joint
     return joints[digits].astype(_schedule_dtype(sizes))
+
+
+def profile_leaves(profiles: np.ndarray, sizes: Sequence[int], k: int) -> np.ndarray:
+    """The leaf index of each game profile ``(P, N)`` (player ``i``'s strategy, a role sequence over
+    ``sizes[i]`` roles, first segment most significant): ``sum_d joint_d * J^(k-1-d)``, ``joint_d`` the
+    segment's roles row-major over players — the order :func:`leaf_costs_to_tensor` undoes."""
+    profiles = np.asarray(profiles, dtype=np.int64).reshape(-1, len(sizes))
+    place = np.array([math.prod(sizes[i + 1 :]) for i in range(len(sizes))], dtype=np.int64)
+    joints = math.prod(sizes)
+    leaves = np.zeros(len(profiles), dtype=np.int64)
+    for d in range(k):
+        roles = np.stack([(profiles[:, i] // sizes[i] ** (k - 1 - d)) % sizes[i] for i in range(len(sizes))], axis=1)
+        leaves = leaves * joints + roles @ place
+    return leaves
 
 
 def leaf_costs_to_tensor(leaf_costs: np.ndarray, sizes: Sequence[int], k: int) -> np.ndarray:
@@ -428,6 +442,7 @@ def build_game(
     progress: ProgressCallback | None = None,
     title: str = "",
     force: bool = False,
+    profiles: np.ndarray | None = None,
 ) -> tuple[MetaGame, BuildReport]:
     """The meta-game of role sequences from ``state``; see the module docstring.
 
@@ -463,12 +478,16 @@ def build_game(
         The game's title.
     force : bool
         Build even beyond :data:`egta_core.games.limits.MAX_BUILD_PROFILES` profiles.
+    profiles : numpy.ndarray, optional
+        ``(P, N)`` strategy indices: simulate only these profiles (``egta game --profiles``); every
+        other profile of the game is missing. Default: all.
 
     Returns
     -------
     (MetaGame, BuildReport)
         Player ``i`` has ``|R_i|^k`` strategies labelled ``"r1>r2>...>rk"``; the game has NaN
-        (is incomplete) exactly where the report lists failed profiles.
+        (is incomplete) exactly where the report lists failed profiles (and, with ``profiles``,
+        where it was not asked for).
     """
     start = time.perf_counter()
     if k < 1 or steps_per_role < 1:
@@ -491,12 +510,22 @@ def build_game(
             "see egta_core.contracts"
         )
     n_leaves = math.prod(sizes) ** k
-    check_build_size(n_leaves, n_players, k, force=force)  # before a schedule is made
+    if profiles is None:
+        check_build_size(n_leaves, n_players, k, force=force)  # before a schedule is made
+        leaves = np.arange(n_leaves, dtype=np.int64)
+    else:
+        check_game_size([s**k for s in sizes], source="the game")  # the tensor is dense
+        profiles = np.asarray(profiles, dtype=np.int64).reshape(-1, n_players)
+        bounds = np.array([s**k for s in sizes])
+        if ((profiles < 0) | (profiles >= bounds)).any():
+            raise EgtaError(f"a profile's strategy index is outside the game ({' x '.join(map(str, bounds))})")
+        leaves = np.unique(profile_leaves(profiles, sizes, k))
+        check_build_size(len(leaves), n_players, k, force=force)
     costs, report = evaluate_profiles(
         source,
         roles,
         state,
-        np.arange(n_leaves, dtype=np.int64),
+        leaves,
         k=k,
         steps_per_role=steps_per_role,
         cache=cache,
@@ -508,6 +537,10 @@ def build_game(
         progress=progress,
     )
     report.seconds = time.perf_counter() - start
+    if profiles is not None:
+        every = np.full((n_leaves, n_players), np.nan)
+        every[leaves] = costs
+        costs = every
     tensor = leaf_costs_to_tensor(costs, sizes, k)
     game = MetaGame(tensor, [sequence_labels(r, k) for r in roles], players, title)
     return game, report
@@ -588,8 +621,12 @@ def build_domain_game(
     force: bool = False,
     samples: int = 1,
     seed: int = 0,
+    profiles: np.ndarray | None = None,
 ) -> tuple[MetaGame, BuildReport]:
     """:func:`build_game` for a registered domain, with its source and cache key worked out.
+
+    ``profiles`` ``(P, N)``: simulate only these (every other profile is missing), as
+    ``egta game --profiles FILE`` does for the profiles ``egta reduce --needed`` lists.
 
     ``samples > 1``, or any build with a noisy (:class:`~egta_core.contracts.Stochastic`)
     simulator: build once per noise realization ``sample(sample_seed(seed, s))``, ``s = 0 ..
@@ -600,9 +637,9 @@ def build_domain_game(
     state = domain.initial_state() if state is None else np.asarray(state, dtype=float)
     if samples < 1:
         raise EgtaError(f"samples must be at least 1, got {samples}")
-    profiles = math.prod(len(r) for r in domain.roles) ** k
+    wanted = math.prod(len(r) for r in domain.roles) ** k if profiles is None else len(profiles)
     # every sample is a build of its own: refuse the whole before the first one starts
-    check_build_size(profiles, len(domain.roles), k, force=force, samples=samples)
+    check_build_size(wanted, len(domain.roles), k, force=force, samples=samples)
     source = domain_source(domain)
     if samples > 1 or (implements(source, Stochastic) and source.is_stochastic):
         # a noisy simulator is always built from seeded realizations (never the world's own noise)
@@ -620,6 +657,7 @@ def build_domain_game(
             force=force,
             samples=samples,
             seed=seed,
+            profiles=profiles,
         )
     return build_game(
         domain_source(domain),
@@ -637,6 +675,7 @@ def build_domain_game(
         progress=progress,
         title=f"{domain.name} role sequences, k={k}, steps per role={steps_per_role}",
         force=force,
+        profiles=profiles,
     )
 
 

@@ -26,6 +26,8 @@ from egta_core.errors import EgtaError
 from egta_core.formats.files import SUFFIXES
 
 if TYPE_CHECKING:
+    import numpy as np
+
     from egta_core.contracts import Domain
     from egta_core.plugins.host import PluginHost
 
@@ -71,6 +73,14 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         "--budget", type=count(1), metavar="B", help="with --samples auto: the most samples to draw (default: 100000)"
     )
     game.add_argument("--seed", type=count(0), default=0, help="seed of the samples' noise (default: 0)")
+    game.add_argument(
+        "--profiles",
+        type=Path,
+        metavar="FILE",
+        help="simulate only the profiles FILE lists, every other one left missing: a count-column .csv such "
+        "as 'egta reduce GAME --needed' writes (one role of all the players, each count profile simulated once, "
+        "players taking its strategies in order); then 'egta reduce' the result",
+    )
     cache_options(game)
     scale = game.add_argument_group("scale and faults")
     scale.add_argument("--workers", type=count(1), metavar="N", help="run work units in a local pool of N processes")
@@ -109,9 +119,14 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
     k = args.k or defaults.k
     steps = args.steps_per_role or defaults.steps_for("game")
     if args.samples == "auto":
+        if args.profiles is not None:
+            raise EgtaError("--profiles and --samples auto do not go together (auto chooses the profiles itself)")
         return _run_adaptive(domain, args, output, k, steps)
     if args.epsilon is not None or args.budget is not None:
         raise EgtaError("--epsilon and --budget go with --samples auto")
+    wanted = None if args.profiles is None else read_profile_list(args.profiles, domain, k)
+    if wanted is not None and output.suffix.lower() == ".nfg":
+        raise EgtaError(f"{output}: --profiles leaves the other profiles missing, which .nfg cannot hold; use .json")
     cache = open_cache(args)
     start = time.perf_counter()
     with open_executor(args.workers, args.dask_local, args.scheduler) as chosen:
@@ -129,6 +144,7 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
                 force=args.force,
                 samples=args.samples,
                 seed=args.seed,
+                profiles=wanted,
             )
         finally:
             if implements(domain, HasEvaluator) and implements(domain.evaluator, Closeable):
@@ -151,6 +167,81 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
         )
         return EXIT_INCOMPLETE
     return EXIT_OK
+
+
+def read_profile_list(path: Path, domain: Domain, k: int) -> np.ndarray:
+    """The game profiles ``(P, N)`` a count-column CSV lists (``egta reduce --needed``'s output).
+
+    The file has one role, of all the domain's players, whose strategies are the domain's role sequences
+    (``leader>follower``); each row's counts become one profile, players taking its strategies in order.
+    Errors name the file, row and column.
+    """
+    import csv
+
+    import numpy as np
+
+    from egta_core.building.builder import sequence_labels
+    from egta_core.errors import GameFormatError
+    from egta_core.formats.files import read_utf8
+    from egta_core.formats.rs_table import COUNT_PREFIX
+
+    source = str(path)
+    labels = [tuple(sequence_labels(r, k)) for r in domain.roles]
+    if len(set(labels)) != 1:
+        raise EgtaError(
+            f"--profiles: domain {domain.name!r}'s players have different strategies, so count profiles do not "
+            "name game profiles (it needs interchangeable players)"
+        )
+    strategies = {label: index for index, label in enumerate(labels[0])}
+    lines = list(csv.reader(read_utf8(path, byte_order_mark=True).splitlines()))
+    if not lines:
+        raise GameFormatError("the file is empty: no header", source=source)
+    header = lines[0]
+    columns = [(j, h) for j, h in enumerate(header) if h.startswith(COUNT_PREFIX)]
+    roles = {h[len(COUNT_PREFIX) :].split(":", 1)[0] for _, h in columns}
+    if not columns or len(roles) != 1:
+        raise GameFormatError(
+            f"expected count:<role>:<strategy> columns of one role, found roles {sorted(roles) or 'none'}",
+            source=source,
+        )
+    indices = []
+    for j, h in columns:
+        label = h[len(COUNT_PREFIX) :].split(":", 1)[1] if ":" in h[len(COUNT_PREFIX) :] else ""
+        if label not in strategies:
+            raise GameFormatError(
+                f"column {h!r}: {label!r} is not a strategy of {domain.name!r} with k={k} "
+                f"(its strategies: {', '.join(list(strategies)[:4])}, ...)",
+                source=source,
+            )
+        indices.append((j, strategies[label]))
+    players = len(domain.roles)
+    profiles = []
+    for number, row in enumerate(lines[1:], start=2):
+        if not row:
+            continue
+        seats: list[int] = []
+        for j, strategy in indices:
+            text = row[j].strip() if j < len(row) else ""
+            if not text.isdigit():
+                raise GameFormatError(
+                    f"count {text!r} is not a whole number", source=source, row=number, column=header[j]
+                )
+            if int(text) > players:
+                raise GameFormatError(
+                    f"count {text[:20]} is more than {domain.name!r}'s {players} players",
+                    source=source,
+                    row=number,
+                    column=header[j],
+                )
+            seats += [strategy] * int(text)
+        if len(seats) != players:
+            raise GameFormatError(
+                f"the counts add up to {len(seats)} players; {domain.name!r} has {players}", source=source, row=number
+            )
+        profiles.append(sorted(seats))
+    if not profiles:
+        raise GameFormatError("no profiles listed", source=source)
+    return np.array(profiles, dtype=np.int64)
 
 
 def _run_adaptive(domain: Domain, args: argparse.Namespace, output: Path, k: int, steps: int) -> int:

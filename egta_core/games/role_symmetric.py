@@ -164,6 +164,9 @@ class RoleSymmetricGame:
         self.role_players: tuple[int, ...] = tuple(sizes)
         self.strategies: tuple[tuple[str, ...], ...] = labels
         self.title = str(title)
+        #: The largest difference between seats' costs that :meth:`from_metagame` averaged away
+        #: (``average=True``); 0 for every other game.
+        self.symmetry_spread = 0.0
         self.role_starts: tuple[int, ...] = tuple(int(x) for x in np.cumsum([0, *(len(g) for g in labels)]))
         self._role_of = np.repeat(np.arange(len(roles)), [len(g) for g in labels])
         all_counts = count_profiles(self.role_players, self.shape)
@@ -585,26 +588,31 @@ class RoleSymmetricGame:
         roles: Mapping[str, Sequence[str]] | None = None,
         *,
         tolerance: float = DEFAULT_TOLERANCE,
+        average: bool = False,
     ) -> RoleSymmetricGame:
         """The role-symmetric form of a normal-form game whose players are interchangeable within roles.
 
         Parameters
         ----------
         game : MetaGame
-            Complete.
+            Complete, or not: a count profile is known when any seat assignment of it is (the
+        permutations that are known must agree); one none of whose assignments is known is missing.
         roles : mapping of role name to player names, optional
             Which players form each role (default: one role ``"all"`` of every player). The
             players of a role must share their strategy labels.
         tolerance : float
             Relative to the cost range: how far two seats' costs in permuted profiles may
             differ before the game is refused as not role-symmetric.
+        average : bool
+            Symmetric only in expectation (a Monte Carlo game): no check; each strategy's cost in a
+            count profile is the mean over the seats playing it in all of the profile's known seat
+            assignments (:attr:`symmetry_spread` keeps the largest difference averaged away).
 
         Raises
         ------
         InvalidProfileError
             Naming a profile where the symmetry fails.
         """
-        game.require_complete("converting to a role-symmetric game")
         if roles is None:
             roles = {"all": list(game.players)}
         seat_role: dict[str, int] = {}
@@ -635,14 +643,27 @@ class RoleSymmetricGame:
             np.add.at(counts, (np.arange(size), global_choice[:, seat]), 1)
         rows = shell.profile_indices(counts)
         flat_costs = game.costs.reshape(size, game.num_players)
-        cells = (np.repeat(rows, game.num_players), global_choice.reshape(-1))
-        values = flat_costs.reshape(-1)
+        known = np.isfinite(flat_costs).all(axis=1)  # a missing profile says nothing about its count profile
+        cells = (np.repeat(rows[known], game.num_players), global_choice[known].reshape(-1))
+        values = flat_costs[known].reshape(-1)
+        grid = grid[known]
         low = np.full(shell._counts.shape, np.inf)
         high = np.full(shell._counts.shape, -np.inf)
         np.minimum.at(low, cells, values)
         np.maximum.at(high, cells, values)
         spread = high[cells] - low[cells]
         clash = spread > tolerance * game.cost_scale
+        if average:
+            sums = np.zeros(shell._counts.shape)
+            seats = np.zeros(shell._counts.shape)
+            np.add.at(sums, cells, values)
+            np.add.at(seats, cells, 1.0)
+            table = np.full(shell._counts.shape, np.nan)
+            seen = seats > 0
+            table[seen] = sums[seen] / seats[seen]
+            averaged = cls(role_names, shell.role_players, labels, shell._counts, table, game.title)
+            averaged.symmetry_spread = float(spread.max()) if len(spread) else 0.0
+            return averaged
         if clash.any():
             k = int(np.flatnonzero(clash)[0])
             profile, seat = divmod(k, game.num_players)

@@ -30,13 +30,12 @@ game's ``(R^k)^N``.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from egta_core.building.builder import build_context, domain_source, evaluate_profiles
+from egta_core.building.builder import build_context, domain_source, evaluate_profiles, profile_leaves
 from egta_core.contracts import Domain, ProfileCache, ProfileEvaluator, Simulator
 from egta_core.errors import EgtaError
 from egta_core.games.arrays import unilateral_deviations
@@ -129,19 +128,10 @@ class ProfileOracle:
         self.context = cache_context
         self._known: dict[tuple[int, ...], np.ndarray] = {}
         self.simulated = 0
-        # leaf index = sum over segments d of joint_d * J^(k-1-d); joint_d row-major over players
-        self._joint_place = np.array([math.prod(self.sizes[i + 1 :]) for i in range(self.num_players)], dtype=np.int64)
-        self._joints = math.prod(self.sizes)
 
     def leaves(self, profiles: np.ndarray) -> np.ndarray:
-        """The build engine's leaf index of each profile ``(P, N)``."""
-        profiles = np.asarray(profiles, dtype=np.int64)
-        leaves = np.zeros(len(profiles), dtype=np.int64)
-        for d in range(self.k):
-            digit = [self.sizes[i] ** (self.k - 1 - d) for i in range(self.num_players)]
-            roles = np.stack([(profiles[:, i] // digit[i]) % self.sizes[i] for i in range(self.num_players)], axis=1)
-            leaves = leaves * self._joints + (roles @ self._joint_place).astype(np.int64)
-        return leaves
+        """The build engine's leaf index of each profile ``(P, N)`` (:func:`~.builder.profile_leaves`)."""
+        return profile_leaves(profiles, self.sizes, self.k)
 
     def costs(self, profiles: Sequence[tuple[int, ...]]) -> np.ndarray:
         """Costs ``(P, N)`` of the profiles, simulating those not seen before."""

@@ -1,8 +1,10 @@
 """The command line on role-symmetric games: egta reduce, egta solve (with --full), egta convert."""
 
 import json
+import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from egta_core.formats import load_game
@@ -43,10 +45,64 @@ def test_reduce_refuses_inexact_or_malformed_counts_in_one_line(tmp_path, args, 
     assert len(done.stderr.strip().splitlines()) == 1 and not (tmp_path / "r.json").exists()
 
 
-def test_reduce_refuses_a_normal_form_game(tmp_path):
-    (tmp_path / "g.csv").write_text("strategy:P1,cost:P1\na,1\n")
+_CROWD = """
+import json, sys
+for line in sys.stdin:
+    request = json.loads(line)
+    steps, costs = request["steps_per_role"], None
+    for roles in request["schedule"]:
+        leaders = roles.count("leader")
+        stage = [steps * (1.0 if r == "leader" else 2.0) + (3.0 * (leaders - 1) if r == "leader" else 0.0)
+                 for r in roles]
+        costs = stage if costs is None else [a + b for a, b in zip(costs, stage)]
+    print(json.dumps({"id": request["id"], "costs": costs}), flush=True)
+"""
+
+
+def _crowd_game(tmp_path, *extra):
+    """A symmetric 5-player json-lines domain: leading is cheap unless others lead too."""
+    program = tmp_path / "crowd.py"
+    program.write_text(_CROWD)
+    return [
+        "game", "json-lines", "--param", f"command={sys.executable} {program}",
+        "--param", "roles=" + ";".join(["leader,follower"] * 5), "--k", "1", "--steps-per-role", "2", "--no-cache",
+        *extra,
+    ]  # fmt: skip
+
+
+def test_reduce_reads_a_symmetric_normal_form_game_as_one_role_and_says_so(tmp_path):
+    # it was refused as "not a role-symmetric game", and nothing connected egta game to egta reduce
+    run_egta(*_crowd_game(tmp_path, "-o", str(tmp_path / "full.json")))
+    done = run_egta("reduce", str(tmp_path / "full.json"), "--dpr", "3", "-o", str(tmp_path / "r.json"))
+    assert "as one role 'all' of its 5 interchangeable players" in done.stderr
+    assert "6 of 6 count profiles known" in done.stderr
+    reduced = load_game(tmp_path / "r.json")
+    assert reduced.role_players == (3,) and reduced.is_complete
+
+
+def test_egta_game_profiles_simulates_exactly_what_reduce_needed_lists(tmp_path):
+    run_egta(*_crowd_game(tmp_path, "-o", str(tmp_path / "full.json")))
+    run_egta("reduce", str(tmp_path / "full.json"), "--dpr", "3", "--needed", "-o", str(tmp_path / "needed.csv"))
+    listed = len((tmp_path / "needed.csv").read_text().splitlines()) - 1
+    done = run_egta(*_crowd_game(tmp_path, "--profiles", str(tmp_path / "needed.csv"), "-o", str(tmp_path / "p.json")))
+    assert f"{listed} profiles: 0 from the cache, {listed} simulated" in done.stderr
+    run_egta("reduce", str(tmp_path / "p.json"), "--dpr", "3", "-o", str(tmp_path / "from_part.json"))
+    run_egta("reduce", str(tmp_path / "full.json"), "--dpr", "3", "-o", str(tmp_path / "from_full.json"))
+    part, full = load_game(tmp_path / "from_part.json"), load_game(tmp_path / "from_full.json")
+    np.testing.assert_array_equal(part.costs, full.costs)
+    nfg = run_egta(*_crowd_game(tmp_path, "--profiles", str(tmp_path / "needed.csv"), "-o", "p.nfg"), check=False)
+    assert nfg.returncode == 2 and ".nfg cannot hold" in nfg.stderr
+
+
+def test_reduce_refuses_normal_form_games_whose_players_differ(tmp_path):
+    (tmp_path / "g.csv").write_text("strategy:P1,strategy:P2,cost:P1,cost:P2\na,x,1,2\n")
     done = run_egta("reduce", str(tmp_path / "g.csv"), "--hr", "1", "-o", str(tmp_path / "r.json"), check=False)
-    assert done.returncode == 2 and "not a role-symmetric game" in done.stderr
+    assert done.returncode == 2 and "players have different strategies is not symmetric" in done.stderr
+    (tmp_path / "h.csv").write_text("strategy:P1,strategy:P2,cost:P1,cost:P2\na,a,1,2\n")
+    done = run_egta("reduce", str(tmp_path / "h.csv"), "--hr", "1", "-o", str(tmp_path / "r.json"), check=False)
+    assert done.returncode == 2 and "not role-symmetric" in done.stderr and "--average-seats" in done.stderr
+    done = run_egta("reduce", str(tmp_path / "h.csv"), "--hr", "1", "--average-seats", "-o", str(tmp_path / "r.json"))
+    assert "differed by up to 1" in done.stderr and load_game(tmp_path / "r.json").costs[0, 0] == 1.5
 
 
 def test_needed_lists_the_profiles_to_simulate_and_a_partial_game_reduces(tmp_path):
