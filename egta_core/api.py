@@ -302,7 +302,7 @@ def _accepts(solver: Solver, game: AnyGame) -> bool:
 
 def compare(
     game: AnyGame | str | Path,
-    solvers: Sequence[str | Solver] | None = None,
+    solvers: Sequence[str | Solver] | str | None = None,
     *,
     seed: int = 0,
     time_limit: float | None = 60.0,
@@ -317,8 +317,9 @@ def compare(
     ----------
     game : MetaGame or path
         The game, or a ``.csv`` / ``.nfg`` / ``.json`` file.
-    solvers : sequence of str or Solver, optional
-        Default: every installed solver that supports the game.
+    solvers : sequence of str or Solver, or "all", optional
+        Default: the suite ``egta solve`` runs when none is named (:func:`default_solvers`, chosen by
+        the game); ``"all"``: every installed solver that supports the game (``--solver all``).
     seed : int
         Seed for every random choice.
     time_limit : float, optional
@@ -344,6 +345,12 @@ def compare(
     import pandas
 
     game = _game(game)
+    if solvers is None:
+        solvers = default_solvers(game, host)
+    elif isinstance(solvers, str):
+        if solvers != "all":
+            raise EgtaError(f"solvers={solvers!r}: give a list of solver names, or 'all'")
+        solvers = None  # run_many: every installed solver that supports the game
     results = run_many(
         game,
         solvers,

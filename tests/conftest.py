@@ -21,6 +21,9 @@ from egta_core.games.metagame import MetaGame
 
 # Keep the tests' profile caches out of the user's ~/.cache (subprocesses inherit this), in a
 # folder of our own that is removed when the test run ends.
+# Output is compared as a file or a pipe shows it: a terminal width from the caller's shell would
+# fit tables to it (tests that check fitting set COLUMNS themselves).
+os.environ.pop("COLUMNS", None)
 if "EGTA_CACHE_DIR" not in os.environ:
     _CACHE_DIR = tempfile.mkdtemp(prefix="egtakit-test-cache-")
     os.environ["EGTA_CACHE_DIR"] = _CACHE_DIR

@@ -171,12 +171,70 @@ def _prepare_output_folder(path: Path) -> Path:
 
 
 # ------------------------------------------------------------------------ output
-def table(header: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
-    """A plain-text table: columns padded to their widest cell, a rule under the header."""
+def terminal_width() -> int | None:
+    """Columns to fit a table into: the terminal's when stdout is one (or ``$COLUMNS``); ``None`` (no
+    limit) when stdout is a file or a pipe, so saved output keeps every character."""
+    if os.environ.get("COLUMNS", "").strip().isdigit():
+        return max(int(os.environ["COLUMNS"]), 40)
+    try:
+        if not sys.stdout.isatty():
+            return None
+        return max(os.get_terminal_size(sys.stdout.fileno()).columns, 40)
+    except (OSError, ValueError, AttributeError):
+        return None
+
+
+def table(header: Sequence[str], rows: Sequence[Sequence[object]], *, width: int | None = None, keys: int = 1) -> str:
+    """A plain-text table: columns padded to their widest cell, a rule under the header.
+
+    ``width``: fit into that many columns. Cells longer than a third of it (mixtures, summaries) are
+    cut, ending in ``~``; if the row is still too wide, the columns are shown in blocks one under
+    another, each repeating the first ``keys`` columns (``--format csv`` keeps everything).
+    """
     cells = [[str(h) for h in header]] + [[str(c) for c in row] for row in rows]
     widths = [max(len(r[k]) for r in cells) for k in range(len(header))]
-    lines = ["  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)).rstrip() for row in cells]
-    lines.insert(1, "  ".join("-" * w for w in widths))
+    if width is None or _span(widths) <= width:
+        return _render(cells, widths, range(len(header)))
+    floor = max(12, width // 3)
+    while _span(widths) > width:  # cut the widest long column, as far as needed, not below the floor
+        widest = max(range(len(widths)), key=lambda k: widths[k])
+        if widths[widest] <= floor:
+            break
+        runner_up = max((w for k, w in enumerate(widths) if k != widest), default=0)
+        widths[widest] = max(floor, runner_up, widths[widest] - (_span(widths) - width))
+        if widths[widest] == runner_up and runner_up > floor and _span(widths) > width:
+            widths[widest] -= 1  # ties: take turns
+    if _span(widths) <= width:
+        return _render(cells, widths, range(len(header)))
+    lead = list(range(min(keys, len(header))))
+    blocks, current = [], list(lead)
+    for k in range(len(lead), len(header)):
+        if len(current) > len(lead) and _span([widths[j] for j in [*current, k]]) > width:
+            blocks.append(current)
+            current = list(lead)
+        current.append(k)
+    blocks.append(current)
+    return "\n".join(_render(cells, widths, block) for block in blocks)
+
+
+def fitted_text(text: str) -> str:
+    """``text`` wrapped to the terminal's width (continuation lines indented two spaces); as it is in a file."""
+    import textwrap
+
+    width = terminal_width()
+    return textwrap.fill(text, width, subsequent_indent="  ") if width and len(text) > width else text
+
+
+def _span(widths: Sequence[int]) -> int:
+    return sum(widths) + 2 * (len(widths) - 1)
+
+
+def _render(cells: list[list[str]], widths: Sequence[int], columns: Sequence[int]) -> str:
+    def cut(text: str, w: int) -> str:
+        return text if len(text) <= w else text[: w - 1] + "~"
+
+    lines = ["  ".join(cut(row[k], widths[k]).ljust(widths[k]) for k in columns).rstrip() for row in cells]
+    lines.insert(1, "  ".join("-" * widths[k] for k in columns))
     return "\n".join(lines) + "\n"
 
 

@@ -8,7 +8,7 @@ import sys
 from collections.abc import Iterable
 from typing import TYPE_CHECKING, Any
 
-from egta_core.cli.common import EXIT_OK, FORMATTER, table
+from egta_core.cli.common import EXIT_OK, FORMATTER, fitted_text, table, terminal_width
 from egta_core.plugins import BLOCK_VARIABLE, STRICT_VARIABLE
 
 if TYPE_CHECKING:
@@ -58,12 +58,15 @@ def run_plugins(args: argparse.Namespace, host: PluginHost) -> int:
         print(json.dumps({"plugins": [p.as_dict() for p in host.plugins]}, indent=1))
         return EXIT_OK
     rows = [(p.name, p.distribution, p.version, ", ".join(p.provides) or "-", p.status) for p in host.plugins]
-    sys.stdout.write(table(["name", "distribution", "version", "provides", "status"], rows))
+    sys.stdout.write(table(["name", "distribution", "version", "provides", "status"], rows, width=terminal_width()))
     for registry in (host.solvers, host.domains):
         for entry in registry:
             for line in missing_optional(entry):
-                print(f"note: {line}")
-    print(f"\nSkip plugins with {BLOCK_VARIABLE}=name1,name2; make failures errors with {STRICT_VARIABLE}=1.")
+                print(fitted_text(f"note: {line}"))
+    print(
+        "\n"
+        + fitted_text(f"Skip plugins with {BLOCK_VARIABLE}=name1,name2; make failures errors with {STRICT_VARIABLE}=1.")
+    )
     return EXIT_OK
 
 
@@ -82,7 +85,7 @@ def _list(registry: Iterable[Any], kind: str) -> int:
     if not entries:
         print(f"no {kind}s installed (see 'egta plugins')")
         return EXIT_OK
-    sys.stdout.write(table(["name", "summary"], [(e.name, e.summary) for e in entries]))
+    sys.stdout.write(table(["name", "summary"], [(e.name, e.summary) for e in entries], width=terminal_width()))
     return EXIT_OK
 
 
@@ -91,19 +94,19 @@ def _domain_params(host: PluginHost, name: str) -> int:
 
     entry = host.domains.entry(name)
     factory = entry.load_factory()
-    print(f"{name}: {entry.summary}")
+    print(fitted_text(f"{name}: {entry.summary}"))
     if implements(factory, DescribesParameters):
         rows = [
             (p.name, "required" if p.default is None else p.default, p.unit or "-", p.description)
             for p in factory.parameter_info()
         ]
         print()
-        sys.stdout.write(table(["parameter", "default", "unit", "meaning"], rows))
+        sys.stdout.write(table(["parameter", "default", "unit", "meaning"], rows, width=terminal_width()))
         print("\nSet any of them with --param NAME=VALUE (egta game, egta plan, egta reproduce).")
     else:
         print("\nThis domain does not describe its parameters (it has no parameter_info()); see its documentation.")
     if implements(factory, HasPlanningDefaults) and isinstance(factory.planning_defaults, PlanningDefaults):
         defaults = factory.planning_defaults
         steps = ", ".join(f"{use} {value}" for use, value in defaults.steps_per_role.items())
-        print(f"Defaults: k={defaults.k}, steps per role: {steps}; horizon {defaults.horizon} steps.")
+        print(fitted_text(f"Defaults: k={defaults.k}, steps per role: {steps}; horizon {defaults.horizon} steps."))
     return EXIT_OK

@@ -18,10 +18,12 @@ from egta_core.cli.common import (
     SOLVER_HELP,
     count,
     count_text,
+    fitted_text,
     seconds,
     solver_factory,
     support_text,
     table,
+    terminal_width,
     tolerance,
 )
 from egta_core.errors import EgtaError
@@ -42,8 +44,10 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     solve = commands.add_parser(
         "solve",
         help="solve a meta-game with one or more solvers",
-        description="Solve GAME (a .csv, .nfg or .json file) with the chosen solvers, or every solver that "
-        "supports it, and print one row per (solver, equilibrium). Every profile is scored by the same "
+        description="Solve GAME (a .csv, .nfg or .json file) with the chosen solvers — by default a suite chosen "
+        "by the game (pure equilibria; for 2 players Lemke-Howson, and vertex enumeration up to 144 profiles; "
+        "for 3 or more support search; see 'egta solvers'), with --solver all every installed solver that "
+        "supports it — and print one row per (solver, equilibrium). Every profile is scored by the same "
         "regret computation, whatever solver found it. A role-symmetric GAME (a gameanalysis .json, or a .csv "
         "with count:<role>:<strategy> columns) gets one column per role: a count profile or the role's "
         "mixture. Exits 1 when no solver produced a profile.",
@@ -294,8 +298,10 @@ def _print_table(game: AnyGame, results: Sequence[SolverResult]) -> None:
             + (["regret 95% CI", "certified <="] if sampled else [])
             + ["converged", "seconds", "status"],
             rows,
+            width=terminal_width(),
+            keys=2,
         )
     )
     for r in results:
         for line in ([r.message] if r.message else []) + r.notes:
-            print(f"note: {r.solver}: {line}")
+            print(fitted_text(f"note: {r.solver}: {line}"))

@@ -252,3 +252,36 @@ def test_solver_all_says_which_solver_runs_and_which_are_left_out_and_why(tmp_pa
     )
     assert all(": it needs " in line for line in lines if line.startswith("skipped "))
     assert len([line for line in lines if line.startswith("  ") and " s" in line]) == len(ran)  # each one's verdict
+
+
+# ------------------------------------------------------------------ tables that fit the terminal
+def test_a_table_fits_the_width_by_cutting_long_cells_then_stacking_blocks():
+    from egta_core.cli.common import table
+
+    header = ["solver", "eq", "p1", "p2", "cost:p1", "cost:p2", "max regret", "converged", "seconds", "status"]
+    row = ["vertex-enumeration", 2, "0.6147 shade-75 + 0.3853 shade-50", "0.6428 shade-75 + 0.3572 shade-50"]
+    rows = [row + ["-411.108", "-414.568", "0.00e+00", True, "0.0012", "ok"]]
+    fitted = table(header, rows, width=80, keys=2)
+    assert max(len(line) for line in fitted.splitlines()) <= 80
+    assert "0.6147 shade-75 + 0.3853 ~" in fitted  # cut, and said so
+    assert fitted.count("vertex-enumeration  2") >= 2  # each block repeats the key columns
+    for name in header:
+        assert name in fitted
+    assert table(header, rows) == table(header, rows, width=10_000)  # no width: as before
+
+
+@pytest.mark.parametrize(
+    "command",
+    [["solvers"], ["plugins"], ["domains"], ["domains", "--params", "collaborative-transport"], ["solve", "GAME"]],
+)
+def test_every_listing_fits_an_80_column_terminal(command, monkeypatch, tmp_path):
+    # tables were ~330 characters wide in an 80-column terminal
+
+    command = [str(GAMBIT_DIR / "asym_5x4.nfg") if c == "GAME" else c for c in command]
+    monkeypatch.setenv("COLUMNS", "80")
+    out = run_egta(*command).stdout
+    assert max(len(line) for line in out.splitlines()) <= 80, out
+    monkeypatch.delenv("COLUMNS")
+    if command[0] == "solve":
+        full = run_egta(*command, "--format", "csv").stdout
+        assert "~" not in full and max(len(line) for line in full.splitlines()) > 80  # csv stays whole
