@@ -24,6 +24,7 @@ protocol                    member                               without it
 :class:`ProfileEvaluator`   ``domain.evaluator``                 the domain's ``simulator`` evaluates profiles
 :class:`Closeable`          ``evaluator.close()``                nothing is closed after a build
 :class:`Versioned`          ``domain.version``                   ``simulator.version`` keys the cache
+:class:`TeamObjective`      ``domain.team_objective(costs)``     the team objective is the sum of the costs
 :class:`EpisodeEnd`         ``domain.is_done(state)``            episodes run to the horizon
 :class:`EpisodeWriter`      ``domain.write_episode(...)``        the core's generic episode files
 :class:`Experiment`         ``domain.reproduce(...)``            ``egta reproduce DOMAIN`` refuses the domain
@@ -222,6 +223,21 @@ class HasEvaluator(Protocol):
     """Optional on a :class:`Domain`: evaluate profiles with ``evaluator`` rather than ``simulator``."""
 
     evaluator: ProfileEvaluator
+
+
+@runtime_checkable
+class TeamObjective(Protocol):
+    """Optional on a :class:`Domain`: the team's objective ``J``, one number per profile.
+
+    ``team_objective(costs)``: ``costs`` ``(..., N)`` are the players' own costs of some
+    profiles; returns ``(...)``, lower is better. Planners with a team-aligned utility
+    (:mod:`egta_core.planning.utilities`) and every report use it; the core checks its answer
+    (:func:`egta_core.planning.utilities.team_objective`). Without it: the sum of the costs.
+    """
+
+    def team_objective(self, costs: np.ndarray) -> np.ndarray:
+        """``J`` of each profile, shape ``costs.shape[:-1]``."""
+        ...
 
 
 @runtime_checkable
@@ -458,6 +474,22 @@ class PlanningProvider(Protocol):
         ...
 
 
+@runtime_checkable
+class ReportsPlans(Protocol):
+    """A planning provider that says how good its last plan was for the team.
+
+    :func:`~egta_core.planning.episode.run_episode` stores, at each switch, every such provider's
+    ``plan_report(step)`` that is not ``None`` under the switch's ``"plans"`` (so it reaches
+    ``summary.json``): :class:`~egta_core.planning.planner.RecedingHorizonPlanner` reports the team
+    objective ``J`` of its selected profile, the least ``J`` of its table and their ratio, the price of
+    anarchy.
+    """
+
+    def plan_report(self, step: int) -> Mapping[str, float] | None:
+        """Numbers about the plan made at ``step`` (``None``: no plan then)."""
+        ...
+
+
 __all__ = [
     "GENERIC_DEFAULTS",
     "MODES",
@@ -478,12 +510,14 @@ __all__ = [
     "PreparesForGame",
     "ProfileCache",
     "ProfileEvaluator",
+    "ReportsPlans",
     "Simulator",
     "SolutionConcept",
     "SolvesRoleSymmetric",
     "Stochastic",
     "StreamsAnswers",
     "TeamExperiment",
+    "TeamObjective",
     "TerminalCost",
     "Versioned",
     "implements",

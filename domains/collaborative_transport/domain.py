@@ -119,6 +119,15 @@ class CollaborativeTransport:
         write_team_experiment(rows, out)
         return rows
 
+    def team_objective(self, costs: np.ndarray) -> np.ndarray:
+        """The team objective ``J``: the sum of the robots' own costs — time, proximity to the humans and
+        control effort, each robot with its own weights (:class:`~egta_core.contracts.TeamObjective`).
+
+        The paper's team cost (time and proximity only, no effort) stays a separate, labelled column of
+        every report: robots that minimise effort are judged on what they minimise.
+        """
+        return np.asarray(costs, dtype=float).sum(axis=-1)
+
     def is_done(self, state: np.ndarray) -> bool:
         """Whether the rod has reached its goal (the episode ends)."""
         return bool(state[DONE] > 0.5)

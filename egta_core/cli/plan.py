@@ -69,6 +69,19 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         "--seed", type=count(0), default=0, help="seed of the solver and the random baseline (default: 0)"
     )
     plan.add_argument(
+        "--utility",
+        choices=["own", "team", "marginal"],
+        default="own",
+        help="what each robot's game charges it: own, its own cost (the paper's, default); team, the domain's "
+        "team objective J (identical interest); marginal, its contribution J(a) - J(null, others) against "
+        "--null-role. Every design selects the equilibrium of least J",
+    )
+    plan.add_argument(
+        "--null-role",
+        metavar="ROLE",
+        help="with --utility marginal: the role of each robot's null strategy (default: its last role)",
+    )
+    plan.add_argument(
         "--samples",
         type=count(1),
         default=1,
@@ -99,6 +112,8 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
     k = args.k or defaults.k
     steps = args.steps_per_role or defaults.steps_for(args.mode)
     horizon = args.horizon or defaults.horizon
+    if args.null_role is not None and args.utility != "marginal":
+        raise EgtaError("--null-role goes with --utility marginal")
     make_solver = solver_factory(host, args.solver) if args.mode != "random" else None
     notes_for_domain(host, args.domain)
     planners = [
@@ -113,6 +128,8 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
             cache=open_cache(args),  # each robot its own connection (and, on real robots, its own file)
             search=args.search,
             samples=args.samples,
+            utility=args.utility,
+            null_role=args.null_role,
         )
         for i in range(len(world.roles))
     ]

@@ -6,7 +6,8 @@ Stage *plan* of the pipeline (domain -> build -> game -> solve -> **plan**). Mod
 - ``exploration``    planning without the full game: best-response exploration of pure profiles;
 - ``episode``        one episode: the world advances, each robot's planner picks only its own role;
 - ``episode_files``  an episode's ``trajectory.csv``, ``summary.json`` and figure, for any domain;
-- ``statistics``     confidence intervals for experiment reports.
+- ``utilities``      utility designs (own, team, marginal) from the domain's declared team objective;
+- ``statistics``     confidence intervals and paired comparisons for experiment reports.
 """
 
 from typing import TYPE_CHECKING
@@ -21,6 +22,8 @@ _EXPORTS = {
     "run_episode": "egta_core.planning.episode",
     "explore": "egta_core.planning.exploration",
     "write_episode": "egta_core.planning.episode_files",
+    "team_objective": "egta_core.planning.utilities",
+    "utility_game": "egta_core.planning.utilities",
 }
 __all__ = [
     "Episode",
@@ -29,6 +32,8 @@ __all__ = [
     "explore",
     "run_episode",
     "select_equilibrium",
+    "team_objective",
+    "utility_game",
     "write_episode",
 ]
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
@@ -38,3 +43,4 @@ if TYPE_CHECKING:
     from egta_core.planning.episode_files import write_episode
     from egta_core.planning.exploration import explore
     from egta_core.planning.planner import PlanRecord, RecedingHorizonPlanner, select_equilibrium
+    from egta_core.planning.utilities import team_objective, utility_game

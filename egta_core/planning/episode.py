@@ -8,6 +8,7 @@ simulator with the roles they chose. The providers never see each other.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -15,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from egta_core.building.roles import advance
-from egta_core.contracts import Domain, EpisodeEnd, PlanningProvider, implements
+from egta_core.contracts import Domain, EpisodeEnd, PlanningProvider, ReportsPlans, implements
 from egta_core.errors import EgtaError
 
 RoleProvider = Callable[[np.ndarray, int], int]
@@ -55,6 +56,12 @@ class Episode:
     def player_costs(self) -> np.ndarray:
         """Each player's total cost, ``(N,)``."""
         return self.costs.sum(axis=0)
+
+
+def _number(value: float) -> float | None:
+    """A float for ``summary.json``: NaN (not defined here) becomes ``None`` (JSON has no NaN)."""
+    value = float(value)
+    return value if math.isfinite(value) else None
 
 
 def run_episode(
@@ -101,7 +108,11 @@ def run_episode(
                 seconds.append(time.perf_counter() - before)
             if any(implements(p, PlanningProvider) and p.replanned_at(step) for p in providers):
                 plan_seconds.append(max(seconds))
-            switches.append({"step": step, "roles": [domain.roles[i][int(r)] for i, r in enumerate(current)]})
+            switch: dict = {"step": step, "roles": [domain.roles[i][int(r)] for i, r in enumerate(current)]}
+            reports = [p.plan_report(step) for p in providers if implements(p, ReportsPlans)]
+            if any(r is not None for r in reports):
+                switch["plans"] = [None if r is None else {k: _number(v) for k, v in r.items()} for r in reports]
+            switches.append(switch)
         new_state, cost = advance(simulator, state[None, :], current[None, :].copy(), 1)
         state = new_state[0]
         states.append(state)

@@ -30,8 +30,9 @@ game's ``(R^k)^N``.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 
@@ -170,25 +171,57 @@ class ProfileOracle:
         return len(self._known)
 
 
+class CostOracle(Protocol):
+    """What :func:`explore` asks of an oracle (:class:`ProfileOracle` is one; so is a utility design's)."""
+
+    @property
+    def strategies(self) -> Sequence[int]:
+        """Each player's number of strategies."""
+        ...
+
+    @property
+    def num_players(self) -> int:
+        """Players."""
+        ...
+
+    def costs(self, profiles: Sequence[tuple[int, ...]]) -> np.ndarray:
+        """Each player's cost of each profile, ``(P, N)``."""
+        ...
+
+    @property
+    def evaluated(self) -> int:
+        """Distinct profiles known."""
+        ...
+
+    @property
+    def simulated(self) -> int:
+        """Profiles simulated."""
+        ...
+
+
 def explore(
-    oracle: ProfileOracle,
+    oracle: CostOracle,
     starts: Sequence[tuple[int, ...]] | None = None,
     *,
     tolerance: float = DEFAULT_TOLERANCE,
     max_rounds: int = DEFAULT_MAX_ROUNDS,
+    objective: Callable[[Sequence[tuple[int, ...]]], np.ndarray] | None = None,
 ) -> Exploration:
     """Best-response exploration from each start; see the module docstring.
 
     Parameters
     ----------
-    oracle : ProfileOracle
-        Evaluates profiles.
+    oracle : CostOracle
+        Evaluates profiles (a :class:`ProfileOracle`, or one seen through a utility design).
     starts : sequence of profiles, optional
         Default: every player on its first strategy, then every player on its last.
     tolerance : float
         A player gaining at most ``tolerance`` times the largest absolute cost seen does not move.
     max_rounds : int
         Profiles checked per start, at most.
+    objective : callable, optional
+        ``objective(profiles) -> (P,)``: the team objective the choice among confirmed profiles
+        minimises (default: the sum of the oracle's costs).
     """
     strategies = oracle.strategies
     n = oracle.num_players
@@ -227,11 +260,14 @@ def explore(
     pool = confirmed or list(checked)
     pool_costs = oracle.costs(pool)
     scale = max(1e-300, float(np.abs(pool_costs).max()))
+    team = pool_costs.sum(axis=1) if objective is None else np.asarray(objective(pool), dtype=float)
+    team_scale = scale if objective is None else max(1e-300, float(np.abs(team).max()))
+    rank = {profile: round(float(value) / team_scale, 9) for profile, value in zip(pool, team, strict=True)}
 
     def key(item: tuple[tuple[int, ...], np.ndarray]) -> tuple:
-        profile, cost = item
+        profile, _ = item
         regret = 0.0 if confirmed else round(float(checked[profile].max()) / scale, 9)
-        return (regret, round(float(cost.sum()) / scale, 9), profile)
+        return (regret, rank[profile], profile)
 
     chosen, chosen_costs = min(zip(pool, pool_costs, strict=True), key=key)
     return Exploration(

@@ -52,6 +52,7 @@ role at each switch from a generator seeded by ``(seed, player)`` (the paper's b
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 from typing import Literal
@@ -64,6 +65,15 @@ from egta_core.contracts import MODES, Domain, Mode, Stochastic, implements
 from egta_core.errors import EgtaError
 from egta_core.games.metagame import MetaGame
 from egta_core.planning.exploration import ProfileOracle, explore
+from egta_core.planning.utilities import (
+    UTILITIES,
+    Utility,
+    UtilityOracle,
+    expected_objective,
+    null_strategies,
+    team_objective,
+    utility_game,
+)
 from egta_core.solving.contract import EQUILIBRIUM_TOLERANCE, Solver
 from egta_core.solving.results import Equilibrium, SolverResult
 from egta_core.solving.running import run_solver
@@ -86,17 +96,30 @@ def observation_seed(state: np.ndarray, step: int) -> int:
     return int.from_bytes(digest[:4], "little")
 
 
-def select_equilibrium(result: SolverResult, tolerance: float = EQUILIBRIUM_TOLERANCE) -> Equilibrium:
-    """The equilibrium every robot selects from ``result``; see the module docstring."""
+def select_equilibrium(
+    result: SolverResult, tolerance: float = EQUILIBRIUM_TOLERANCE, objective: np.ndarray | None = None
+) -> Equilibrium:
+    """The equilibrium every robot selects from ``result``; see the module docstring.
+
+    Pure before mixed, then the least team objective — ``objective`` (``J`` of every profile, the
+    game's shape) in expectation, or the sum of the players' costs in the solved game when it is not
+    given — then the smallest profile: no seed enters.
+    """
     if not result.equilibria:
         raise EgtaError(f"solver {result.solver!r} returned no profile ({result.status}: {result.message})")
     candidates = [e for e in result.equilibria if e.concept_gap <= tolerance]
     if not candidates:
         candidates = [min(result.equilibria, key=lambda e: e.regret)]
+    if objective is None:
+        team = {id(e): float(e.costs.sum()) for e in candidates}
+    else:
+        team = {id(e): expected_objective(objective, e.strategies) for e in candidates}
     scale = max(1e-300, max(float(np.abs(e.costs).max()) for e in candidates))
+    if objective is not None:
+        scale = max(1e-300, max(abs(v) for v in team.values()))
 
     def key(e: Equilibrium) -> tuple:
-        return (not e.is_pure, round(float(e.costs.sum()) / scale, 9), e.pure_profile())
+        return (not e.is_pure, round(team[id(e)] / scale, 9), e.pure_profile())
 
     return min(candidates, key=key)
 
@@ -146,6 +169,17 @@ class PlanRecord:
     strategy: int
     seconds: float
     profiles_simulated: int = 0
+    #: ``J`` of the selected profile (in expectation when mixed) and the least ``J`` of the full
+    #: table (NaN for exploration, which does not build it)
+    objective: float = math.nan
+    best_objective: float = math.nan
+
+    @property
+    def price_of_anarchy(self) -> float:
+        """``J`` of the selected profile over the table's least ``J`` (NaN unless the least is positive)."""
+        if not math.isfinite(self.best_objective) or self.best_objective <= 0:
+            return math.nan
+        return self.objective / self.best_objective
 
 
 @dataclass
@@ -178,6 +212,12 @@ class RecedingHorizonPlanner:
         Noise realizations per replan with a noisy simulator (ignored otherwise).
     sample_seeds : {"shared", "own"}
         Seed them from the observation (default) or from this robot's own seed.
+    utility : {"own", "team", "marginal"}
+        What the robot's game charges each player (:mod:`egta_core.planning.utilities`): its own cost
+        (the paper's, default), the domain's team objective ``J``, or its marginal contribution to ``J``.
+        Selection is by least ``J`` whatever the design.
+    null_role : str, optional
+        ``marginal``: the role of each player's null strategy (default: its last role).
     """
 
     domain: Domain
@@ -192,6 +232,8 @@ class RecedingHorizonPlanner:
     search: Search = "full"
     samples: int = 1
     sample_seeds: SampleSeeds = "shared"
+    utility: Utility = "own"
+    null_role: str | None = None
     history: list[PlanRecord] = field(default_factory=list)
 
     def __post_init__(self) -> None:
@@ -219,6 +261,9 @@ class RecedingHorizonPlanner:
         if self.sample_seeds not in ("shared", "own"):
             raise EgtaError(f"unknown sample_seeds {self.sample_seeds!r}; use shared or own")
         self._noise: bool | None = None  # whether the domain's simulator is noisy, found at the first plan
+        if self.utility not in UTILITIES:
+            raise EgtaError(f"unknown utility {self.utility!r}; use one of {', '.join(UTILITIES)}")
+        self._null = null_strategies(self.domain, self.k, self.null_role) if self.utility == "marginal" else []
         if self.samples > 1:  # never silently one realization
             source = domain_source(self.domain)
             if not (implements(source, Stochastic) and bool(source.is_stochastic)):
@@ -237,8 +282,9 @@ class RecedingHorizonPlanner:
         return tuple(self.domain.roles[self.player])
 
     def _explore(self, state: np.ndarray, step: int, start: float) -> list[int]:
-        oracle = ProfileOracle(self.domain, state, k=self.k, steps_per_role=self.steps_per_role, cache=self.cache)
-        found = explore(oracle)
+        base = ProfileOracle(self.domain, state, k=self.k, steps_per_role=self.steps_per_role, cache=self.cache)
+        oracle = UtilityOracle(base, self.domain, self.utility, self._null)
+        found = explore(oracle, objective=None if self.utility == "own" else oracle.objective)
         sizes = [len(r) ** self.k for r in self.domain.roles]
         strategies = tuple(_frozen(np.eye(size)[s]) for size, s in zip(sizes, found.profile, strict=True))
         scale = max(1e-300, float(np.abs(found.costs).max()))
@@ -247,7 +293,10 @@ class RecedingHorizonPlanner:
         )
         strategy = found.profile[self.player]
         seconds = time.perf_counter() - start
-        self.history.append(PlanRecord(step, None, None, selected, strategy, seconds, found.profiles_simulated))
+        chosen = float(oracle.objective([found.profile])[0])
+        self.history.append(
+            PlanRecord(step, None, None, selected, strategy, seconds, found.profiles_simulated, objective=chosen)
+        )
         size = len(self.roles)
         return [(strategy // size ** (self.k - 1 - d)) % size for d in range(self.k)]
 
@@ -276,8 +325,10 @@ class RecedingHorizonPlanner:
                 self.domain, state, k=self.k, steps_per_role=self.steps_per_role, cache=self.cache
             )
         assert self.solver is not None  # checked in __post_init__ for the planning modes
-        result = run_solver(self.solver, game, seed=self.seed, time_limit=self.time_limit, bootstrap=0)
-        selected = select_equilibrium(result)
+        objective = team_objective(self.domain, game.costs)
+        solved = utility_game(game, self.utility, objective, self._null)
+        result = run_solver(self.solver, solved, seed=self.seed, time_limit=self.time_limit, bootstrap=0)
+        selected = select_equilibrium(result, objective=None if self.utility == "own" else objective)
         mixed = selected.strategies[self.player]
         if selected.is_pure:
             strategy = int(np.argmax(mixed))
@@ -285,7 +336,20 @@ class RecedingHorizonPlanner:
             draw = np.random.default_rng([self.seed, step, self.player])
             strategy = int(draw.choice(len(mixed), p=mixed))
         seconds = time.perf_counter() - start
-        self.history.append(PlanRecord(step, game, result, selected, strategy, seconds, game.num_profiles))
+        known = objective[np.isfinite(objective)]
+        self.history.append(
+            PlanRecord(
+                step,
+                game,
+                result,
+                selected,
+                strategy,
+                seconds,
+                game.num_profiles,
+                objective=expected_objective(objective, selected.strategies),
+                best_objective=float(known.min()) if known.size else math.nan,
+            )
+        )
         size = len(self.roles)
         # strategy index -> role per segment, first segment most significant
         return [(strategy // size ** (self.k - 1 - d)) % size for d in range(self.k)]
@@ -305,6 +369,19 @@ class RecedingHorizonPlanner:
         return self._sequence[min(segment, self.k - 1)]
 
     __call__ = role
+
+    def plan_report(self, step: int) -> dict[str, float] | None:
+        """The team objective of the plan made at ``step``: ``objective`` (``J`` of the selected profile),
+        ``best_objective`` (the table's least ``J``; NaN for exploration) and ``price_of_anarchy``
+        (:class:`~egta_core.contracts.ReportsPlans`); ``None`` if no plan was made then."""
+        if not self.replanned_at(step):
+            return None
+        record = self.history[-1]
+        return {
+            "objective": record.objective,
+            "best_objective": record.best_objective,
+            "price_of_anarchy": record.price_of_anarchy,
+        }
 
     def replanned_at(self, step: int) -> bool:
         """Whether this planner ran a plan at ``step`` (:class:`~egta_core.contracts.PlanningProvider`)."""

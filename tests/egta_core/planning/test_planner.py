@@ -139,7 +139,7 @@ def test_robots_planning_in_separate_processes_agree_with_the_in_process_run():
     local = run_episode(
         CollaborativeTransport(), planners("closed-loop", 5, solver="replicator-dynamics"), horizon=40, steps_per_role=5
     )
-    assert remote.switches == local.switches
+    assert [s["roles"] for s in remote.switches] == [s["roles"] for s in local.switches]
     np.testing.assert_array_equal(remote.states, local.states)
     # and each switch has exactly the roles both copies selected, one leader/follower pattern per switch
     assert all(len(s["roles"]) == 2 for s in remote.switches)
