@@ -78,7 +78,7 @@ def main() -> int:
         numpy = statistics.median(measure([python, "-c", "import numpy"], (), args.repeats, folder))
         print("| script | command | median s | fastest s | / import numpy |")
         print("|---|---|---|---|---|")
-        print(f"| {python} | python -c \"import numpy\" | {numpy:.3f} | | 1.00 |")
+        print(f'| {python} | python -c "import numpy" | {numpy:.3f} | | 1.00 |')
         for arguments in COMMANDS:
             times: dict[str, list[float]] = {script: [] for script in scripts}
             for script in scripts:

@@ -14,6 +14,7 @@ import numpy as np
 from egta_core.contracts import Mode
 from egta_core.planning.episode import run_episode
 from egta_core.planning.planner import RecedingHorizonPlanner, miscoordinated_switches
+from egta_core.planning.utilities import Utility
 
 #: Table 1 of the paper, for reference (their units, their unpublished parameters).
 PAPER_TABLE = {
@@ -30,8 +31,11 @@ HORIZON = 100
 ROBOT_SEED_OFFSET = 1000
 
 
-def run_planners(domain_factory, mode: Mode, solver_factory, *, seed: int = 0, horizon: int = HORIZON):
-    """One episode of ``mode``; each robot its own planner, domain model and seed. Returns the planners too."""
+def run_planners(
+    domain_factory, mode: Mode, solver_factory, *, seed: int = 0, horizon: int = HORIZON, utility: Utility = "own"
+):
+    """One episode of ``mode``; each robot its own planner, domain model and seed, every robot with the
+    utility design ``utility`` (:mod:`egta_core.planning.utilities`). Returns the planners too."""
     domain = domain_factory()
     k, steps = SETTINGS[mode]
     planners = [
@@ -44,6 +48,7 @@ def run_planners(domain_factory, mode: Mode, solver_factory, *, seed: int = 0, h
             mode=mode,
             # planners: each robot its own seed; the random baseline already draws per robot ([seed, robot])
             seed=seed + ROBOT_SEED_OFFSET * i if mode != "random" else seed,
+            utility=utility,
         )
         for i in range(2)
     ]

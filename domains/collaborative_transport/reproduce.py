@@ -45,6 +45,7 @@ from .suite import (
     ScenarioResult,
     claim_fractions,
     method_summary,
+    paired_summary,
     paper_solver,
     run_scenario,
     run_suite,
@@ -202,8 +203,10 @@ def reproduce(
         write_text_atomic(out / "suite.csv", csv_text(runs))
         write_text_atomic(out / "scenarios.csv", csv_text([_scenario_row(s, base) for s in chosen]))
         summary_rows = method_summary(results)
+        paired = paired_summary(results)
         write_text_atomic(out / "suite_summary.csv", csv_text(summary_rows))
-        write_text_atomic(out / "suite.md", suite_markdown(summary_rows, scenarios))
+        write_text_atomic(out / "suite_paired.csv", csv_text(paired))
+        write_text_atomic(out / "suite.md", suite_markdown(summary_rows, scenarios, paired))
         for label in solvers:
             methods = ("open-loop", "closed-loop")
             if label.startswith(PAPER_SOLVER) and paper_factory is not None:
@@ -379,21 +382,24 @@ def _interval(row: Mapping[str, Any], key: str, digits: int = 1) -> str:
     return f"{mean:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
 
 
-def suite_markdown(rows: Sequence[Mapping[str, Any]], scenarios: int) -> str:
-    """``suite.md``: each method's means over the suite with 95 % intervals."""
+def suite_markdown(rows: Sequence[Mapping[str, Any]], scenarios: int, paired: Sequence[Mapping[str, Any]] = ()) -> str:
+    """``suite.md``: each method's means over the suite with 95 % intervals, then each method paired
+    against :data:`~.suite.REFERENCE` on the same scenarios (``paired``: :func:`~.suite.paired_summary`)."""
     lines = [
         f"# Every method over the seeded suite ({scenarios} scenarios)",
         "",
-        "Scored costs (failure penalty included), mean over scenarios with a 95 % Student-t interval (clipped "
-        "at 0; a "
+        "Two objectives, both scored (failure penalty included): **J**, the team objective the domain declares "
+        "and the aligned planners optimise — the robots' own costs summed (time, proximity and control "
+        "effort) — and the paper's **team cost** (time and proximity, no effort). Each is the mean over "
+        "scenarios with a 95 % Student-t interval (clipped at 0; a "
         f"scenario's value is the mean over its seeds; random roles: {SUITE_RANDOM_SEEDS} seeds a scenario). "
-        "Success and clean (arrived with no collision) rates count runs, with a Wilson interval. Time to goal: "
-        "seconds, over the runs that arrived. Miscoordinated: switches at which the two robots, each with its "
-        "own seed, did not select one pure profile.",
+        "Success and clean (arrived with no collision) rates pool the runs, with an interval that resamples "
+        "whole scenarios. Time to goal: seconds, over the runs that arrived. Miscoordinated: switches at which "
+        "the two robots, each with its own seed, did not select one pure profile.",
         "",
-        "| method | player 1 cost | player 2 cost | team cost | success | clean | collisions | time to goal (s) | "
-        "miscoordinated |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| method | player 1 cost | player 2 cost | J | team cost | success | clean | collisions | "
+        "time to goal (s) | miscoordinated |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in rows:
         rate = f"{r['success_rate']:.0%} [{r['success_rate_low']:.0%}, {r['success_rate_high']:.0%}]"
@@ -401,10 +407,52 @@ def suite_markdown(rows: Sequence[Mapping[str, Any]], scenarios: int) -> str:
         missed = f"{r['miscoordinated']} of {r['switches']}" if r["switches"] else "–"
         lines.append(
             f"| {r['method']} | {_interval(r, 'player_1_cost')} | {_interval(r, 'player_2_cost')} | "
-            f"{_interval(r, 'team_cost')} | {rate} | {clean} | {_interval(r, 'collisions', 2)} | "
-            f"{_interval(r, 'time_to_goal', 2)} | {missed} |"
+            f"{_interval(r, 'team_objective')} | {_interval(r, 'team_cost')} | {rate} | {clean} | "
+            f"{_interval(r, 'collisions', 2)} | {_interval(r, 'time_to_goal', 2)} | {missed} |"
         )
+    if paired:
+        lines += _paired_markdown(paired)
     return "\n".join(lines) + "\n"
+
+
+def _paired_markdown(paired: Sequence[Mapping[str, Any]]) -> list[str]:
+    reference = paired[0]["reference"]
+    measures = ("team_objective", "team_cost", "time_to_goal", "min_human_distance")
+    titles = ("J", "team cost", "time to goal (s)", "min. human distance (m)")
+    by_method: dict[str, dict[str, Mapping[str, Any]]] = {}
+    for row in paired:
+        by_method.setdefault(row["method"], {})[row["measure"]] = row
+    lines = [
+        "",
+        f"## Paired against {reference}",
+        "",
+        f"Each method minus {reference} on the same scenarios: the mean difference with its 95 % interval "
+        "(paired t over scenarios with one run a side; a bootstrap over whole scenarios where a scenario has "
+        "several runs), then wins / ties / losses over scenarios and the Wilcoxon signed-rank p. Below 0 "
+        "is better for J, team cost and time to goal; for the human distance, above 0 is (a win keeps the "
+        "humans farther).",
+        "",
+        "| method | " + " | ".join(titles) + " |",
+        "|---|" + "---:|" * len(titles),
+    ]
+    for method, rows in by_method.items():
+        cells = []
+        for measure in measures:
+            r = rows.get(measure)
+            if r is None or not np.isfinite(r["difference"]):
+                cells.append("–")
+                continue
+            digits = 2 if measure in ("time_to_goal", "min_human_distance") else 1
+            interval = (
+                f" [{r['difference_low']:.{digits}f}, {r['difference_high']:.{digits}f}]"
+                if np.isfinite(r["difference_low"])
+                else ""
+            )
+            p = r["p_value"]
+            p_text = "–" if not np.isfinite(p) else (f"{p:.3f}" if p >= 0.001 else "<0.001")
+            cells.append(f"{r['difference']:+.{digits}f}{interval}, {r['wins']}/{r['ties']}/{r['losses']}, p {p_text}")
+        lines.append(f"| {method} | " + " | ".join(cells) + " |")
+    return lines
 
 
 def _coordination_markdown(rows: Sequence[Mapping[str, Any]]) -> str:

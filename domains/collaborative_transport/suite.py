@@ -2,7 +2,8 @@
 
 :func:`run_suite` runs, on each scenario of :mod:`~.scenarios`: random roles redrawn every 5
 and every 33 steps (``random_seeds`` runs each), the four static role pairs, open-loop and
-closed-loop planning with the run's solver (with and without the cost-to-go), and the same
+closed-loop planning with the run's solver (with and without the cost-to-go), closed loop with the
+team-aligned utilities (:data:`ALIGNED`), and the same
 two planners with the paper's replicator dynamics (for miscoordination). Each robot plans
 with its own seed (robot 1: the scenario's index, robot 2: that plus 1000). It returns one
 row per (scenario, method, seed) — ``suite.csv`` — and, per scenario, the paper's claims
@@ -20,12 +21,16 @@ from typing import Any
 import numpy as np
 
 from egta_core.planning.planner import miscoordinated_switches
-from egta_core.planning.statistics import mean_interval, proportion_interval
+from egta_core.planning.statistics import cluster_rate_interval, mean_interval, paired_comparison
+from egta_core.planning.utilities import Utility
 
 from .claims import CLAIMS, evaluate_runs
 from .experiment import RANDOM_CADENCES, STATIC_PAIRS, aggregate, run_planners, run_random, run_static
 from .report import summarize
 from .scenarios import Scenario
+
+#: The team-aligned utility designs the suite runs beside the paper's (``own``), closed loop.
+ALIGNED: tuple[Utility, ...] = ("team", "marginal")
 
 #: The paper's solver, run beside the run's own to measure miscoordination: plain replicator
 #: dynamics from one random start, drawn from the robot's own seed.
@@ -52,6 +57,8 @@ RUN_COLUMNS = (
     "raw_player_1_cost",
     "raw_player_2_cost",
     "raw_team_cost",
+    "team_objective",
+    "raw_team_objective",
     "success",
     "collisions",
     "clean",
@@ -90,6 +97,9 @@ def _run_row(scenario: Scenario, method: str, seed: int, summary: Mapping[str, A
         "raw_player_1_cost": summary["player_costs"][0],
         "raw_player_2_cost": summary["player_costs"][1],
         "raw_team_cost": summary["team_cost"],
+        # J, the domain's declared team objective: the robots' own costs summed (effort included)
+        "team_objective": float(sum(summary["scored_player_costs"])),
+        "raw_team_objective": float(sum(summary["player_costs"])),
         "success": int(summary["success"]),
         "collisions": summary["collisions"],
         "clean": int(summary["success"] and summary["collisions"] == 0),
@@ -140,22 +150,26 @@ def run_scenario(
     for name, roles in STATIC_PAIRS.items():
         record(name, 0, *run_static(factory(), roles))
     planned: dict[str, tuple] = {}
-    plans: list[tuple[str, Any, Callable[[], Any], dict[str, float]]] = [
-        ("open-loop", "open-loop", solver_factory, {}),
-        ("closed-loop", "closed-loop", solver_factory, {}),
+    plans: list[tuple[str, Any, Callable[[], Any], dict[str, float], Utility]] = [
+        ("open-loop", "open-loop", solver_factory, {}, "own"),
+        ("closed-loop", "closed-loop", solver_factory, {}, "own"),
     ]
+    if variants:  # the team-aligned designs: every robot J, or its marginal contribution to J
+        plans += [(f"closed-loop, {u} utility", "closed-loop", solver_factory, {}, u) for u in ALIGNED]
     if variants and parameters.get("cost_to_go", 0) != 0:
         plans += [
-            ("open-loop, no cost-to-go", "open-loop", solver_factory, {"cost_to_go": 0.0}),
-            ("closed-loop, no cost-to-go", "closed-loop", solver_factory, {"cost_to_go": 0.0}),
+            ("open-loop, no cost-to-go", "open-loop", solver_factory, {"cost_to_go": 0.0}, "own"),
+            ("closed-loop, no cost-to-go", "closed-loop", solver_factory, {"cost_to_go": 0.0}, "own"),
         ]
     if variants and paper_solver_factory is not None:
         plans += [
-            (f"open-loop, {PAPER_SOLVER}", "open-loop", paper_solver_factory, {}),
-            (f"closed-loop, {PAPER_SOLVER}", "closed-loop", paper_solver_factory, {}),
+            (f"open-loop, {PAPER_SOLVER}", "open-loop", paper_solver_factory, {}, "own"),
+            (f"closed-loop, {PAPER_SOLVER}", "closed-loop", paper_solver_factory, {}, "own"),
         ]
-    for method, mode, solvers, extra in plans:
-        domain, episode, planners = run_planners(factory(**extra), mode, solvers, seed=scenario.seeds_from)
+    for method, mode, solvers, extra, utility in plans:
+        domain, episode, planners = run_planners(
+            factory(**extra), mode, solvers, seed=scenario.seeds_from, utility=utility
+        )
         summary = record(method, scenario.seeds_from, domain, episode, planners)
         planned[method] = (episode, planners, summary)
     result.table = {method: aggregate(method, runs) for method, runs in summaries.items()}
@@ -243,7 +257,10 @@ def _describe(result: ScenarioResult) -> str:
 
 
 #: The numbers :func:`method_summary` reports per method, each with a 95 % interval.
-SUMMARY_MEASURES = ("player_1_cost", "player_2_cost", "team_cost", "collisions", "time_to_goal")
+SUMMARY_MEASURES = ("player_1_cost", "player_2_cost", "team_objective", "team_cost", "collisions", "time_to_goal")
+#: The method every other is compared with, paired, and the measures compared.
+REFERENCE = "static L/L"
+PAIRED_MEASURES = ("team_objective", "team_cost", "time_to_goal", "min_human_distance")
 
 
 def method_summary(results: Sequence[ScenarioResult]) -> list[dict[str, Any]]:
@@ -251,8 +268,9 @@ def method_summary(results: Sequence[ScenarioResult]) -> list[dict[str, Any]]:
 
     A scenario's value is the mean over its seeds (the scenario is the unit, so seeds of one
     scenario are not counted as independent). ``time_to_goal`` averages the runs that
-    arrived. ``success_rate`` and ``clean_rate`` (arrived with no collision) count runs, with
-    a Wilson interval.
+    arrived. ``success_rate`` and ``clean_rate`` (arrived with no collision) count runs, with an
+    interval that resamples whole scenarios (:func:`~egta_core.planning.statistics.cluster_rate_interval`:
+    the runs of one scenario are not independent trials).
     """
     methods: dict[str, list[dict]] = {}
     for result in results:
@@ -270,12 +288,61 @@ def method_summary(results: Sequence[ScenarioResult]) -> list[dict[str, Any]]:
             low = max(low, 0.0) if np.isfinite(low) else low  # every measure is >= 0
             entry |= {measure: mean, f"{measure}_low": low, f"{measure}_high": high}
         for measure in ("success", "clean"):
-            rate, low, high = proportion_interval(sum(int(r[measure]) for r in rows), len(rows))
+            outcomes: dict[str, list[int]] = {}
+            for r in rows:
+                outcomes.setdefault(r["scenario"], []).append(int(r[measure]))
+            rate, low, high = cluster_rate_interval(outcomes)
             entry |= {f"{measure}_rate": rate, f"{measure}_rate_low": low, f"{measure}_rate_high": high}
         planned = sum(r["switches"] for r in rows)
         missed = sum(r["miscoordinated"] for r in rows)
         entry |= {"switches": planned, "miscoordinated": missed}
         out.append(entry)
+    return out
+
+
+def paired_summary(
+    results: Sequence[ScenarioResult], reference: str = REFERENCE, measures: Sequence[str] = PAIRED_MEASURES
+) -> list[dict[str, Any]]:
+    """Every method against ``reference`` on the same scenarios, one row per (method, measure).
+
+    Each row: the mean over scenarios of ``method - reference`` with its 95 % interval (paired t when
+    every scenario has one run a side, else a scenario bootstrap), scenario wins / ties / losses
+    (lower is better, except ``min_human_distance``, where higher is: its sign is flipped) and the
+    Wilcoxon signed-rank p (:func:`~egta_core.planning.statistics.paired_comparison`). ``suite_paired.csv``.
+    """
+    values: dict[str, dict[str, dict[str, list[float]]]] = {}
+    for result in results:
+        for row in result.runs:
+            for measure in measures:
+                cell = values.setdefault(row["method"], {}).setdefault(measure, {})
+                cell.setdefault(row["scenario"], []).append(float(row[measure]))
+    if reference not in values:
+        return []
+    out = []
+    for method, by_measure in values.items():
+        if method == reference:
+            continue
+        for measure in measures:
+            sign = -1.0 if measure == "min_human_distance" else 1.0  # more distance is better
+            mine = {s: [sign * v for v in vs] for s, vs in by_measure[measure].items()}
+            theirs = {s: [sign * v for v in vs] for s, vs in values[reference][measure].items()}
+            c = paired_comparison(mine, theirs)
+            out.append(
+                {
+                    "method": method,
+                    "reference": reference,
+                    "measure": measure,
+                    "difference": sign * c.mean,
+                    "difference_low": sign * (c.high if sign < 0 else c.low),
+                    "difference_high": sign * (c.low if sign < 0 else c.high),
+                    "interval": c.interval,
+                    "wins": c.wins,
+                    "ties": c.ties,
+                    "losses": c.losses,
+                    "p_value": c.p_value,
+                    "scenarios": c.scenarios,
+                }
+            )
     return out
 
 

@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from egta_core.atomic import write_bytes_atomic, write_text_atomic
-from egta_core.planning.statistics import mean_interval, proportion_interval
+from egta_core.planning.statistics import mean_interval, paired_comparison, proportion_interval
 
 from .scenarios import Scenario
 from .teams import METHODS, TEAM_COLUMNS, run_team_scenario, team_jobs
@@ -83,7 +83,7 @@ def summarize_teams(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
     out = []
     for (n, method), group in sorted(groups.items(), key=lambda item: (item[0][0], METHODS.index(item[0][1]))):
         mean, low, high = mean_interval([float(r["team_cost"]) for r in group])
-        own, own_low, own_high = mean_interval([float(r["robots_cost"]) for r in group])
+        own, own_low, own_high = mean_interval([float(r["team_objective"]) for r in group])
         success, s_low, s_high = proportion_interval(sum(int(r["success"]) for r in group), len(group))
         clean, c_low, c_high = proportion_interval(sum(int(r["clean"]) for r in group), len(group))
         replan = [float(r["median_replan_ms"]) for r in group if math.isfinite(float(r["median_replan_ms"]))]
@@ -108,9 +108,9 @@ def summarize_teams(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
                 "team_cost": mean,
                 "team_cost_low": max(low, 0.0) if math.isfinite(low) else low,
                 "team_cost_high": high,
-                "robots_cost": own,
-                "robots_cost_low": max(own_low, 0.0) if math.isfinite(own_low) else own_low,
-                "robots_cost_high": own_high,
+                "team_objective": own,
+                "team_objective_low": max(own_low, 0.0) if math.isfinite(own_low) else own_low,
+                "team_objective_high": own_high,
                 "success_rate": success,
                 "success_low": s_low,
                 "success_high": s_high,
@@ -127,6 +127,69 @@ def summarize_teams(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
             }
         )
     return out
+
+
+#: The baseline every team method is paired with, per team size.
+TEAM_REFERENCE = "static leaders"
+
+
+def paired_teams(rows: Sequence[Mapping[str, Any]], reference: str = TEAM_REFERENCE) -> list[dict[str, Any]]:
+    """Per (N, method): ``method - reference`` on the same scenarios for J and the team cost
+    (:func:`~egta_core.planning.statistics.paired_comparison`; one run a scenario: a paired t)."""
+    values: dict[tuple[int, str], dict[str, dict[str, list[float]]]] = {}
+    for row in rows:
+        cell = values.setdefault((int(row["robots"]), str(row["method"])), {})
+        for measure in ("team_objective", "team_cost"):
+            cell.setdefault(measure, {}).setdefault(str(row["scenario"]), []).append(float(row[measure]))
+    out = []
+    for (n, method), measures in sorted(values.items(), key=lambda item: (item[0][0], METHODS.index(item[0][1]))):
+        base = values.get((n, reference))
+        if method == reference or base is None:
+            continue
+        entry: dict[str, Any] = {"robots": n, "method": method, "reference": reference}
+        for measure, by_scenario in measures.items():
+            c = paired_comparison(by_scenario, base[measure])
+            entry |= {
+                f"{measure}_difference": c.mean,
+                f"{measure}_low": c.low,
+                f"{measure}_high": c.high,
+                f"{measure}_wins": c.wins,
+                f"{measure}_ties": c.ties,
+                f"{measure}_losses": c.losses,
+                f"{measure}_p": c.p_value,
+                "scenarios": c.scenarios,
+            }
+        out.append(entry)
+    return out
+
+
+def paired_markdown(paired: Sequence[Mapping[str, Any]]) -> str:
+    """The paired table of ``teams.md``."""
+    if not paired:
+        return ""
+    lines = [
+        "",
+        f"## Paired against {paired[0]['reference']}",
+        "",
+        f"Each method minus {paired[0]['reference']} at the same N on the same scenarios: the mean difference "
+        "with its 95 % paired-t interval, wins / ties / losses over scenarios and the Wilcoxon signed-rank p "
+        "(below 0 is better).",
+        "",
+        "| robots | method | J | team cost |",
+        "|---:|---|---:|---:|",
+    ]
+    for r in paired:
+        cells = []
+        for measure in ("team_objective", "team_cost"):
+            low, high, p = r[f"{measure}_low"], r[f"{measure}_high"], r[f"{measure}_p"]
+            interval = f" [{low:.1f}, {high:.1f}]" if math.isfinite(low) else ""
+            p_text = "–" if not math.isfinite(p) else (f"{p:.3f}" if p >= 0.001 else "<0.001")
+            cells.append(
+                f"{r[f'{measure}_difference']:+.1f}{interval}, {r[f'{measure}_wins']}/{r[f'{measure}_ties']}/"
+                f"{r[f'{measure}_losses']}, p {p_text}"
+            )
+        lines.append(f"| {r['robots']} | {r['method']} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
 
 
 def _csv(rows: Sequence[Mapping[str, Any]]) -> str:
@@ -148,7 +211,7 @@ def _cell(value: float, digits: int = 1) -> str:
 def markdown(summary: Sequence[Mapping[str, Any]]) -> str:
     """The table of ``teams.md``."""
     lines = [
-        "| robots | method | team cost [95 % CI] | robots' own costs, summed [95 % CI] | success | clean "
+        "| robots | method | team cost [95 % CI] | J: robots' own costs, summed [95 % CI] | success | clean "
         "| collisions | replan ms (median) "
         "| profiles / replan | miscoordinated | agrees with full game |",
         "|---:|---|---|---|---:|---:|---:|---:|---:|---:|---|",
@@ -162,8 +225,8 @@ def markdown(summary: Sequence[Mapping[str, Any]]) -> str:
         )
         lines.append(
             f"| {s['robots']} | {s['method']} | {s['team_cost']:.1f} [{s['team_cost_low']:.1f}, "
-            f"{s['team_cost_high']:.1f}] | {s['robots_cost']:.1f} [{s['robots_cost_low']:.1f}, "
-            f"{s['robots_cost_high']:.1f}] | {100 * s['success_rate']:.0f} % | {100 * s['clean_rate']:.0f} % "
+            f"{s['team_cost_high']:.1f}] | {s['team_objective']:.1f} [{s['team_objective_low']:.1f}, "
+            f"{s['team_objective_high']:.1f}] | {100 * s['success_rate']:.0f} % | {100 * s['clean_rate']:.0f} % "
             f"| {s['collisions']:.2f} | {_cell(s['median_replan_ms'], 2)} | {_cell(s['profiles_per_replan'], 0)} "
             f"| {'' if s['miscoordinated'] is None else s['miscoordinated']} | {agree} |"
         )
@@ -250,7 +313,8 @@ def write_team_experiment(rows: Sequence[Mapping[str, Any]], out: Path) -> list[
         "# Teams: EGTA planners against the baselines\n\n"
         "Closed loop (k = 3, a switch every 5 steps), the evaluation suite's scenarios with `robots = N`; "
         "`assignment (oracle)` is a central solver that sees every robot's cost (no robot has that alone).\n\n"
-        + markdown(summary),
+        + markdown(summary)
+        + paired_markdown(paired_teams(rows)),
     )
     written = ["teams.csv", "teams.md"]
     if matplotlib_available():

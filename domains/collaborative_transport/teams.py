@@ -70,7 +70,7 @@ TEAM_COLUMNS = (
     "method",
     "team_cost",
     "raw_team_cost",
-    "robots_cost",
+    "team_objective",
     "success",
     "collisions",
     "clean",
@@ -167,7 +167,8 @@ def _row(scenario: Scenario, robots: int, method: str, summary: Mapping[str, Any
         "method": method,
         "team_cost": summary["scored_team_cost"],
         "raw_team_cost": summary["team_cost"],
-        "robots_cost": float(sum(summary["scored_player_costs"])),
+        # J, the declared team objective: the robots' own costs summed (effort included)
+        "team_objective": float(sum(summary["scored_player_costs"])),
         "success": int(summary["success"]),
         "collisions": summary["collisions"],
         "clean": int(summary["success"] and summary["collisions"] == 0),

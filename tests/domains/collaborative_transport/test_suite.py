@@ -31,7 +31,7 @@ def test_one_row_per_scenario_method_and_seed(results):
     runs = [row for result in results for row in result.runs]
     assert all(tuple(row) == RUN_COLUMNS for row in runs)
     keys = {(r["scenario"], r["method"], r["seed"]) for r in runs}
-    assert len(keys) == len(runs) == 3 * (2 * 5 + 4 + 6)
+    assert len(keys) == len(runs) == 3 * (2 * 5 + 4 + 8)  # 8 planned: 2 modes, 2 aligned, 4 variants
     seeds = {r["seed"] for r in runs if r["scenario"] == "suite-002" and r["method"] == "random"}
     assert seeds == set(range(10, 15))  # random seeds differ from scenario to scenario
     assert [r.scenario.name for r in results] == ["suite-000", "suite-001", "suite-002"]  # order kept
@@ -48,7 +48,7 @@ def test_a_run_that_never_arrives_never_scores_below_one_that_does(results):
 
 def test_the_summary_gives_each_method_its_mean_and_interval_over_scenarios(results):
     rows = {r["method"]: r for r in method_summary(results)}
-    assert len(rows) == 12 and all(r["scenarios"] == 3 for r in rows.values())
+    assert len(rows) == 14 and all(r["scenarios"] == 3 for r in rows.values())
     closed = rows["closed-loop"]
     per_scenario = [next(r["player_1_cost"] for r in result.runs if r["method"] == "closed-loop") for result in results]
     assert closed["player_1_cost"] == pytest.approx(np.mean(per_scenario))
@@ -96,3 +96,27 @@ def test_the_papers_scenario_tasks_give_the_same_answers_in_workers_as_in_this_p
     assert forked[0] == coordination_count(CollaborativeTransport, "closed-loop", solver, seed=0)
     assert forked[1]["scored_team_cost"] == pytest.approx(100.2, abs=0.05)  # static L/F's Table 1 row
     assert (tmp_path / "static" / "trajectory.png").exists()
+
+
+def test_every_method_is_paired_with_static_leader_leader_on_both_objectives(results):
+    from egtakit_domains.collaborative_transport.suite import paired_summary
+
+    paired = paired_summary(results)
+    methods = {r["method"] for r in paired}
+    assert "static L/L" not in methods and {"closed-loop", "closed-loop, team utility"} <= methods
+    row = next(r for r in paired if r["method"] == "closed-loop, team utility" and r["measure"] == "team_objective")
+    runs = [
+        {
+            r["method"]: r["team_objective"]
+            for r in result.runs
+            if r["method"] in ("closed-loop, team utility", "static L/L")
+        }
+        for result in results
+    ]
+    differences = [run["closed-loop, team utility"] - run["static L/L"] for run in runs]
+    assert row["difference"] == pytest.approx(np.mean(differences)) and row["scenarios"] == 3
+    assert row["wins"] + row["ties"] + row["losses"] == 3 and row["interval"] == "paired t"
+    for r in results[0].runs:  # J is the robots' own costs summed (effort included), beside the paper's team cost
+        assert r["team_objective"] == pytest.approx(r["player_1_cost"] + r["player_2_cost"])
+    text = suite_markdown(method_summary(results), 3, paired)
+    assert "## Paired against static L/L" in text and "| closed-loop, team utility | " in text

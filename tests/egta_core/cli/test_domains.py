@@ -78,6 +78,8 @@ def test_reproduce_writes_the_cost_table(small_case_study):
         "static F/F",
         "open-loop",
         "closed-loop",
+        "closed-loop, team utility",
+        "closed-loop, marginal utility",
         "open-loop, no cost-to-go",
         "closed-loop, no cost-to-go",
         "open-loop, replicator-dynamics",
