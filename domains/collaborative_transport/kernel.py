@@ -52,14 +52,18 @@ PARAMETER_ORDER = (
     "weight_distance",
     "beta",
     "min_distance",
+    "load_scaling",
 )
+#: Scaled by the team's load factor (:attr:`TransportParameters.load_factor`) before the kernel sees them.
+SCALED = ("rod_mass", "rod_drag", "rod_angular_drag")
 #: Per-robot parameters, robot 1's then robot 2's, after :data:`PARAMETER_ORDER` (the kernel takes the team's arrays).
 PER_ROBOT = ("max_force", "time_cost", "proximity_cost", "control_cost")
 
 
 def parameter_array(parameters) -> np.ndarray:
     """The parameters as the kernel's float array."""
-    values = [float(getattr(parameters, name)) for name in PARAMETER_ORDER]
+    factor = parameters.load_factor
+    values = [float(getattr(parameters, n)) * (factor if n in SCALED else 1.0) for n in PARAMETER_ORDER]
     for name in PER_ROBOT:
         values += [float(v) for v in parameters.robot(name)]
     return np.array(values)
@@ -99,6 +103,7 @@ def advance_team_kernel(
     wdist = p[25]
     beta = p[26]
     dmin = p[27]
+    ends_repel = p[28] > 0.5  # a load sized for the team: only the rod's two ends repel the humans
     n = offsets.shape[0]
     half = length / 2.0
     inertia = mass * length * length / 12.0
@@ -201,6 +206,8 @@ def advance_team_kernel(
                 accx = attract * tx / d2
                 accy = attract * ty / d2
                 for i in range(n):
+                    if ends_repel and 0 < i < n - 1:
+                        continue
                     ax = hx[h] - px[i]
                     ay = hy[h] - py[i]
                     r2 = max(ax * ax + ay * ay, 0.09)

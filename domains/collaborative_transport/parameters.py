@@ -28,6 +28,10 @@ class TransportParameters:
     dt: float = 0.1  #: integration step (s)
     # the team
     robots: float = 2  #: robots carrying the rod, 2 to 10, spaced evenly along it (the paper has 2)
+    #: 1: a load sized for the team — the rod's mass, drag and levelling torque scale with N / 2 and the
+    #: humans are repelled by the rod's two ends, not by every robot (at N = 2 nothing changes); 0: the
+    #: two-robot rod whatever N, every robot repelling the humans (egtakit 0.3's team model)
+    load_scaling: float = 1
     # the rod (paper: a massless 1-D rod; we give it mass and inertia)
     rod_length: float = 1.0  #: m
     rod_mass: float = 2.0  #: kg; the rod's inertia is rod_mass * rod_length**2 / 12
@@ -80,6 +84,10 @@ class TransportParameters:
     collision_distance: float = 0.4  #: m; closer than this counts as a collision
     terminal_speed: float = 0.4  #: m/s; cost-to-go = p1 * distance left / (speed * dt), see docs
     cost_to_go: float = 2.0  #: weight of that cost-to-go in the planners' look-ahead (0: the paper's model, none)
+    #: steps of a rollout cost-to-go: > 0 replaces the weighted distance by the simulated cost of finishing
+    #: from the look-ahead's end with every robot leading, for up to this many steps (the weighted distance
+    #: then prices only what is left after them); 0: the weighted distance alone (the default)
+    cost_to_go_rollout: float = 0
 
     def __post_init__(self) -> None:
         for field in dataclasses.fields(self):
@@ -121,6 +129,7 @@ class TransportParameters:
             "robot2_control_cost",
             "collision_distance",
             "cost_to_go",
+            "cost_to_go_rollout",
             "human_noise",
         ]
         for name in non_negative:
@@ -128,12 +137,19 @@ class TransportParameters:
                 raise EgtaError(f"parameter {name!r} must be >= 0, got {getattr(self, name)!r}")
         if self.robots not in range(2, MAX_ROBOTS + 1):
             raise EgtaError(f"parameter 'robots' must be a whole number from 2 to {MAX_ROBOTS}, got {self.robots!r}")
+        if self.load_scaling not in (0, 1):
+            raise EgtaError(f"parameter 'load_scaling' must be 0 or 1, got {self.load_scaling!r}")
         if self.humans not in (1, 2, 3):
             raise EgtaError(f"parameter 'humans' must be 1, 2 or 3, got {self.humans!r}")
         if not 0 < self.beta < 1:
             raise EgtaError(
                 f"parameter 'beta' must be strictly between 0 and 1 (the paper's 0 < β < 1), got {self.beta!r}"
             )
+
+    @property
+    def load_factor(self) -> float:
+        """How much the load is scaled for the team: ``N / 2`` with :attr:`load_scaling`, else 1."""
+        return self.robots / 2 if self.load_scaling else 1.0
 
     @classmethod
     def names(cls) -> list[str]:
@@ -212,6 +228,11 @@ BOTH_ROBOTS: dict[str, tuple[str, str]] = {
 DESCRIPTIONS: dict[str, tuple[str, str]] = {
     "dt": ("s", "integration time step"),
     "robots": ("", "robots on the rod (2 to 10), spaced evenly end to end; robot i > 2 copies robot 1 or 2 by parity"),
+    "load_scaling": (
+        "",
+        "1: the load is sized for N robots (mass, drag and levelling torque x N/2; humans repelled by the rod's "
+        "ends); 0: the two-robot rod whatever N",
+    ),
     "rod_length": ("m", "length of the carried rod"),
     "rod_mass": ("kg", "rod mass; its inertia is rod_mass * rod_length**2 / 12 (the paper's rod is massless)"),
     "rod_drag": ("N s/m", "friction on the carried rod (not in the paper)"),
@@ -266,4 +287,9 @@ DESCRIPTIONS: dict[str, tuple[str, str]] = {
     "collision_distance": ("m", "a rod-human distance below this counts as a collision"),
     "terminal_speed": ("m/s", "cost-to-go at the look-ahead end = p1 * distance left / (terminal_speed * dt)"),
     "cost_to_go": ("", "weight of that cost-to-go (an egtakit extension); 0 plans on the paper's stage costs alone"),
+    "cost_to_go_rollout": (
+        "steps",
+        "> 0: the cost-to-go is the simulated cost of finishing with every robot leading for up to this many "
+        "steps (the weighted distance prices only what is left); 0: the weighted distance alone",
+    ),
 }

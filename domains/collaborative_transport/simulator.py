@@ -111,7 +111,7 @@ class TransportSimulator:
         # every step runs the kernel: compiled code always pays here (egta_core.jit)
         self.compiled = self.compiled and activate()
         # the two implementations differ in the last bits: keep their cache entries apart
-        self.version = "collaborative-transport/3+" + ("numba" if self.compiled else "numpy")
+        self.version = "collaborative-transport/4+" + ("numba" if self.compiled else "numpy")
         self.noise_seed = int(noise_seed)
         self.noise_scale = float(p.human_noise)
         if self.noise_scale > 0:
@@ -124,8 +124,15 @@ class TransportSimulator:
         self.half = p.rod_length / 2
         self.offsets = attachment_offsets(self.num_players, self.half)
         # each robot's share of the levelling force, in units of torque / half (exactly -1 and 1 for two robots)
-        self.torque_shares = (self.offsets / self.half) * (2 * self.half * self.half / float(np.sum(self.offsets**2)))
-        self.inertia = p.rod_mass * p.rod_length**2 / 12
+        # a load sized for the team (load_scaling): mass, drag and the levelling torque scale with N / 2
+        factor = p.load_factor
+        self.mass, self.drag, self.angular_drag = p.rod_mass * factor, p.rod_drag * factor, p.rod_angular_drag * factor
+        self.torque_shares = (
+            factor * (self.offsets / self.half) * (2 * self.half * self.half / float(np.sum(self.offsets**2)))
+        )
+        self.inertia = self.mass * p.rod_length**2 / 12
+        # who repels the humans: the rod's two ends (a load sized for the team), or every robot
+        self.repelling = np.array([0, self.num_players - 1]) if p.load_scaling else np.arange(self.num_players)
         self.goal = np.array([p.goal_x, p.goal_y])
         self.robot_goals = np.stack([p.goal_x + self.offsets, np.full(self.num_players, p.goal_y)], axis=1)
         self.humans = int(p.humans)
@@ -214,15 +221,15 @@ class TransportSimulator:
         new = states.copy()
         cos, sin = np.cos(states[:, 4]), np.sin(states[:, 4])
         # rod: translation and rotation
-        acceleration = (forces.sum(axis=1) - p.rod_drag * states[:, 2:4]) / p.rod_mass
+        acceleration = (forces.sum(axis=1) - self.drag * states[:, 2:4]) / self.mass
         offsets_x, offsets_y = self.offsets * cos[:, None], self.offsets * sin[:, None]
         torque = (offsets_x * forces[:, :, 1] - offsets_y * forces[:, :, 0]).sum(axis=1)
         new[:, 2:4] += acceleration * p.dt
         new[:, 0:2] += new[:, 2:4] * p.dt
-        new[:, 5] += (torque - p.rod_angular_drag * states[:, 5]) / self.inertia * p.dt
+        new[:, 5] += (torque - self.angular_drag * states[:, 5]) / self.inertia * p.dt
         new[:, 4] += new[:, 5] * p.dt
         # humans: potential field (goal attraction, repulsion from robots), damping, speed cap
-        robots = self.robot_positions(states)
+        robots = self.robot_positions(states)[:, self.repelling]
         humans = self.human_positions(states)
         velocities = self.human_velocities(states)
         to_goal = self.human_goals[None] - humans
@@ -280,7 +287,21 @@ class TransportSimulator:
         return states, total
 
     def terminal_cost(self, states: np.ndarray) -> np.ndarray:
-        """Cost-to-go at the end of a look-ahead: time cost of the way left at a nominal speed, ``(B, N)``."""
+        """Cost-to-go at the end of a look-ahead, ``(B, N)``.
+
+        With ``cost_to_go_rollout = H > 0``: the simulated cost of finishing from each state with every
+        robot leading, for up to ``H`` steps (the same simulator, so the same costs a run would pay),
+        plus the weighted distance below for what is left after them. Otherwise the weighted distance
+        alone: the time cost of the way left at a nominal speed, times ``cost_to_go``.
+        """
+        p = self.parameters
+        if p.cost_to_go_rollout > 0:
+            leading = np.zeros((len(states), self.num_players), dtype=np.int64)
+            end, cost = self.advance(states, leading, int(p.cost_to_go_rollout))
+            return cost + self._distance_cost(end)
+        return self._distance_cost(states)
+
+    def _distance_cost(self, states: np.ndarray) -> np.ndarray:
         p = self.parameters
         left = np.hypot(states[:, 0] - self.goal[0], states[:, 1] - self.goal[1]) * (states[:, DONE] < 0.5)
         steps_left = left / (p.terminal_speed * p.dt)

@@ -234,7 +234,8 @@ def markdown(summary: Sequence[Mapping[str, Any]]) -> str:
 
 
 def plot(summary: Sequence[Mapping[str, Any]], out: Path) -> list[str]:
-    """``team_cost.png`` (team cost vs N, 95 % intervals) and ``replan_time.png`` (log axes); names written."""
+    """``team_cost.png`` (J and the team cost against N, 95 % intervals) and ``replan_time.png`` (log axes);
+    the names written."""
     import io
 
     import matplotlib
@@ -243,34 +244,40 @@ def plot(summary: Sequence[Mapping[str, Any]], out: Path) -> list[str]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    palette = ("#d62728", "#9467bd", "#ff7f0e", "#8c564b", "#2ca02c", "#7f7f7f", "#1f77b4", "#17becf")
-    colours = dict(zip(METHODS, palette, strict=True))
+    palette = (
+        "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b",
+        "#e377c2", "#7f7f7f", "#bcbd22", "#17becf", "#aec7e8", "#ffbb78",
+    )  # fmt: skip
+    colours = {method: palette[k % len(palette)] for k, method in enumerate(METHODS)}
     written = []
-    fig, ax = plt.subplots(figsize=(7.2, 4.4), dpi=120, constrained_layout=True)
-    for k, method in enumerate(METHODS):
-        rows = [s for s in summary if s["method"] == method]
-        if not rows:
-            continue
-        x = np.array([s["robots"] for s in rows], dtype=float) + (k - 3.5) * 0.07
-        y = np.array([s["team_cost"] for s in rows])
-        error = np.array(
-            [[s["team_cost"] - s["team_cost_low"] for s in rows], [s["team_cost_high"] - s["team_cost"] for s in rows]]
-        )
-        ax.errorbar(x, y, yerr=error, marker="o", ms=4, capsize=3, color=colours[method], label=method)
-    ax.set_xlabel("robots N")
-    ax.set_yscale("log")  # a team that fails to arrive costs ten times one that does
-    ax.set_ylabel("team cost (mean over scenarios, 95 % CI; log)")
-    ax.set_xticks(sorted({s["robots"] for s in summary}))
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), frameon=False)
-    ax.set_title("Team cost by team size (scored: a run that does not arrive pays the failure penalty)", fontsize=9)
+    fig, axes = plt.subplots(1, 2, figsize=(11.0, 4.6), dpi=120, constrained_layout=True)
+    for ax, key, label in (
+        (axes[0], "team_objective", "J: robots' own costs summed"),
+        (axes[1], "team_cost", "team cost (the paper's)"),
+    ):
+        for k, method in enumerate(METHODS):
+            rows = [s for s in summary if s["method"] == method]
+            if not rows:
+                continue
+            x = np.array([s["robots"] for s in rows], dtype=float) + (k - len(METHODS) / 2) * 0.05
+            y = np.array([s[key] for s in rows])
+            error = np.array([[s[key] - s[f"{key}_low"] for s in rows], [s[f"{key}_high"] - s[key] for s in rows]])
+            ax.errorbar(x, y, yerr=error, marker="o", ms=3, capsize=2, color=colours[method], label=method)
+        ax.set_xlabel("robots N")
+        ax.set_yscale("log")  # a team that fails to arrive costs ten times one that does
+        ax.set_ylabel("mean over scenarios, 95 % CI (log)")
+        ax.set_title(label, fontsize=9)
+        ax.set_xticks(sorted({s["robots"] for s in summary}))
+        ax.grid(alpha=0.3)
+    axes[1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), frameon=False)
+    fig.suptitle("By team size (scored: a run that does not arrive pays the failure penalty)", fontsize=10)
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png")
     plt.close(fig)
     write_bytes_atomic(out / "team_cost.png", buffer.getvalue())
     written.append("team_cost.png")
     fig, ax = plt.subplots(figsize=(7.2, 4.4), dpi=120, constrained_layout=True)
-    for method in METHODS[:5]:
+    for method in METHODS:
         rows = [s for s in summary if s["method"] == method and math.isfinite(s["median_replan_ms"])]
         if rows:
             ax.plot(

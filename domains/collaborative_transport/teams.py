@@ -14,6 +14,14 @@ Methods, each on the same scenarios (the evaluation suite's, with ``robots = N``
   :func:`scipy.optimize.linear_sum_assignment` under role capacities (at most ``ceil(N/2)``
   leaders and ``ceil(N/2)`` followers). No robot alone has this: it sees every robot's cost and
   tells every robot its role;
+- ``egta best-response, team utility`` — the exploring planner with every robot charged the team
+  objective ``J`` (:mod:`egta_core.planning.utilities`);
+- ``central optimum (J)`` — the profile of least ``J`` over the whole look-ahead table at every
+  replan (where the table has at most :data:`FULL_GAME_LIMIT` profiles: N <= 4), the team optimum
+  of the look-ahead; computed by every robot alike with the ``team`` utility, it needs the whole
+  table — computation no robot of a larger team can afford;
+- ``assignment (oracle), free`` — the oracle without role capacities: it may choose every robot
+  leading;
 - ``random`` — each robot a uniform role at every switch (its own seed);
 - ``static leaders`` / ``static alternating`` — every robot leads / robots 1, 3, ... lead and
   2, 4, ... follow, for the whole run.
@@ -38,6 +46,7 @@ import numpy as np
 from egta_core.planning.episode import run_episode
 from egta_core.planning.exploration import ProfileOracle, explore
 from egta_core.planning.planner import RecedingHorizonPlanner, miscoordinated_switches
+from egta_core.planning.utilities import Utility
 
 from .report import summarize
 from .scenarios import Scenario, suite
@@ -57,7 +66,10 @@ METHODS = (
     "egta full game",
     "egta best-response, k = 2",
     "egta full game, k = 2",
+    "egta best-response, team utility",
+    "central optimum (J)",
     "assignment (oracle)",
+    "assignment (oracle), free",
     "random",
     "static leaders",
     "static alternating",
@@ -93,7 +105,15 @@ def constant_strategy(role: int, roles: int, k: int) -> int:
 class CentralAssignment:
     """The oracle baseline: one central solver tells every robot its role (see the module docstring)."""
 
-    def __init__(self, domain_factory: Callable[[], Any], *, k: int = K, steps_per_role: int = STEPS_PER_ROLE) -> None:
+    def __init__(
+        self,
+        domain_factory: Callable[[], Any],
+        *,
+        k: int = K,
+        steps_per_role: int = STEPS_PER_ROLE,
+        free: bool = False,
+    ) -> None:
+        self.free = free
         self.domain = domain_factory()
         self.k = k
         self.steps_per_role = steps_per_role
@@ -104,7 +124,10 @@ class CentralAssignment:
         self.profiles: list[int] = []
 
     def capacities(self) -> tuple[int, int]:
-        """Leaders and followers the assignment may use."""
+        """Leaders and followers the assignment may use: at most ``ceil(N/2)`` of each, or (``free``)
+        any number of each, so that it can choose every robot leading."""
+        if self.free:
+            return self.robots, self.robots
         half = math.ceil(self.robots / 2)
         return half, half
 
@@ -140,7 +163,9 @@ class CentralAssignment:
         return lambda state, step: int(self.assign(state, step)[robot])
 
 
-def _planners(domain_factory, search: str, seed: int, k: int = K) -> list[RecedingHorizonPlanner]:
+def _planners(
+    domain_factory, search: str, seed: int, k: int = K, utility: Utility = "own"
+) -> list[RecedingHorizonPlanner]:
     from egta_core.api import default_host
 
     robots = len(domain_factory().roles)
@@ -155,6 +180,7 @@ def _planners(domain_factory, search: str, seed: int, k: int = K) -> list[Recedi
             mode="closed-loop",
             seed=seed + 1000 * i,  # each robot its own seed (neither search draws from it)
             search=search,  # type: ignore[arg-type]
+            utility=utility,
         )
         for i in range(robots)
     ]
@@ -247,22 +273,32 @@ def run_team_scenario(
         compared, same, first = compare_with_full(factory, episode, planners, k)
         row.update(agree_profile=same / compared, agree_first_roles=first / compared, compared_switches=compared)
         rows.append(row)
-    central = CentralAssignment(factory)
     domain = factory()
-    episode = run_episode(
-        domain, [central.provider(i) for i in range(robots)], horizon=HORIZON, steps_per_role=STEPS_PER_ROLE
-    )
-    rows.append(
-        _row(
-            scenario,
-            robots,
-            "assignment (oracle)",
-            summarize(domain, episode),
-            replans=len(central.seconds),
-            median_replan_ms=1e3 * _median(central.seconds),
-            profiles_per_replan=_median(central.profiles),
+    planners = _planners(factory, "best-response", seed, utility="team")
+    episode = run_episode(domain, planners, horizon=HORIZON, steps_per_role=STEPS_PER_ROLE)
+    rows.append(_planned_row(scenario, robots, "egta best-response, team utility", domain, episode, planners))
+    if (2**K) ** robots <= FULL_GAME_LIMIT:  # the team optimum of J over the whole look-ahead table
+        domain = factory()
+        planners = _planners(factory, "full", seed, utility="team")
+        episode = run_episode(domain, planners, horizon=HORIZON, steps_per_role=STEPS_PER_ROLE)
+        rows.append(_planned_row(scenario, robots, "central optimum (J)", domain, episode, planners))
+    for method, free in (("assignment (oracle)", False), ("assignment (oracle), free", True)):
+        central = CentralAssignment(factory, free=free)
+        domain = factory()
+        episode = run_episode(
+            domain, [central.provider(i) for i in range(robots)], horizon=HORIZON, steps_per_role=STEPS_PER_ROLE
         )
-    )
+        rows.append(
+            _row(
+                scenario,
+                robots,
+                method,
+                summarize(domain, episode),
+                replans=len(central.seconds),
+                median_replan_ms=1e3 * _median(central.seconds),
+                profiles_per_replan=_median(central.profiles),
+            )
+        )
     generator = np.random.default_rng([seed, robots, scenario.index])
     draws = generator.integers(0, 2, size=(HORIZON // STEPS_PER_ROLE + 1, robots))
     domain = factory()

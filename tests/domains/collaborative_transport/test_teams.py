@@ -42,8 +42,31 @@ def test_robots_are_spaced_evenly_from_end_to_end_and_copy_robot_1_or_2_by_parit
     assert p.team("time_cost") == (1.0, 2.0, 1.0, 2.0, 1.0)
     sim = TransportSimulator(p)
     assert sim.num_players == 5 and sim.torque_shares.sum() == pytest.approx(0.0, abs=1e-12)
-    # the levelling torque is 2 tau whatever N (as with two robots)
-    assert float(sim.offsets @ sim.torque_shares) / sim.half == pytest.approx(2.0)
+    # the levelling torque is 2 tau x N/2: the load (mass, drag, torque) is sized for the team
+    assert float(sim.offsets @ sim.torque_shares) / sim.half == pytest.approx(2.0 * 5 / 2)
+    assert sim.mass == pytest.approx(p.rod_mass * 5 / 2) and sim.repelling.tolist() == [0, 4]
+    fixed = TransportSimulator(p.with_overrides({"load_scaling": 0}))
+    assert float(fixed.offsets @ fixed.torque_shares) / fixed.half == pytest.approx(2.0)
+    assert fixed.mass == p.rod_mass and fixed.repelling.tolist() == [0, 1, 2, 3, 4]
+
+
+def test_a_load_sized_for_the_team_keeps_always_leading_the_same_from_2_to_10_robots():
+    # a 1 m, 2 kg rod whatever N, pushes that add up and humans repelled N-fold made L/L's team cost
+    # fall from 77.2 to 50.1 between N = 2 and 10: a modelling artefact
+    from egta_core.planning.episode import run_episode
+    from egtakit_domains.collaborative_transport.report import summarize
+
+    def leaders(n, scaling=1):
+        domain = CollaborativeTransport(robots=n, load_scaling=scaling)
+        summary = summarize(domain, run_episode(domain, [lambda s, t: 0] * n, horizon=100, steps_per_role=5))
+        return summary["time_to_goal"], sum(summary["scored_player_costs"]) / n, summary["team_cost"]
+
+    two = leaders(2)
+    assert two == leaders(2, scaling=0)  # two robots: nothing changes
+    for n in (4, 10):
+        for value, reference in zip(leaders(n), two, strict=True):
+            assert abs(value / reference - 1) <= 0.15, (n, value, reference)
+    assert leaders(10, scaling=0)[0] < 0.9 * two[0]  # the old model: ten robots arrive much sooner
 
 
 def test_a_team_domain_has_one_player_and_role_set_per_robot():
@@ -73,7 +96,10 @@ def test_a_team_scenario_runs_every_method_and_compares_with_the_full_game(tmp_p
     assert methods == [
         "egta best-response",
         "egta full game",
+        "egta best-response, team utility",
+        "central optimum (J)",
         "assignment (oracle)",
+        "assignment (oracle), free",
         "random",
         "static leaders",
         "static alternating",
@@ -86,7 +112,7 @@ def test_a_team_scenario_runs_every_method_and_compares_with_the_full_game(tmp_p
     import pandas as pd
 
     frame = pd.read_csv(tmp_path / "teams.csv")
-    assert len(frame) == 6 and set(frame["robots"]) == {3}
+    assert len(frame) == 9 and set(frame["robots"]) == {3}
     assert summarize_teams(rows)[0]["scenarios"] == 1
 
 
