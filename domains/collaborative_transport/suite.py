@@ -31,6 +31,8 @@ from .scenarios import Scenario
 
 #: The team-aligned utility designs the suite runs beside the paper's (``own``), closed loop.
 ALIGNED: tuple[Utility, ...] = ("team", "marginal")
+#: The rollout cost-to-go's horizon in the suite's rollout method: the episode's own (no search).
+ROLLOUT_STEPS = 100
 
 #: The paper's solver, run beside the run's own to measure miscoordination: plain replicator
 #: dynamics from one random start, drawn from the robot's own seed.
@@ -156,6 +158,9 @@ def run_scenario(
     ]
     if variants:  # the team-aligned designs: every robot J, or its marginal contribution to J
         plans += [(f"closed-loop, {u} utility", "closed-loop", solver_factory, {}, u) for u in ALIGNED]
+        # and the cost-to-go as a value: the simulated cost of finishing, every robot leading (no hand weight)
+        rollout = {"cost_to_go_rollout": float(ROLLOUT_STEPS), "cost_to_go": 0.0}
+        plans.append(("closed-loop, team utility, rollout", "closed-loop", solver_factory, rollout, "team"))
     if variants and parameters.get("cost_to_go", 0) != 0:
         plans += [
             ("open-loop, no cost-to-go", "open-loop", solver_factory, {"cost_to_go": 0.0}, "own"),

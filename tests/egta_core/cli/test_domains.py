@@ -80,6 +80,7 @@ def test_reproduce_writes_the_cost_table(small_case_study):
         "closed-loop",
         "closed-loop, team utility",
         "closed-loop, marginal utility",
+        "closed-loop, team utility, rollout",
         "open-loop, no cost-to-go",
         "closed-loop, no cost-to-go",
         "open-loop, replicator-dynamics",
