@@ -113,6 +113,9 @@ class SQLiteCache:
         except sqlite3.DatabaseError as error:
             raise CacheError(f"{self.path}: not an egtakit profile cache ({error}); left untouched") from None
         try:
+            # one read transaction: every read below sees one snapshot (as separate statements they
+            # could straddle another process's commit and see its tables without its id)
+            probe.execute("BEGIN")
             application = probe.execute("PRAGMA application_id").fetchone()[0]
             user_version = probe.execute("PRAGMA user_version").fetchone()[0]
             tables = {row[0] for row in probe.execute("SELECT name FROM sqlite_master WHERE type='table'")}
@@ -120,6 +123,7 @@ class SQLiteCache:
             if application == APPLICATION_ID and {"meta", "profiles"} <= tables:
                 row = probe.execute("SELECT value FROM meta WHERE key = 'schema'").fetchone()
                 schema = row[0] if row else None
+            probe.execute("ROLLBACK")
         except sqlite3.DatabaseError as error:
             raise CacheError(f"{self.path}: not an egtakit profile cache ({error}); left untouched") from None
         finally:
