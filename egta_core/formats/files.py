@@ -42,3 +42,19 @@ def parse_cost(raw: object, *, source: str, row: int | str, column: str) -> floa
             f"cost {raw!r} is not finite (NaN and inf are refused)", source=source, row=row, column=column
         )
     return value
+
+
+def is_finite_number(value: object) -> bool:
+    """Whether a parsed JSON value is a finite number: an int or float (not a bool) within a float's range."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return False
+    try:
+        return math.isfinite(float(value))
+    except OverflowError:  # an int beyond a float
+        return False
+
+
+def shown(value: object, limit: int = 40) -> str:
+    """``repr(value)``, cut to ``limit`` characters for an error message."""
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."

@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from egta_core.errors import EgtaError, GameFormatError
+from egta_core.formats.files import is_finite_number, shown
 from egta_core.games.role_symmetric import RoleSymmetricGame
 
 GAME_TYPE = "game.1"
@@ -98,7 +99,7 @@ def game_from_gameanalysis(data: Any, *, source: str = "<json>") -> RoleSymmetri
                     raise GameFormatError(f"{where}: count {count!r} of {label!r} is not a whole number", source=source)
                 if count > players[role]:
                     raise GameFormatError(
-                        f"{where}: role {role!r} has {players[role]} players, the counts give {_short(count)}",
+                        f"{where}: role {role!r} has {players[role]} players, the counts give {shown(count)}",
                         source=source,
                     )
                 index = column[role, label]
@@ -122,7 +123,7 @@ def _payoff(value: Any, *, where: str, source: str) -> float:
         for sample in value:
             if isinstance(sample, list) or sample is None:
                 raise GameFormatError(
-                    f"{where}: payoff sample {_short(sample)} is not a number (samples are a flat list of numbers)",
+                    f"{where}: payoff sample {shown(sample)} is not a number (samples are a flat list of numbers)",
                     source=source,
                 )
         return float(np.mean([_number(v, where=where, source=source) for v in value]))
@@ -132,20 +133,9 @@ def _payoff(value: Any, *, where: str, source: str) -> float:
 
 
 def _number(value: Any, *, where: str, source: str) -> float:
-    finite = False
-    if not isinstance(value, bool) and isinstance(value, int | float):
-        try:
-            finite = math.isfinite(float(value))
-        except OverflowError:
-            finite = False
-    if not finite:
-        raise GameFormatError(f"{where}: payoff {_short(value)} is not a finite number", source=source)
+    if not is_finite_number(value):
+        raise GameFormatError(f"{where}: payoff {shown(value)} is not a finite number", source=source)
     return float(value)
-
-
-def _short(value: Any) -> str:
-    text = repr(value)
-    return text if len(text) <= 40 else text[:37] + "..."
 
 
 def game_to_gameanalysis(game: RoleSymmetricGame) -> dict[str, Any]:

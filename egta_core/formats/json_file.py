@@ -24,14 +24,13 @@ A sampled game (:attr:`MetaGame.samples`) adds ``"samples": {"profiles": [[s1, .
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from egta_core.errors import EgtaError, GameFormatError
-from egta_core.formats.files import read_utf8
+from egta_core.formats.files import is_finite_number, read_utf8, shown
 from egta_core.games.limits import check_game_size
 from egta_core.games.metagame import MetaGame
 
@@ -164,12 +163,10 @@ def _sample_rows(profiles: Any, costs: Any, shape: tuple[int, ...], *, source: s
         for player, value in enumerate(cost):
             if isinstance(value, bool) or not isinstance(value, int | float):
                 raise GameFormatError(f"{where}: cost {value!r} of player {player + 1} is not a number", source=source)
-            try:
-                finite = math.isfinite(float(value))
-            except OverflowError:
-                finite = False
-            if not finite:
-                raise GameFormatError(f"{where}: cost {value!r} of player {player + 1} is not finite", source=source)
+            if not is_finite_number(value):
+                raise GameFormatError(
+                    f"{where}: cost {shown(value)} of player {player + 1} is not finite", source=source
+                )
     rows = np.array(profiles, dtype=np.int64).reshape(-1, n)
     values = np.array(costs, dtype=float).reshape(-1, n)
     return rows, values
