@@ -78,10 +78,12 @@ class CollaborativeTransport:
         gif: bool = True,
         scenarios: int | None = None,
         workers: int = 1,
+        utility: str = "own",
     ) -> list[dict[str, Any]]:
         """The paper's scenario, the seeded suite and the claims with this domain's parameters.
 
-        See :func:`~.reproduce.reproduce`; ``scenarios`` defaults to :attr:`default_scenarios`.
+        See :func:`~.reproduce.reproduce`; ``scenarios`` defaults to :attr:`default_scenarios`;
+        ``utility`` is the open- and closed-loop planners' design (``egta reproduce --utility``).
         """
         from .reproduce import reproduce
 
@@ -94,6 +96,7 @@ class CollaborativeTransport:
             scenarios=self.default_scenarios if scenarios is None else scenarios,
             workers=workers,
             gif=gif,
+            utility=utility,  # type: ignore[arg-type]
         )
 
     def reproduce_teams(

@@ -61,10 +61,12 @@ def run_method(domain_factory, mode: Mode, solver_factory, *, seed: int = 0, hor
     return domain, episode
 
 
-def coordination_count(domain_factory, mode: Mode, solver_factory, *, seed: int) -> tuple[int, int]:
+def coordination_count(
+    domain_factory, mode: Mode, solver_factory, *, seed: int, utility: Utility = "own"
+) -> tuple[int, int]:
     """``(switches, miscoordinated)`` of one seed pair: robot 1 plans with ``seed``, robot 2 with
     ``seed + ROBOT_SEED_OFFSET``."""
-    _, _, planners = run_planners(domain_factory, mode, solver_factory, seed=seed)
+    _, _, planners = run_planners(domain_factory, mode, solver_factory, seed=seed, utility=utility)
     return miscoordinated_switches(planners)
 
 

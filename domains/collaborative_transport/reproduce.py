@@ -26,6 +26,7 @@ import numpy as np
 
 from egta_core.atomic import write_text_atomic
 from egta_core.building.executors import forked_map
+from egta_core.planning.utilities import Utility
 
 from .claims import CLAIMS, claims_markdown, selection_margin
 from .experiment import (
@@ -111,6 +112,7 @@ def reproduce(
     gif: bool = True,
     sensitivity: bool = True,
     log=None,
+    utility: Utility = "own",
 ) -> list[dict]:
     """Run the whole experiment (see the module docstring); returns the rows of Table 1 (the paper's scenario).
 
@@ -137,6 +139,9 @@ def reproduce(
         Run the ±20 % changes of the paper's scenario.
     log : file
         Where progress lines go.
+    utility : {"own", "team", "marginal"}
+        The utility design of the ``open-loop`` and ``closed-loop`` planners (the paper's: ``own``); the
+        suite's aligned methods keep their own designs.
     """
     log = sys.stderr if log is None else log  # resolved per call: the stderr of the moment, not of import
     out.mkdir(parents=True, exist_ok=True)
@@ -147,7 +152,9 @@ def reproduce(
 
     # 1. the paper's scenario: Table 1; 2. independent robots on it, seed pair by seed pair. Every run's files
     # and every seed pair are tasks, run in the workers (the figures are most of this part's time)
-    paper = run_scenario(PAPER, domain_class, base, solver_factory, paper_factory, random_seeds=seeds, keep=True)
+    paper = run_scenario(
+        PAPER, domain_class, base, solver_factory, paper_factory, random_seeds=seeds, keep=True, utility=utility
+    )
     solvers = {f"{PAPER_SOLVER} (the paper's)": paper_solver, f"{probe.name} (this run's)": solver_factory}
     if paper_factory is None:
         solvers = {f"{PAPER_SOLVER} (this run's)": solver_factory}
@@ -161,7 +168,9 @@ def reproduce(
         )
         announced.append(single or seed == 0)
     pairs = [("pair", label, mode, s) for label in solvers for mode in COORDINATION_MODES for s in range(seeds)]
-    _PAPER_JOB.update(episodes=paper.episodes, domain_factory=lambda: domain_class(**base), solvers=solvers)
+    _PAPER_JOB.update(
+        episodes=paper.episodes, domain_factory=lambda: domain_class(**base), solvers=solvers, utility=utility
+    )
     counts: list[tuple[int, int]] = []
     try:
         for n, result in enumerate(forked_map(_paper_task, [*files, *pairs], workers)):
@@ -198,6 +207,7 @@ def reproduce(
             random_seeds=SUITE_RANDOM_SEEDS,
             workers=workers,
             log=log,
+            utility=utility,
         )
         runs = [row for result in results for row in result.runs]
         write_text_atomic(out / "suite.csv", csv_text(runs))
@@ -250,6 +260,7 @@ def reproduce(
             workers=workers,
             log=log,
             describe=_claims_line,
+            utility=utility,
         )
         write_text_atomic(out / "sensitivity.csv", csv_text(_sensitivity_rows(perturbed)))
 
@@ -293,7 +304,13 @@ def _paper_task(task: tuple) -> Any:
         domain, episode = _PAPER_JOB["episodes"][key]
         return write_episode(domain, episode, folder, title=title, gif=gif)
     _, label, mode, seed = task
-    return coordination_count(_PAPER_JOB["domain_factory"], mode, _PAPER_JOB["solvers"][label], seed=seed)
+    return coordination_count(
+        _PAPER_JOB["domain_factory"],
+        mode,
+        _PAPER_JOB["solvers"][label],
+        seed=seed,
+        utility=_PAPER_JOB.get("utility", "own"),
+    )
 
 
 def _folder(method: str, seed: int) -> str:

@@ -122,11 +122,13 @@ def run_scenario(
     random_seeds: int,
     variants: bool = True,
     keep: bool = False,
+    utility: Utility = "own",
 ) -> ScenarioResult:
     """Every method on one scenario (see the module docstring).
 
     ``variants=False`` skips the planners without cost-to-go and with the paper's solver
-    (the sensitivity analysis needs only the claims); ``keep=True`` keeps every episode.
+    (the sensitivity analysis needs only the claims); ``keep=True`` keeps every episode;
+    ``utility`` is the design of the ``open-loop`` and ``closed-loop`` planners (and their variants).
     """
     parameters = scenario.parameters(base)
 
@@ -153,8 +155,8 @@ def run_scenario(
         record(name, 0, *run_static(factory(), roles))
     planned: dict[str, tuple] = {}
     plans: list[tuple[str, Any, Callable[[], Any], dict[str, float], Utility]] = [
-        ("open-loop", "open-loop", solver_factory, {}, "own"),
-        ("closed-loop", "closed-loop", solver_factory, {}, "own"),
+        ("open-loop", "open-loop", solver_factory, {}, utility),
+        ("closed-loop", "closed-loop", solver_factory, {}, utility),
     ]
     if variants:  # the team-aligned designs: every robot J, or its marginal contribution to J
         plans += [(f"closed-loop, {u} utility", "closed-loop", solver_factory, {}, u) for u in ALIGNED]
@@ -163,13 +165,13 @@ def run_scenario(
         plans.append(("closed-loop, team utility, rollout", "closed-loop", solver_factory, rollout, "team"))
     if variants and parameters.get("cost_to_go", 0) != 0:
         plans += [
-            ("open-loop, no cost-to-go", "open-loop", solver_factory, {"cost_to_go": 0.0}, "own"),
-            ("closed-loop, no cost-to-go", "closed-loop", solver_factory, {"cost_to_go": 0.0}, "own"),
+            ("open-loop, no cost-to-go", "open-loop", solver_factory, {"cost_to_go": 0.0}, utility),
+            ("closed-loop, no cost-to-go", "closed-loop", solver_factory, {"cost_to_go": 0.0}, utility),
         ]
     if variants and paper_solver_factory is not None:
         plans += [
-            (f"open-loop, {PAPER_SOLVER}", "open-loop", paper_solver_factory, {}, "own"),
-            (f"closed-loop, {PAPER_SOLVER}", "closed-loop", paper_solver_factory, {}, "own"),
+            (f"open-loop, {PAPER_SOLVER}", "open-loop", paper_solver_factory, {}, utility),
+            (f"closed-loop, {PAPER_SOLVER}", "closed-loop", paper_solver_factory, {}, utility),
         ]
     for method, mode, solvers, extra, utility in plans:
         domain, episode, planners = run_planners(
@@ -198,6 +200,7 @@ def _run_job(scenario: Scenario) -> ScenarioResult:
         job["paper_solver_factory"],
         random_seeds=job["random_seeds"],
         variants=job["variants"],
+        utility=job["utility"],
     )
 
 
@@ -213,6 +216,7 @@ def run_suite(
     workers: int = 1,
     log=None,
     describe: Callable[[ScenarioResult], str] | None = None,
+    utility: Utility = "own",
 ) -> list[ScenarioResult]:
     """:func:`run_scenario` on each scenario, in ``workers`` processes, a progress line per scenario on ``log``.
 
@@ -232,6 +236,7 @@ def run_suite(
         paper_solver_factory=paper_solver_factory,
         random_seeds=random_seeds,
         variants=variants,
+        utility=utility,
     )
     describe = describe or _describe
     results: dict[int, ScenarioResult] = {}

@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from egta_core.cli.common import (
     DEFAULT_PLAN_SOLVER,
@@ -22,6 +22,7 @@ from egta_core.cli.common import (
     solver_factory,
 )
 from egta_core.errors import EgtaError
+from egta_core.plugins.options import accepted_options
 
 #: What a run leaves in its folder: the files it wrote, so the next run into the folder removes exactly those.
 MANIFEST = "egta-run.json"
@@ -88,6 +89,13 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     )
     reproduce.add_argument("--no-gif", action="store_true", help="skip the animations (faster)")
     reproduce.add_argument(
+        "--utility",
+        choices=["own", "team", "marginal"],
+        default="own",
+        help="the planners' utility design (see 'egta plan --help'): own, the paper's (default); team, every "
+        "robot the team objective J; marginal, its contribution to J. A domain's experiment must take it",
+    )
+    reproduce.add_argument(
         "--force",
         action="store_true",
         help="write into a folder that holds files of its own (by default refused; a folder of an earlier egta "
@@ -113,6 +121,8 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
     if not implements(domain, Experiment):
         raise EgtaError(f"domain {name!r} provides no experiment (it has no reproduce method)")
     if args.robots is not None:
+        if args.utility != "own":
+            raise EgtaError("--utility does not apply to --robots: the team run compares the designs itself")
         return _teams(host, domain, name, args)
     experiment: Experiment = domain
     suite: dict[str, int] = {}
@@ -125,7 +135,13 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
     make_solver = solver_factory(host, args.solver)
     notes_for_domain(host, name)
     kept = claim_folder(out, force=args.force)
-    experiment.reproduce(make_solver, out, seeds=args.seeds, gif=not args.no_gif, **suite)
+    options: dict[str, Any] = dict(suite)
+    if args.utility != "own":
+        accepted = accepted_options(experiment.reproduce)
+        if accepted is not None and "utility" not in accepted:
+            raise EgtaError(f"domain {name!r}'s experiment takes no utility design: --utility does not apply")
+        options["utility"] = args.utility
+    experiment.reproduce(make_solver, out, seeds=args.seeds, gif=not args.no_gif, **options)
     write_manifest(out, kept, args)
     table = out / "costs.md"
     if table.exists():

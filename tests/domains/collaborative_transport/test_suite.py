@@ -120,3 +120,28 @@ def test_every_method_is_paired_with_static_leader_leader_on_both_objectives(res
         assert r["team_objective"] == pytest.approx(r["player_1_cost"] + r["player_2_cost"])
     text = suite_markdown(method_summary(results), 3, paired)
     assert "## Paired against static L/L" in text and "| closed-loop, team utility | " in text
+
+
+def test_the_planners_utility_is_a_choice_of_the_run(results):
+    # egta reproduce --utility team: the open- and closed-loop planners plan with J, like the suite's
+    # aligned method; the paper's design (own) is the default
+    from egtakit_domains.collaborative_transport.suite import run_scenario
+
+    scenario = suite(1)[0]
+    aligned = run_scenario(
+        scenario, CollaborativeTransport, CollaborativeTransport().parameters, solver, None, random_seeds=1,
+        variants=False, utility="team",
+    )  # fmt: skip
+    closed = next(r for r in aligned.runs if r["method"] == "closed-loop")
+    reference = next(r for r in results[0].runs if r["method"] == "closed-loop, team utility")
+    assert closed["team_objective"] == pytest.approx(reference["team_objective"], rel=1e-12)
+    own = next(r for r in results[0].runs if r["method"] == "closed-loop")
+    assert own["scenario"] == closed["scenario"] == scenario.name
+
+
+def test_egta_reproduce_utility_is_refused_where_it_cannot_apply(tmp_path):
+    from tests.conftest import run_egta
+
+    done = run_egta("reproduce", "--robots", "2", "--utility", "team", "--out", str(tmp_path / "t"), check=False)
+    assert done.returncode == 2 and "--utility does not apply to --robots" in done.stderr
+    assert not (tmp_path / "t" / "teams.csv").exists()
