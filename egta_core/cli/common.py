@@ -116,6 +116,16 @@ def domain_options(sub: argparse.ArgumentParser) -> None:
     )
 
 
+#: The planners' utility designs, as the command line spells them (``egta_core.planning.utilities.UTILITIES``,
+#: kept here so that building the parser imports no numerical code; a test checks they agree).
+UTILITY_CHOICES = ("own", "team", "marginal")
+
+
+def utility_option(sub: argparse.ArgumentParser, help_text: str) -> None:
+    """``--utility own|team|marginal`` (default ``own``, the paper's), for the commands that plan."""
+    sub.add_argument("--utility", choices=list(UTILITY_CHOICES), default="own", help=help_text)
+
+
 # ------------------------------------------------------------------------ output paths
 def check_output_file(path: str | Path) -> Path:
     """Refuse, before any work, an output file that cannot be written: bad suffix, a folder, no parent folder."""

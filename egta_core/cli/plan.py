@@ -21,6 +21,7 @@ from egta_core.cli.common import (
     parameters,
     prepare_output_folder,
     solver_factory,
+    utility_option,
 )
 from egta_core.contracts import MODES
 from egta_core.errors import EgtaError
@@ -68,11 +69,9 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     plan.add_argument(
         "--seed", type=count(0), default=0, help="seed of the solver and the random baseline (default: 0)"
     )
-    plan.add_argument(
-        "--utility",
-        choices=["own", "team", "marginal"],
-        default="own",
-        help="what each robot's game charges it: own, its own cost (the paper's, default); team, the domain's "
+    utility_option(
+        plan,
+        "what each robot's game charges it: own, its own cost (the paper's, default); team, the domain's "
         "team objective J (identical interest); marginal, its contribution J(a) - J(null, others) against "
         "--null-role. Every design selects the equilibrium of least J",
     )

@@ -20,6 +20,7 @@ from egta_core.cli.common import (
     parse_player_counts,
     prepare_output_folder,
     solver_factory,
+    utility_option,
 )
 from egta_core.errors import EgtaError
 from egta_core.plugins.options import accepted_options
@@ -88,11 +89,9 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         help="processes for the suite (default: the CPUs this process may use, at most 4)",
     )
     reproduce.add_argument("--no-gif", action="store_true", help="skip the animations (faster)")
-    reproduce.add_argument(
-        "--utility",
-        choices=["own", "team", "marginal"],
-        default="own",
-        help="the planners' utility design (see 'egta plan --help'): own, the paper's (default); team, every "
+    utility_option(
+        reproduce,
+        "the planners' utility design (see 'egta plan --help'): own, the paper's (default); team, every "
         "robot the team objective J; marginal, its contribution to J. A domain's experiment must take it",
     )
     reproduce.add_argument(

@@ -285,3 +285,10 @@ def test_every_listing_fits_an_80_column_terminal(command, monkeypatch, tmp_path
     if command[0] == "solve":
         full = run_egta(*command, "--format", "csv").stdout
         assert "~" not in full and max(len(line) for line in full.splitlines()) > 80  # csv stays whole
+
+
+def test_the_command_lines_utility_choices_are_the_planners():
+    from egta_core.cli.common import UTILITY_CHOICES
+    from egta_core.planning.utilities import UTILITIES
+
+    assert UTILITY_CHOICES == UTILITIES
