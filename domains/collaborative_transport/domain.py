@@ -79,13 +79,15 @@ class CollaborativeTransport:
         scenarios: int | None = None,
         workers: int = 1,
         utility: str = "own",
+        world_draws: int | None = None,
     ) -> list[dict[str, Any]]:
         """The paper's scenario, the seeded suite and the claims with this domain's parameters.
 
         See :func:`~.reproduce.reproduce`; ``scenarios`` defaults to :attr:`default_scenarios`;
-        ``utility`` is the open- and closed-loop planners' design (``egta reproduce --utility``).
+        ``utility`` is the open- and closed-loop planners' design (``egta reproduce --utility``);
+        ``world_draws`` the noise draws per scenario of the worlds that are not the model (default 5).
         """
-        from .reproduce import reproduce
+        from .reproduce import DEFAULT_WORLD_DRAWS, reproduce
 
         return reproduce(
             CollaborativeTransport,
@@ -97,17 +99,26 @@ class CollaborativeTransport:
             workers=workers,
             gif=gif,
             utility=utility,  # type: ignore[arg-type]
+            world_draws=DEFAULT_WORLD_DRAWS if world_draws is None else world_draws,
         )
 
     def reproduce_teams(
-        self, out: Path, *, robots: Sequence[int], scenarios: int | None = None, workers: int = 1
+        self,
+        out: Path,
+        *,
+        robots: Sequence[int],
+        scenarios: int | None = None,
+        workers: int = 1,
+        world_draws: int = 0,
     ) -> list[dict[str, Any]]:
         """Teams of each size in ``robots`` on the suite's first ``scenarios`` scenarios (default 20): :mod:`.teams`.
 
         Writes ``teams.csv`` (one row per scenario, N and method), ``teams.md``, ``team_cost.png`` and
-        ``replan_time.png``; returns the rows.
+        ``replan_time.png``; returns the rows. ``world_draws`` > 0 also runs the worlds that are not the
+        model (``world_draws`` noise draws a scenario; ``teams_worlds.csv``, sections of ``teams.md``).
         """
         from .parameters import MAX_ROBOTS
+        from .suite import WORLDS
         from .team_report import run_team_experiment, write_team_experiment
         from .teams import DEFAULT_TEAM_SCENARIOS
 
@@ -118,7 +129,12 @@ class CollaborativeTransport:
         count = DEFAULT_TEAM_SCENARIOS if scenarios is None else scenarios
         if count < 1:
             raise EgtaError("the team experiment needs at least one scenario (--scenarios M, M >= 1)")
-        rows = run_team_experiment(CollaborativeTransport, base, list(dict.fromkeys(robots)), count, workers=workers)
+        if world_draws < 0:
+            raise EgtaError(f"--world-draws must be 0 or more, got {world_draws}")
+        worlds = {name: (changes, world_draws) for name, changes in WORLDS.items()} if world_draws else None
+        rows = run_team_experiment(
+            CollaborativeTransport, base, list(dict.fromkeys(robots)), count, workers=workers, worlds=worlds
+        )
         write_team_experiment(rows, out)
         return rows
 

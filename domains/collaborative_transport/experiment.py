@@ -32,11 +32,21 @@ ROBOT_SEED_OFFSET = 1000
 
 
 def run_planners(
-    domain_factory, mode: Mode, solver_factory, *, seed: int = 0, horizon: int = HORIZON, utility: Utility = "own"
+    domain_factory,
+    mode: Mode,
+    solver_factory,
+    *,
+    seed: int = 0,
+    horizon: int = HORIZON,
+    utility: Utility = "own",
+    world_factory=None,
 ):
     """One episode of ``mode``; each robot its own planner, domain model and seed, every robot with the
-    utility design ``utility`` (:mod:`egta_core.planning.utilities`). Returns the planners too."""
-    domain = domain_factory()
+    utility design ``utility`` (:mod:`egta_core.planning.utilities`). Returns the planners too.
+
+    ``world_factory`` builds the world the episode runs in when it is not the robots' model (default:
+    ``domain_factory``): noise the robots do not model, humans that do not behave as modelled."""
+    domain = (world_factory or domain_factory)()
     k, steps = SETTINGS[mode]
     planners = [
         RecedingHorizonPlanner(
@@ -96,7 +106,7 @@ RANDOM_CADENCES = (5, 33)
 
 
 def run_static(domain_factory, roles: tuple[int, int], *, horizon: int = HORIZON):
-    """One episode in which each robot holds one role throughout."""
+    """One episode in which each robot holds one role throughout (``domain_factory`` builds the world)."""
     domain = domain_factory()
     providers = [lambda state, step, role=role: role for role in roles]
     return domain, run_episode(domain, providers, horizon=horizon, steps_per_role=SETTINGS["closed-loop"][1])

@@ -9,6 +9,8 @@
 - ``suite.csv`` — one row per (scenario, method, seed); ``scenarios.csv`` — each suite
   scenario's parameters; ``suite_summary.csv`` / ``suite.md`` — per method, means over the
   suite with 95 % confidence intervals; ``table1.png`` — the same as a figure;
+- ``suite_worlds.csv`` — the planners and static L/L in worlds that are not the robots' model (noisy
+  humans, ``world_draws`` draws a scenario; humans that do not yield), paired in ``suite.md``;
 - ``claims.md`` — each of the paper's claims: holds or fails on the paper's scenario, the
   fraction of suite scenarios in which it holds, and how many ±20 % parameter changes it
   survives; ``sensitivity.csv`` / ``sensitivity.png`` — those changes claim by claim.
@@ -26,6 +28,7 @@ import numpy as np
 
 from egta_core.atomic import write_text_atomic
 from egta_core.building.executors import forked_map
+from egta_core.errors import EgtaError
 from egta_core.planning.utilities import Utility
 
 from .claims import CLAIMS, claims_markdown, selection_margin
@@ -43,10 +46,13 @@ from .scenarios import PAPER, Scenario, suite
 from .suite import (
     PAPER_SOLVER,
     PAPER_SOLVER_OPTIONS,
+    WORLD_TITLES,
+    WORLDS,
     ScenarioResult,
     claim_fractions,
     method_summary,
     paired_summary,
+    paired_worlds,
     paper_solver,
     run_scenario,
     run_suite,
@@ -54,6 +60,8 @@ from .suite import (
 
 #: Scenarios ``egta reproduce`` runs by default.
 DEFAULT_SCENARIOS = 50
+#: World noise draws per suite scenario in the noisy world (``--world-draws``).
+DEFAULT_WORLD_DRAWS = 5
 #: Random-baseline runs per suite scenario (the paper's scenario has ``--seeds``).
 SUITE_RANDOM_SEEDS = 5
 #: Parameters the sensitivity analysis changes by ±20 % (shorthands change both robots' values).
@@ -113,6 +121,7 @@ def reproduce(
     sensitivity: bool = True,
     log=None,
     utility: Utility = "own",
+    world_draws: int = DEFAULT_WORLD_DRAWS,
 ) -> list[dict]:
     """Run the whole experiment (see the module docstring); returns the rows of Table 1 (the paper's scenario).
 
@@ -142,7 +151,12 @@ def reproduce(
     utility : {"own", "team", "marginal"}
         The utility design of the ``open-loop`` and ``closed-loop`` planners (the paper's: ``own``); the
         suite's aligned methods keep their own designs.
+    world_draws : int
+        Noise draws per scenario of the suite's noisy world (:data:`~.suite.WORLDS`); 0 runs no world
+        that is not the model.
     """
+    if world_draws < 0:
+        raise EgtaError(f"--world-draws must be 0 or more, got {world_draws}")
     log = sys.stderr if log is None else log  # resolved per call: the stderr of the moment, not of import
     out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
@@ -208,6 +222,7 @@ def reproduce(
             workers=workers,
             log=log,
             utility=utility,
+            worlds={name: (changes, world_draws) for name, changes in WORLDS.items()} if world_draws else None,
         )
         runs = [row for result in results for row in result.runs]
         write_text_atomic(out / "suite.csv", csv_text(runs))
@@ -216,7 +231,11 @@ def reproduce(
         paired = paired_summary(results)
         write_text_atomic(out / "suite_summary.csv", csv_text(summary_rows))
         write_text_atomic(out / "suite_paired.csv", csv_text(paired))
-        write_text_atomic(out / "suite.md", suite_markdown(summary_rows, scenarios, paired))
+        worlds = paired_worlds(results)
+        if worlds:
+            world_runs = [row for result in results for row in result.worlds]
+            write_text_atomic(out / "suite_worlds.csv", csv_text(world_runs))
+        write_text_atomic(out / "suite.md", suite_markdown(summary_rows, scenarios, paired, worlds, world_draws))
         for label in solvers:
             methods = ("open-loop", "closed-loop")
             if label.startswith(PAPER_SOLVER) and paper_factory is not None:
@@ -399,9 +418,16 @@ def _interval(row: Mapping[str, Any], key: str, digits: int = 1) -> str:
     return f"{mean:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
 
 
-def suite_markdown(rows: Sequence[Mapping[str, Any]], scenarios: int, paired: Sequence[Mapping[str, Any]] = ()) -> str:
+def suite_markdown(
+    rows: Sequence[Mapping[str, Any]],
+    scenarios: int,
+    paired: Sequence[Mapping[str, Any]] = (),
+    worlds: Mapping[str, Sequence[Mapping[str, Any]]] | None = None,
+    world_draws: int = DEFAULT_WORLD_DRAWS,
+) -> str:
     """``suite.md``: each method's means over the suite with 95 % intervals, then each method paired
-    against :data:`~.suite.REFERENCE` on the same scenarios (``paired``: :func:`~.suite.paired_summary`)."""
+    against :data:`~.suite.REFERENCE` on the same scenarios (``paired``: :func:`~.suite.paired_summary`),
+    then the same in each world that is not the model (``worlds``: :func:`~.suite.paired_worlds`)."""
     lines = [
         f"# Every method over the seeded suite ({scenarios} scenarios)",
         "",
@@ -429,10 +455,28 @@ def suite_markdown(rows: Sequence[Mapping[str, Any]], scenarios: int, paired: Se
         )
     if paired:
         lines += _paired_markdown(paired)
+    for world, rows_of_world in (worlds or {}).items():
+        if not rows_of_world:
+            continue
+        draws = world_draws if world == "noisy" else 1
+        note = (
+            f"{draws} world draws a scenario, the same draws for every method; a scenario's value is the mean "
+            "over its draws, and the interval resamples whole scenarios"
+            if draws > 1
+            else "one run a scenario"
+        )
+        lines += _paired_markdown(
+            rows_of_world,
+            title=f"{WORLD_TITLES.get(world, world)}: paired against",
+            intro=f"The robots plan with the model of the table above; the world differs ({note}). Differences, "
+            "intervals and counts as in the paired table above.",
+        )
     return "\n".join(lines) + "\n"
 
 
-def _paired_markdown(paired: Sequence[Mapping[str, Any]]) -> list[str]:
+def _paired_markdown(
+    paired: Sequence[Mapping[str, Any]], *, title: str = "Paired against", intro: str = ""
+) -> list[str]:
     reference = paired[0]["reference"]
     measures = ("team_objective", "team_cost", "time_to_goal", "min_human_distance")
     titles = ("J", "team cost", "time to goal (s)", "min. human distance (m)")
@@ -441,9 +485,10 @@ def _paired_markdown(paired: Sequence[Mapping[str, Any]]) -> list[str]:
         by_method.setdefault(row["method"], {})[row["measure"]] = row
     lines = [
         "",
-        f"## Paired against {reference}",
+        f"## {title} {reference}",
         "",
-        f"Each method minus {reference} on the same scenarios: the mean difference with its 95 % interval "
+        intro
+        or f"Each method minus {reference} on the same scenarios: the mean difference with its 95 % interval "
         "(paired t over scenarios with one run a side; a bootstrap over whole scenarios where a scenario has "
         "several runs), then wins / ties / losses over scenarios and the Wilcoxon signed-rank p. Below 0 "
         "is better for J, team cost and time to goal; for the human distance, above 0 is (a win keeps the "

@@ -34,6 +34,42 @@ ALIGNED: tuple[Utility, ...] = ("team", "marginal")
 #: The rollout cost-to-go's horizon in the suite's rollout method: the episode's own (no search).
 ROLLOUT_STEPS = 100
 
+#: Worlds that are not the robots' model, run beside the suite (``suite_worlds.csv``): what each world
+#: changes. ``noisy``: every human's acceleration gets a noise the robots do not model (m/s^2 per step, a
+#: fresh realization per world draw); ``mismatch``: the world's humans do not yield to the rod
+#: (``human_repulsion`` 0) while the robots' model has them yield.
+WORLDS: dict[str, dict[str, float]] = {"noisy": {"human_noise": 1.0}, "mismatch": {"human_repulsion": 0.0}}
+#: What each world means, for the reports.
+WORLD_TITLES = {
+    "noisy": "Noisy humans the robots do not model (human_noise = 1 m/s², a fresh realization per draw)",
+    "mismatch": "Humans that do not yield (human_repulsion = 0 in the world, 0.3 in the robots' model)",
+}
+#: The methods run in those worlds: the reference and the planners (the rest show nothing new there).
+WORLD_METHODS = (
+    "static L/L",
+    "open-loop",
+    "closed-loop",
+    "closed-loop, team utility",
+    "closed-loop, team utility, rollout",
+)
+
+
+def world_seed(scenario: Scenario, draw: int) -> int:
+    """The noise seed of world draw ``draw`` of ``scenario`` (never the model's own realization, seed 0)."""
+    return 1000 * scenario.seeds_from + draw + 1
+
+
+def drawn_world(domain: Any, seed: int) -> Any:
+    """``domain`` with its simulator's noise realization drawn from ``seed`` where the simulator is noisy
+    (:class:`~egta_core.contracts.Stochastic`); a deterministic domain is returned unchanged."""
+    from egta_core.contracts import Stochastic, implements
+
+    simulator = getattr(domain, "simulator", None)
+    if simulator is not None and implements(simulator, Stochastic) and bool(simulator.is_stochastic):
+        domain.simulator = simulator.sample(seed)
+    return domain
+
+
 #: The paper's solver, run beside the run's own to measure miscoordination: plain replicator
 #: dynamics from one random start, drawn from the robot's own seed.
 PAPER_SOLVER = "replicator-dynamics"
@@ -84,6 +120,8 @@ class ScenarioResult:
     episodes: dict[tuple[str, int], tuple[Any, Any]] = field(default_factory=dict)
     #: ``method -> (episode, planners, summary)`` of the planned runs, kept with the episodes
     planned: dict[str, tuple] = field(default_factory=dict)
+    #: the runs in the worlds that are not the model (``suite_worlds.csv`` rows: :func:`run_worlds`)
+    worlds: list[dict[str, Any]] = field(default_factory=list)
 
 
 def _run_row(scenario: Scenario, method: str, seed: int, summary: Mapping[str, Any], planners=None) -> dict:
@@ -123,12 +161,15 @@ def run_scenario(
     variants: bool = True,
     keep: bool = False,
     utility: Utility = "own",
+    worlds: Mapping[str, tuple[Mapping[str, float], int]] | None = None,
 ) -> ScenarioResult:
     """Every method on one scenario (see the module docstring).
 
     ``variants=False`` skips the planners without cost-to-go and with the paper's solver
     (the sensitivity analysis needs only the claims); ``keep=True`` keeps every episode;
-    ``utility`` is the design of the ``open-loop`` and ``closed-loop`` planners (and their variants).
+    ``utility`` is the design of the ``open-loop`` and ``closed-loop`` planners (and their variants);
+    ``worlds`` (name -> (world parameters, draws)) also runs :data:`WORLD_METHODS` in those worlds
+    (:func:`run_worlds`).
     """
     parameters = scenario.parameters(base)
 
@@ -183,7 +224,67 @@ def run_scenario(
     result.claims = evaluate_runs(result.table, planned["open-loop"], planned["closed-loop"])
     if keep:
         result.planned = planned
+    if worlds:
+        result.worlds = run_worlds(scenario, domain_factory, base, solver_factory, worlds, utility=utility)
     return result
+
+
+def _world_plan(method: str, utility: Utility) -> tuple[str, dict[str, float], Utility]:
+    """``(mode, parameters, utility)`` of a planned method of :data:`WORLD_METHODS`."""
+    if method == "closed-loop, team utility, rollout":
+        return "closed-loop", {"cost_to_go_rollout": float(ROLLOUT_STEPS), "cost_to_go": 0.0}, "team"
+    if method == "closed-loop, team utility":
+        return "closed-loop", {}, "team"
+    return method, {}, utility
+
+
+def run_worlds(
+    scenario: Scenario,
+    domain_factory: Callable[..., Any],
+    base: Mapping[str, float],
+    solver_factory: Callable[[], Any],
+    worlds: Mapping[str, tuple[Mapping[str, float], int]],
+    *,
+    utility: Utility = "own",
+) -> list[dict[str, Any]]:
+    """:data:`WORLD_METHODS` on one scenario in worlds that are not the robots' model.
+
+    ``worlds`` maps a world's name to ``(changes, draws)``: the parameters the world has unlike the
+    robots' model, and how many noise realizations of it to run (draw ``d`` seeded by
+    :func:`world_seed`; a deterministic world runs once). The robots plan with the scenario's own
+    parameters throughout. One row per (world, draw, method): ``suite.csv``'s columns and ``world``
+    and ``draw``; every method of one draw meets the same world.
+    """
+    parameters = scenario.parameters(base)
+    rows: list[dict[str, Any]] = []
+    for name, (changes, draws) in worlds.items():
+        noisy = float({**parameters, **changes}.get("human_noise", 0.0)) > 0
+        for draw in range(draws if noisy else 1):
+            seed = world_seed(scenario, draw)
+
+            def model(extra: Mapping[str, float]):
+                return lambda: domain_factory(**{**parameters, **extra})
+
+            def world(extra: Mapping[str, float], seed: int = seed, changes: Mapping[str, float] = changes):
+                return lambda: drawn_world(domain_factory(**{**parameters, **extra, **changes}), seed)
+
+            for method in WORLD_METHODS:
+                if method in STATIC_PAIRS:
+                    domain, episode = run_static(world({}), STATIC_PAIRS[method])
+                    planners = None
+                else:
+                    mode, extra, design = _world_plan(method, utility)
+                    domain, episode, planners = run_planners(
+                        model(extra),
+                        mode,  # type: ignore[arg-type]
+                        solver_factory,
+                        seed=scenario.seeds_from,
+                        utility=design,
+                        world_factory=world(extra),
+                    )
+                row = _run_row(scenario, method, scenario.seeds_from, summarize(domain, episode), planners)
+                rows.append({"world": name, "draw": draw, **row})
+    return rows
 
 
 #: What the forked suite workers run (set before the pool starts; fork shares it, nothing is pickled).
@@ -201,6 +302,7 @@ def _run_job(scenario: Scenario) -> ScenarioResult:
         random_seeds=job["random_seeds"],
         variants=job["variants"],
         utility=job["utility"],
+        worlds=job.get("worlds"),
     )
 
 
@@ -217,6 +319,7 @@ def run_suite(
     log=None,
     describe: Callable[[ScenarioResult], str] | None = None,
     utility: Utility = "own",
+    worlds: Mapping[str, tuple[Mapping[str, float], int]] | None = None,
 ) -> list[ScenarioResult]:
     """:func:`run_scenario` on each scenario, in ``workers`` processes, a progress line per scenario on ``log``.
 
@@ -237,6 +340,7 @@ def run_suite(
         random_seeds=random_seeds,
         variants=variants,
         utility=utility,
+        worlds=worlds,
     )
     describe = describe or _describe
     results: dict[int, ScenarioResult] = {}
@@ -320,12 +424,30 @@ def paired_summary(
     (lower is better, except ``min_human_distance``, where higher is: its sign is flipped) and the
     Wilcoxon signed-rank p (:func:`~egta_core.planning.statistics.paired_comparison`). ``suite_paired.csv``.
     """
-    values: dict[str, dict[str, dict[str, list[float]]]] = {}
+    return paired_rows([row for result in results for row in result.runs], reference, measures)
+
+
+def paired_worlds(
+    results: Sequence[ScenarioResult], reference: str = REFERENCE, measures: Sequence[str] = PAIRED_MEASURES
+) -> dict[str, list[dict[str, Any]]]:
+    """Per world of :func:`run_worlds`: :func:`paired_rows` of its runs (a scenario's draws are its runs:
+    every method met the same draws, and the interval resamples whole scenarios)."""
+    by_world: dict[str, list[dict[str, Any]]] = {}
     for result in results:
-        for row in result.runs:
-            for measure in measures:
-                cell = values.setdefault(row["method"], {}).setdefault(measure, {})
-                cell.setdefault(row["scenario"], []).append(float(row[measure]))
+        for row in result.worlds:
+            by_world.setdefault(row["world"], []).append(row)
+    return {world: paired_rows(rows, reference, measures) for world, rows in by_world.items()}
+
+
+def paired_rows(
+    rows: Sequence[Mapping[str, Any]], reference: str = REFERENCE, measures: Sequence[str] = PAIRED_MEASURES
+) -> list[dict[str, Any]]:
+    """:func:`paired_summary` of run rows (``suite.csv``'s columns) however they were gathered."""
+    values: dict[str, dict[str, dict[str, list[float]]]] = {}
+    for row in rows:
+        for measure in measures:
+            cell = values.setdefault(row["method"], {}).setdefault(measure, {})
+            cell.setdefault(row["scenario"], []).append(float(row[measure]))
     if reference not in values:
         return []
     out = []

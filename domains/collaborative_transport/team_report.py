@@ -15,14 +15,17 @@ from egta_core.atomic import write_bytes_atomic, write_text_atomic
 from egta_core.planning.statistics import mean_interval, paired_comparison, proportion_interval
 
 from .scenarios import Scenario
-from .teams import METHODS, TEAM_COLUMNS, run_team_scenario, team_jobs
+from .teams import METHODS, TEAM_COLUMNS, run_team_scenario, run_team_worlds, team_jobs
 
 _JOB: dict[str, Any] = {}
 
 
 def _run(job: tuple[Scenario, int]) -> tuple[Scenario, int, list[dict[str, Any]]]:
     scenario, robots = job
-    return scenario, robots, run_team_scenario(scenario, robots, _JOB["base"], _JOB["domain_class"])
+    rows = run_team_scenario(scenario, robots, _JOB["base"], _JOB["domain_class"])
+    if _JOB.get("worlds"):
+        rows += run_team_worlds(scenario, robots, _JOB["base"], _JOB["domain_class"], _JOB["worlds"])
+    return scenario, robots, rows
 
 
 def run_team_experiment(
@@ -33,20 +36,24 @@ def run_team_experiment(
     *,
     workers: int = 1,
     log=None,
+    worlds: Mapping[str, tuple[Mapping[str, float], int]] | None = None,
 ) -> list[dict[str, Any]]:
-    """Every (scenario, N) job, in ``workers`` forked processes; one progress line per job; rows in job order."""
+    """Every (scenario, N) job, in ``workers`` forked processes; one progress line per job; rows in job order.
+
+    ``worlds`` (name -> (world parameters, draws)) also runs :data:`~.teams.TEAM_WORLD_METHODS` in those
+    worlds (:func:`~.teams.run_team_worlds`): their rows carry ``world`` and ``draw``."""
     log = sys.stderr if log is None else log  # resolved per call: the stderr of the moment, not of import
     from egta_core.building.executors import local_pool, start_method
 
     jobs = team_jobs(robots, scenarios)
     _JOB.clear()
-    _JOB.update(base=dict(base), domain_class=domain_class)
+    _JOB.update(base=dict(base), domain_class=domain_class, worlds=dict(worlds or {}))
     start = time.perf_counter()
     done: dict[tuple[int, int], list[dict[str, Any]]] = {}
 
     def report(scenario: Scenario, n: int, rows: list[dict[str, Any]]) -> None:
         done[(scenario.index, n)] = rows
-        egta = next(r for r in rows if r["method"] == "egta best-response")
+        egta = next(r for r in rows if r["method"] == "egta best-response" and "world" not in r)
         print(
             f"team of {n}, scenario {scenario.name} ({len(done)} of {len(jobs)}): egta best-response "
             f"{'arrived' if egta['success'] else 'did not arrive'}, team cost {egta['team_cost']:.1f} "
@@ -163,15 +170,16 @@ def paired_teams(rows: Sequence[Mapping[str, Any]], reference: str = TEAM_REFERE
     return out
 
 
-def paired_markdown(paired: Sequence[Mapping[str, Any]]) -> str:
-    """The paired table of ``teams.md``."""
+def paired_markdown(paired: Sequence[Mapping[str, Any]], *, title: str = "Paired against", intro: str = "") -> str:
+    """The paired table of ``teams.md`` (and of each world that is not the model, with its ``title`` and ``intro``)."""
     if not paired:
         return ""
     lines = [
         "",
-        f"## Paired against {paired[0]['reference']}",
+        f"## {title} {paired[0]['reference']}",
         "",
-        f"Each method minus {paired[0]['reference']} at the same N on the same scenarios: the mean difference "
+        intro
+        or f"Each method minus {paired[0]['reference']} at the same N on the same scenarios: the mean difference "
         "with its 95 % paired-t interval, wins / ties / losses over scenarios and the Wilcoxon signed-rank p "
         "(below 0 is better).",
         "",
@@ -192,15 +200,15 @@ def paired_markdown(paired: Sequence[Mapping[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _csv(rows: Sequence[Mapping[str, Any]]) -> str:
+def _csv(rows: Sequence[Mapping[str, Any]], columns: Sequence[str] = TEAM_COLUMNS) -> str:
     import csv
     import io
 
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(TEAM_COLUMNS)
+    writer.writerow(columns)
     for row in rows:
-        writer.writerow(["" if isinstance(row[c], float) and math.isnan(row[c]) else row[c] for c in TEAM_COLUMNS])
+        writer.writerow(["" if isinstance(row[c], float) and math.isnan(row[c]) else row[c] for c in columns])
     return buffer.getvalue()
 
 
@@ -312,18 +320,45 @@ def write_team_experiment(rows: Sequence[Mapping[str, Any]], out: Path) -> list[
     """Write ``teams.csv``, ``teams.md`` and the figures to ``out``; the names written."""
     from egta_core.planning.episode_files import matplotlib_available
 
+    from .suite import WORLD_TITLES
+
     out.mkdir(parents=True, exist_ok=True)
+    worlds: dict[str, list[Mapping[str, Any]]] = {}
+    for row in rows:
+        if "world" in row:
+            worlds.setdefault(str(row["world"]), []).append(row)
+    rows = [row for row in rows if "world" not in row]
     summary = summarize_teams(rows)
     write_text_atomic(out / "teams.csv", _csv(rows))
+    sections = ""
+    for world, world_rows in worlds.items():
+        draws = len({r["draw"] for r in world_rows})
+        how = (
+            f"{draws} world draws a scenario, the same for every method; the interval resamples whole scenarios"
+            if draws > 1
+            else "one run a scenario"
+        )
+        sections += paired_markdown(
+            paired_teams(world_rows),
+            title=f"{WORLD_TITLES.get(world, world)}: paired against",
+            intro=f"The robots plan with the model of the tables above; the world differs ({how}). Differences, "
+            "intervals and counts as in the paired table above.",
+        )
     write_text_atomic(
         out / "teams.md",
         "# Teams: EGTA planners against the baselines\n\n"
         "Closed loop (k = 3, a switch every 5 steps), the evaluation suite's scenarios with `robots = N`; "
         "`assignment (oracle)` is a central solver that sees every robot's cost (no robot has that alone).\n\n"
         + markdown(summary)
-        + paired_markdown(paired_teams(rows)),
+        + paired_markdown(paired_teams(rows))
+        + sections,
     )
     written = ["teams.csv", "teams.md"]
+    if worlds:
+        columns = ("world", "draw", *TEAM_COLUMNS)
+        world_rows = [r for rs in worlds.values() for r in rs]
+        write_text_atomic(out / "teams_worlds.csv", _csv(world_rows, columns))
+        written.append("teams_worlds.csv")
     if matplotlib_available():
         written += plot(summary, out)
     return written

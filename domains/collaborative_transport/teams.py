@@ -321,6 +321,50 @@ def run_team_scenario(
     return rows
 
 
+#: The methods the team run also runs in worlds that are not the model (``egta reproduce --robots ...
+#: --world-draws D``): the reference and the exploring planners, selfish and aligned.
+TEAM_WORLD_METHODS = ("static leaders", "egta best-response", "egta best-response, team utility")
+
+
+def run_team_worlds(
+    scenario: Scenario,
+    robots: int,
+    base: Mapping[str, float],
+    domain_class: Callable[..., Any],
+    worlds: Mapping[str, tuple[Mapping[str, float], int]],
+    *,
+    seed: int = 0,
+) -> list[dict[str, Any]]:
+    """:data:`TEAM_WORLD_METHODS` on one scenario in worlds that are not the robots' model
+    (see :func:`~.suite.run_worlds`: the same worlds, draws and seeds); rows as :func:`run_team_scenario`'s
+    with ``world`` and ``draw``."""
+    from .suite import drawn_world, world_seed
+
+    parameters = {**scenario.parameters(base), "robots": float(robots)}
+
+    def model():
+        return domain_class(**parameters)
+
+    rows = []
+    for name, (changes, draws) in worlds.items():
+        noisy = float({**parameters, **changes}.get("human_noise", 0.0)) > 0
+        for draw in range(draws if noisy else 1):
+            for method in TEAM_WORLD_METHODS:
+                world = drawn_world(domain_class(**{**parameters, **changes}), world_seed(scenario, draw))
+                if method == "static leaders":
+                    episode = run_episode(
+                        world, [_static_provider(0)] * robots, horizon=HORIZON, steps_per_role=STEPS_PER_ROLE
+                    )
+                    row = _row(scenario, robots, method, summarize(world, episode))
+                else:
+                    utility: Utility = "team" if method.endswith("team utility") else "own"
+                    planners = _planners(model, "best-response", seed, utility=utility)
+                    episode = run_episode(world, planners, horizon=HORIZON, steps_per_role=STEPS_PER_ROLE)
+                    row = _planned_row(scenario, robots, method, world, episode, planners)
+                rows.append({"world": name, "draw": draw, **row})
+    return rows
+
+
 def _random_provider(draws: np.ndarray, robot: int) -> Callable[[np.ndarray, int], int]:
     return lambda state, step: int(draws[step // STEPS_PER_ROLE, robot])
 

@@ -84,8 +84,16 @@ def sequence_labels(roles: Sequence[str], k: int, separator: str = ">") -> list[
 
 
 def joint_roles(sizes: Sequence[int]) -> np.ndarray:
-    """Every joint role ``(J, N)``, row-major (last player fastest)."""
-    return np.array(list(itertools.product(*(range(s) for s in sizes))), dtype=np.int64).reshape(-1, len(sizes))
+    """Every joint role ``(J, N)``, row-major (last player fastest); read-only, built once per ``sizes``."""
+    return _joint_roles(tuple(int(s) for s in sizes))
+
+
+@functools.lru_cache(maxsize=64)
+def _joint_roles(sizes: tuple[int, ...]) -> np.ndarray:
+    # the column of player i counts through its roles every prod(sizes[i+1:]) rows
+    grid = np.indices(sizes, dtype=np.int64).reshape(len(sizes), -1).T.copy()
+    grid.flags.writeable = False  # shared between builds
+    return grid
 
 
 def _schedule_dtype(sizes: Sequence[int]) -> type[np.signedinteger]:

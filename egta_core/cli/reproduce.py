@@ -88,6 +88,15 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         metavar="N",
         help="processes for the suite (default: the CPUs this process may use, at most 4)",
     )
+    reproduce.add_argument(
+        "--world-draws",
+        type=count(0),
+        default=None,
+        metavar="D",
+        help="noise draws per scenario of the worlds that are not the robots' model (noisy humans the robots do "
+        "not model; humans that do not yield): the planners and the reference in each, paired in DIR/suite.md "
+        "(or teams.md); 0: none (default: the domain's, 5 for the suite, 0 for --robots)",
+    )
     reproduce.add_argument("--no-gif", action="store_true", help="skip the animations (faster)")
     utility_option(
         reproduce,
@@ -140,6 +149,11 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
         if accepted is not None and "utility" not in accepted:
             raise EgtaError(f"domain {name!r}'s experiment takes no utility design: --utility does not apply")
         options["utility"] = args.utility
+    if args.world_draws is not None:
+        accepted = accepted_options(experiment.reproduce)
+        if accepted is not None and "world_draws" not in accepted:
+            raise EgtaError(f"domain {name!r}'s experiment runs no other worlds: --world-draws does not apply")
+        options["world_draws"] = args.world_draws
     experiment.reproduce(make_solver, out, seeds=args.seeds, gif=not args.no_gif, **options)
     write_manifest(out, kept, args)
     table = out / "costs.md"
@@ -170,7 +184,15 @@ def _teams(host: PluginHost, domain: object, name: str, args: argparse.Namespace
     out = prepare_output_folder(args.out)
     notes_for_domain(host, name)
     kept = claim_folder(out, force=args.force)
-    domain.reproduce_teams(out, robots=robots, scenarios=args.scenarios, workers=args.workers or default_workers())
+    options: dict[str, Any] = {}
+    if args.world_draws is not None:
+        accepted = accepted_options(domain.reproduce_teams)
+        if accepted is not None and "world_draws" not in accepted:
+            raise EgtaError(f"domain {name!r}'s team run runs no other worlds: --world-draws does not apply")
+        options["world_draws"] = args.world_draws
+    domain.reproduce_teams(
+        out, robots=robots, scenarios=args.scenarios, workers=args.workers or default_workers(), **options
+    )
     write_manifest(out, kept, args)
     table = out / "teams.md"
     if table.exists():

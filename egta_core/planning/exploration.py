@@ -136,7 +136,7 @@ class ProfileOracle:
 
     def costs(self, profiles: Sequence[tuple[int, ...]]) -> np.ndarray:
         """Costs ``(P, N)`` of the profiles, simulating those not seen before."""
-        wanted = [tuple(int(s) for s in p) for p in profiles]
+        wanted = [p if type(p) is tuple else tuple(int(s) for s in p) for p in profiles]
         missing = sorted({p for p in wanted if p not in self._known})
         if missing:
             leaves = self.leaves(np.array(missing))
@@ -161,8 +161,9 @@ class ProfileOracle:
                     f"{self.retries} retries: {label}: {message}"
                 )
             self.simulated += report.simulated
-            for profile, value in zip(ordered, values, strict=True):
-                self._known[profile] = np.array(value, dtype=float)
+            block = np.array(values, dtype=float)  # one copy; each profile keeps a row of it
+            for profile, value in zip(ordered, block, strict=True):
+                self._known[profile] = value
         return np.array([self._known[p] for p in wanted])
 
     @property
@@ -237,17 +238,20 @@ def explore(
             if profile in path:
                 break  # a best-response cycle
             path.add(profile)
-            deviations = [d for group in unilateral_deviations(profile, strategies) for d in group]
+            groups = unilateral_deviations(profile, strategies)
+            deviations = [d for group in groups for d in group]
             costs = oracle.costs([profile, *deviations])
             rounds += profile not in checked
             here = costs[0]
             best = here.copy()
             best_strategy = list(profile)
-            for j, deviation in enumerate(deviations):
-                i = next(p for p in range(n) if deviation[p] != profile[p])
-                if costs[j + 1, i] < best[i]:
-                    best[i] = costs[j + 1, i]
-                    best_strategy[i] = deviation[i]
+            j = 1
+            for i, group in enumerate(groups):  # player i's deviations, in order: the first of the least wins
+                for deviation in group:
+                    if costs[j, i] < best[i]:
+                        best[i] = costs[j, i]
+                        best_strategy[i] = deviation[i]
+                    j += 1
             gains = np.maximum(here - best, 0.0)
             checked[profile] = gains
             scale = max(1e-300, float(np.abs(costs).max()))

@@ -145,3 +145,63 @@ def test_egta_reproduce_utility_is_refused_where_it_cannot_apply(tmp_path):
     done = run_egta("reproduce", "--robots", "2", "--utility", "team", "--out", str(tmp_path / "t"), check=False)
     assert done.returncode == 2 and "--utility does not apply to --robots" in done.stderr
     assert not (tmp_path / "t" / "teams.csv").exists()
+
+
+@pytest.fixture(scope="module")
+def world_runs():
+    from egtakit_domains.collaborative_transport.suite import WORLDS, run_worlds
+
+    base = CollaborativeTransport().parameters
+    worlds = {"noisy": (WORLDS["noisy"], 2), "mismatch": (WORLDS["mismatch"], 3)}
+    return [row for s in suite(2) for row in run_worlds(s, CollaborativeTransport, base, solver, worlds)]
+
+
+def test_worlds_that_are_not_the_model_run_every_method_on_the_same_draws(world_runs):
+    from egtakit_domains.collaborative_transport.suite import WORLD_METHODS
+
+    # noisy: 2 draws; the mismatch world is deterministic, so its 3 draws would be one run three times
+    assert len(world_runs) == 2 * (2 + 1) * len(WORLD_METHODS)
+    assert all(tuple(row)[2:] == RUN_COLUMNS for row in world_runs)
+    noisy = {(r["scenario"], r["draw"], r["method"]): r for r in world_runs if r["world"] == "noisy"}
+    assert {d for _, d, _ in noisy} == {0, 1}
+    leaders = [noisy[("suite-000", d, "static L/L")]["team_objective"] for d in (0, 1)]
+    assert leaders[0] != leaders[1]  # each draw is its own realization of the humans' noise
+
+
+def test_the_world_differs_from_the_model_and_the_robots_keep_the_model(world_runs):
+    from egtakit_domains.collaborative_transport.experiment import run_static
+
+    base = CollaborativeTransport().parameters
+    parameters = suite(1)[0].parameters(base)
+    domain, episode = run_static(lambda: CollaborativeTransport(**parameters), (0, 0))
+    from egtakit_domains.collaborative_transport.report import summarize
+
+    modelled = summarize(domain, episode)["scored_team_cost"]
+    mismatch = next(
+        r
+        for r in world_runs
+        if r["world"] == "mismatch" and r["scenario"] == "suite-000" and r["method"] == "static L/L"
+    )
+    assert mismatch["team_cost"] != pytest.approx(modelled)  # the humans walk another way
+
+
+def test_worlds_are_paired_scenario_by_scenario_and_reported(world_runs):
+    from egtakit_domains.collaborative_transport.suite import paired_rows
+
+    noisy = paired_rows([r for r in world_runs if r["world"] == "noisy"])
+    row = next(r for r in noisy if r["method"] == "closed-loop" and r["measure"] == "team_objective")
+    assert row["reference"] == "static L/L" and row["scenarios"] == 2
+    assert row["interval"] == "cluster bootstrap"  # two draws a scenario: whole scenarios are resampled
+    mismatch = paired_rows([r for r in world_runs if r["world"] == "mismatch"])
+    assert next(r for r in mismatch if r["method"] == "closed-loop")["interval"] == "paired t"
+    text = suite_markdown([], 2, [], {"noisy": noisy, "mismatch": mismatch}, world_draws=2)
+    assert "## Noisy humans the robots do not model" in text and "2 world draws a scenario" in text
+    assert "## Humans that do not yield" in text and "| closed-loop, team utility, rollout |" in text
+
+
+def test_world_draws_is_checked(tmp_path):
+    from tests.conftest import run_egta
+
+    done = run_egta("reproduce", "--world-draws", "-1", "--out", str(tmp_path / "a"), check=False)
+    assert done.returncode == 2 and "--world-draws" in done.stderr
+    assert not (tmp_path / "a").exists()

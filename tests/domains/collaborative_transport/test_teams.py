@@ -116,6 +116,27 @@ def test_a_team_scenario_runs_every_method_and_compares_with_the_full_game(tmp_p
     assert summarize_teams(rows)[0]["scenarios"] == 1
 
 
+def test_teams_also_run_in_worlds_that_are_not_the_model(tmp_path):
+    from egtakit_domains.collaborative_transport.suite import WORLDS
+    from egtakit_domains.collaborative_transport.teams import TEAM_WORLD_METHODS, run_team_worlds
+
+    scenario, base = suite(1)[0], CollaborativeTransport().parameters
+    worlds = {"noisy": (WORLDS["noisy"], 2), "mismatch": (WORLDS["mismatch"], 2)}
+    rows = run_team_worlds(scenario, 2, base, CollaborativeTransport, worlds)
+    assert len(rows) == (2 + 1) * len(TEAM_WORLD_METHODS)  # the mismatch world is deterministic: one run
+    assert {(r["world"], r["draw"]) for r in rows} == {("noisy", 0), ("noisy", 1), ("mismatch", 0)}
+    main = run_team_scenario(scenario, 2, base, CollaborativeTransport)
+    written = write_team_experiment(main + rows, tmp_path)
+    assert "teams_worlds.csv" in written
+    import pandas as pd
+
+    assert len(pd.read_csv(tmp_path / "teams.csv")) == len(main)  # the worlds' runs are kept apart
+    assert len(pd.read_csv(tmp_path / "teams_worlds.csv")) == len(rows)
+    text = (tmp_path / "teams.md").read_text()
+    assert "## Noisy humans the robots do not model" in text and "2 world draws a scenario" in text
+    assert "| 2 | egta best-response, team utility |" in text.split("Humans that do not yield")[1]
+
+
 def test_the_domain_declares_the_team_experiment_and_others_are_refused(tmp_path):
     from egta_core.contracts import Experiment, TeamExperiment, implements
 
@@ -126,8 +147,12 @@ def test_the_domain_declares_the_team_experiment_and_others_are_refused(tmp_path
 
 
 def test_reproduce_robots_on_the_command_line(tmp_path):
-    done = run_egta("reproduce", "--robots", "2,3", "--scenarios", "1", "--workers", "1", "--out", str(tmp_path / "t"))
+    done = run_egta(
+        "reproduce", "--robots", "2,3", "--scenarios", "1", "--workers", "1", "--world-draws", "1",
+        "--out", str(tmp_path / "t"),
+    )  # fmt: skip
     assert "| 3 | egta full game |" in done.stdout and "assignment (oracle)" in done.stdout
+    assert "## Humans that do not yield" in done.stdout and (tmp_path / "t" / "teams_worlds.csv").exists()
     assert (tmp_path / "t" / "team_cost.png").exists()
     bad = run_egta("reproduce", "--robots", "2,12", "--out", str(tmp_path / "u"), check=False)
     assert bad.returncode == 2 and "team sizes must be from 2 to 10" in bad.stderr

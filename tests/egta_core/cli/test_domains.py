@@ -89,3 +89,8 @@ def test_reproduce_writes_the_cost_table(small_case_study):
     assert "1093.80" in (out / "costs.md").read_text()  # the paper's number beside ours
     assert (out / "open-loop" / "trajectory.png").exists() and (out / "random-seed1" / "trajectory.png").exists()
     assert "player 1 cost" in completed.stdout
+    import pandas as pd
+
+    worlds = pd.read_csv(out / "suite_worlds.csv")  # the default run also meets worlds that are not its model
+    assert set(worlds["world"]) == {"noisy", "mismatch"} and set(worlds["draw"]) == set(range(5))
+    assert "## Humans that do not yield" in (out / "suite.md").read_text()
