@@ -138,11 +138,14 @@ def claims_markdown(
     margin: tuple[float | None, int],
     fractions: Sequence[Mapping[str, Any]] = (),
     survival: Sequence[tuple[int, int]] = (),
+    paired: Sequence[Sequence[Mapping[str, Any]]] = (),
 ) -> str:
     """``claims.md``: each claim on the paper's scenario (holds / fails, evidence), over the suite, under ±20 %.
 
     ``fractions`` come from :func:`~.suite.claim_fractions` (empty: no suite was run);
-    ``survival`` is, per claim, ``(parameter changes under which it holds, changes)``.
+    ``survival`` is, per claim, ``(parameter changes under which it holds, changes)``; ``paired`` holds
+    :func:`~.suite.paired_rows` of the suite against each reference (static L/L, the look-ahead's team
+    optimum), stated in words (:mod:`.findings`) under the claims.
     """
     lines = [
         "# The paper's claims",
@@ -186,4 +189,28 @@ def claims_markdown(
             else f"{count} candidate(s): no runner-up."
         ),
     ]
+    for rows in paired:
+        if not rows:
+            continue
+        from .findings import suite_findings
+
+        reference = rows[0]["reference"]
+        methods = [m for m in CLAIM_METHODS if m != reference and any(r["method"] == m for r in rows)]
+        what = OPTIMUM_NOTE if reference == OPTIMUM else ""
+        lines += ["", f"## Against {reference}, paired over the suite", ""]
+        if what:
+            lines += [what, ""]
+        lines += [f"- {f}" for f in suite_findings(rows, methods)[: 2 * len(methods)]]
     return "\n".join(lines) + "\n"
+
+
+#: The methods ``claims.md`` pairs with its references: the paper's planners and the aligned design.
+CLAIM_METHODS = ("static L/L", "open-loop", "closed-loop", "closed-loop, team utility, rollout")
+#: The suite's team optimum of the look-ahead: every robot charged J, the least-J profile selected.
+OPTIMUM = "closed-loop, team utility"
+OPTIMUM_NOTE = (
+    "`closed-loop, team utility` is the look-ahead's team optimum: every robot is charged J and selects "
+    "the profile of least J over the whole table at every replan — what a central planner that sees "
+    "everything would pick (with two robots the full table is every robot's to build: no central "
+    "information is needed). Against it, a positive difference is what a method leaves on the table."
+)

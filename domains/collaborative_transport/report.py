@@ -296,14 +296,17 @@ def animate_trajectory(domain, episode: Episode, path: Path, title: str = "", fr
     write_bytes_atomic(path, data.getvalue())
 
 
-def write_episode(domain, episode: Episode, out: Path, title: str = "", gif: bool = True) -> dict:
-    """Write ``trajectory.csv``, ``summary.json``, ``trajectory.png`` (and ``trajectory.gif``) to ``out``."""
+def write_episode(domain, episode: Episode, out: Path, title: str = "", gif: bool = True, figure: bool = True) -> dict:
+    """Write ``trajectory.csv``, ``summary.json``, ``trajectory.png`` (unless ``figure=False``) and
+    ``trajectory.gif`` (with ``gif``) to ``out``."""
     import json
 
     out.mkdir(parents=True, exist_ok=True)
     summary = summarize(domain, episode)
     write_text_atomic(out / "trajectory.csv", trajectory_csv(domain, episode))
     write_text_atomic(out / "summary.json", json.dumps(summary, indent=1) + "\n")
+    if not figure:
+        return summary
     if not matplotlib_available():
         return {**summary, "notes": [NO_MATPLOTLIB]}
     plot_trajectory(domain, episode, out / "trajectory.png", title)

@@ -31,7 +31,7 @@ from egta_core.building.executors import forked_map
 from egta_core.errors import EgtaError
 from egta_core.planning.utilities import Utility
 
-from .claims import CLAIMS, claims_markdown, selection_margin
+from .claims import CLAIMS, OPTIMUM, claims_markdown, selection_margin
 from .experiment import (
     COORDINATION_MODES,
     PAPER_TABLE,
@@ -42,15 +42,18 @@ from .experiment import (
     csv_text,
     markdown_table,
 )
+from .findings import suite_findings
 from .scenarios import PAPER, Scenario, suite
 from .suite import (
     PAPER_SOLVER,
     PAPER_SOLVER_OPTIONS,
+    REFERENCE,
     WORLD_TITLES,
     WORLDS,
     ScenarioResult,
     claim_fractions,
     method_summary,
+    paired_rows,
     paired_summary,
     paired_worlds,
     paper_solver,
@@ -177,8 +180,16 @@ def reproduce(
     for method, seed in paper.episodes:
         single = sum(1 for m, _ in paper.episodes if m == method) == 1
         title = f"{method}" + ("" if single else f" (seed {seed})")
+        # a figure for each method's single or first run (the random baselines' other seeds: CSV and JSON)
         files.append(
-            ("files", (method, seed), out / _folder(method, seed), title, gif and seed == 0 and method in ANIMATED)
+            (
+                "files",
+                (method, seed),
+                out / _folder(method, seed),
+                title,
+                gif and seed == 0 and method in ANIMATED,
+                single or seed == 0,
+            )
         )
         announced.append(single or seed == 0)
     pairs = [("pair", label, mode, s) for label in solvers for mode in COORDINATION_MODES for s in range(seeds)]
@@ -285,8 +296,11 @@ def reproduce(
 
     # 5. claims, figures, tables
     margin = selection_margin(paper.planned["open-loop"][1][0].history[0])
+    all_runs = [row for result in results for row in result.runs]
+    references = [paired_rows(all_runs, reference) for reference in (REFERENCE, OPTIMUM)] if results else []
     write_text_atomic(
-        out / "claims.md", claims_markdown(paper.claims, margin, claim_fractions(results), _survival(perturbed))
+        out / "claims.md",
+        claims_markdown(paper.claims, margin, claim_fractions(results), _survival(perturbed), references),
     )
     for claim in paper.claims:
         print(f"claim {'holds' if claim['holds'] else 'fails'} on the paper's scenario: {claim['claim']}", file=log)
@@ -314,14 +328,14 @@ _PAPER_JOB: dict[str, Any] = {}
 
 
 def _paper_task(task: tuple) -> Any:
-    """One task of the paper's scenario: ``("files", key, folder, title, gif)`` writes a run's files and returns
+    """One task of the paper's scenario: ``("files", key, folder, title, gif, figure)`` writes a run's files and returns
     its summary; ``("pair", solver, mode, seed)`` plans one seed pair and returns its coordination count."""
     from .report import write_episode
 
     if task[0] == "files":
-        _, key, folder, title, gif = task
+        _, key, folder, title, gif, figure = task
         domain, episode = _PAPER_JOB["episodes"][key]
-        return write_episode(domain, episode, folder, title=title, gif=gif)
+        return write_episode(domain, episode, folder, title=title, gif=gif, figure=figure)
     _, label, mode, seed = task
     return coordination_count(
         _PAPER_JOB["domain_factory"],
@@ -474,6 +488,10 @@ def suite_markdown(
     return "\n".join(lines) + "\n"
 
 
+#: The methods whose paired comparisons ``suite.md`` states in words (:mod:`.findings`).
+FINDING_METHODS = ("open-loop", "closed-loop", "closed-loop, team utility", "closed-loop, team utility, rollout")
+
+
 def _paired_markdown(
     paired: Sequence[Mapping[str, Any]], *, title: str = "Paired against", intro: str = ""
 ) -> list[str]:
@@ -514,6 +532,9 @@ def _paired_markdown(
             p_text = "–" if not np.isfinite(p) else (f"{p:.3f}" if p >= 0.001 else "<0.001")
             cells.append(f"{r['difference']:+.{digits}f}{interval}, {r['wins']}/{r['ties']}/{r['losses']}, p {p_text}")
         lines.append(f"| {method} | " + " | ".join(cells) + " |")
+    found = suite_findings(paired, [m for m in FINDING_METHODS if m in by_method])
+    if found:
+        lines += ["", "In words (written from the table):", ""] + [f"- {f}" for f in found]
     return lines
 
 

@@ -14,6 +14,7 @@ import numpy as np
 from egta_core.atomic import write_bytes_atomic, write_text_atomic
 from egta_core.planning.statistics import mean_interval, paired_comparison, proportion_interval
 
+from .findings import gap_closed, team_findings
 from .scenarios import Scenario
 from .teams import METHODS, TEAM_COLUMNS, run_team_scenario, run_team_worlds, team_jobs
 
@@ -197,7 +198,39 @@ def paired_markdown(paired: Sequence[Mapping[str, Any]], *, title: str = "Paired
                 f"{r[f'{measure}_losses']}, p {p_text}"
             )
         lines.append(f"| {r['robots']} | {r['method']} | " + " | ".join(cells) + " |")
+    found = team_findings(paired, TEAM_FINDING_METHODS)
+    if found:
+        lines += ["", "In words (written from the table):", ""] + [f"- {f}" for f in found]
     return "\n".join(lines) + "\n"
+
+
+#: The team methods whose paired comparisons ``teams.md`` states in words.
+TEAM_FINDING_METHODS = ("egta best-response", "egta best-response, team utility", "central optimum (J)")
+#: The decentralized design whose share of the gap to the central optimum ``teams.md`` reports.
+ALIGNED_TEAM_METHOD = "egta best-response, team utility"
+
+
+def gap_lines(summary: Sequence[Mapping[str, Any]], reference: str = TEAM_REFERENCE) -> list[str]:
+    """Per N where the central optimum ran: how much of the gap in mean J between ``reference`` and the
+    central optimum the aligned decentralized planner closes (:func:`~.findings.gap_closed`)."""
+    means = {(int(s["robots"]), s["method"]): float(s["team_objective"]) for s in summary}
+    out = []
+    for n in sorted({int(s["robots"]) for s in summary}):
+        optimum, base, aligned = (means.get((n, m)) for m in ("central optimum (J)", reference, ALIGNED_TEAM_METHOD))
+        if optimum is None or base is None or aligned is None:
+            continue
+        share = gap_closed(aligned, base, optimum)
+        if share is None:
+            out.append(
+                f"N = {n}: the central optimum's mean J ({optimum:.1f}) is no lower than {reference}' ({base:.1f}): "
+                "there is no gap to close."
+            )
+        else:
+            out.append(
+                f"N = {n}: {ALIGNED_TEAM_METHOD} closes {share:.0%} of the gap in mean J between {reference} "
+                f"({base:.1f}) and the central optimum ({optimum:.1f}), at {aligned:.1f}."
+            )
+    return out
 
 
 def _csv(rows: Sequence[Mapping[str, Any]], columns: Sequence[str] = TEAM_COLUMNS) -> str:
@@ -351,6 +384,7 @@ def write_team_experiment(rows: Sequence[Mapping[str, Any]], out: Path) -> list[
         "`assignment (oracle)` is a central solver that sees every robot's cost (no robot has that alone).\n\n"
         + markdown(summary)
         + paired_markdown(paired_teams(rows))
+        + "".join(f"- {line}\n" for line in gap_lines(summary))
         + sections,
     )
     written = ["teams.csv", "teams.md"]

@@ -74,6 +74,13 @@ def test_reproduce_writes_claims_with_evidence_for_every_claim(small_case_study)
     assert "in how many of the 2 seeded scenarios it holds" in text
     assert "runner-up's social cost exceeds" in text
     assert (tmp_path / "coordination.csv").exists() and (tmp_path / "static-FF" / "summary.json").exists()
+    # the planners paired with static L/L and with the look-ahead's team optimum, in words written from the run
+    against = text.split("## Against static L/L, paired over the suite")[1]
+    assert "- closed-loop − static L/L, J: " in against and "of 2 scenarios" in against
+    assert "## Against closed-loop, team utility, paired over the suite" in text
+    assert "- static L/L − closed-loop, team utility, J: " in text
+    suite_text = (tmp_path / "suite.md").read_text()
+    assert "In words (written from the table):" in suite_text and "- Least J of all methods: " in suite_text
 
 
 def test_claims_without_a_suite_say_so_and_leave_its_column_empty():

@@ -83,7 +83,7 @@ def test_the_papers_scenario_tasks_give_the_same_answers_in_workers_as_in_this_p
 
     domain, episode = run_static(CollaborativeTransport, (0, 1))
     tasks = [("pair", "this run's", "closed-loop", s) for s in range(3)]
-    tasks.insert(1, ("files", "static", tmp_path / "static", "static L/F", False))
+    tasks.insert(1, ("files", "static", tmp_path / "static", "static L/F", False, True))
     reproduce._PAPER_JOB.update(
         episodes={"static": (domain, episode)}, domain_factory=CollaborativeTransport, solvers={"this run's": solver}
     )

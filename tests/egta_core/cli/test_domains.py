@@ -87,7 +87,8 @@ def test_reproduce_writes_the_cost_table(small_case_study):
         "closed-loop, replicator-dynamics",
     ]
     assert "1093.80" in (out / "costs.md").read_text()  # the paper's number beside ours
-    assert (out / "open-loop" / "trajectory.png").exists() and (out / "random-seed1" / "trajectory.png").exists()
+    assert (out / "open-loop" / "trajectory.png").exists() and (out / "random-seed0" / "trajectory.png").exists()
+    assert (out / "random-seed1" / "summary.json").exists()
     assert "player 1 cost" in completed.stdout
     import pandas as pd
 

@@ -145,10 +145,13 @@ def test_reproduce_writes_every_runs_files_the_suite_and_the_claims(small_case_s
     import csv
 
     tmp_path, completed = small_case_study  # egta reproduce --seeds 2 --scenarios 2 --workers 2 --no-gif
-    folders = ["random-seed0", "random-seed1", "random33-seed0", "random33-seed1", "static-LL", "static-FF"]
+    folders = ["random-seed0", "random33-seed0", "static-LL", "static-FF"]
     for folder in [*folders, "open-loop", "closed-loop", "open-loop-no-cost-to-go", "closed-loop-replicator-dynamics"]:
         names = {p.name for p in (tmp_path / folder).iterdir()}
         assert {"summary.json", "trajectory.csv", "trajectory.png"} <= names, folder
+    for folder in ("random-seed1", "random33-seed1"):  # a random baseline's other seeds: the data, no figure
+        names = {p.name for p in (tmp_path / folder).iterdir()}
+        assert {"summary.json", "trajectory.csv"} <= names and "trajectory.png" not in names, folder
     assert "scenario suite-001 (2 of 2)" in completed.stderr or "scenario suite-000 (2 of 2)" in completed.stderr
     for name in ("costs.md", "claims.md", "suite.md", "table1.png", "sensitivity.png", "scenarios.csv"):
         assert (tmp_path / name).stat().st_size > 100, name
