@@ -8,6 +8,10 @@ times one replan of:
   solver (pure-or-least-regret), where the game has at most 4096 profiles (N <= 4 at k = 3), and
   ``full game, k = 2`` likewise (N <= 6);
 - ``best-response`` — :mod:`egta_core.planning.exploration` (what ``search="best-response"`` runs);
+- ``best-response, team utility`` — the same with every robot charged J (the aligned design);
+- ``best-response, team utility, four roles`` — the aligned design with the four-role library
+  (``leader,follower,yield,detour``: 64 strategies a robot, (64)^N profiles) and the rollout
+  cost-to-go, as the suite runs it, where N <= 4;
 - ``assignment (oracle)`` — the central linear-sum-assignment baseline.
 
 Each time is the median over states of the median of ``--repeats`` calls, with no cache (a new
@@ -31,12 +35,16 @@ from egta_core.building.builder import build_domain_metagame
 from egta_core.planning.episode import run_episode
 from egta_core.planning.exploration import ProfileOracle, explore
 from egta_core.planning.planner import RecedingHorizonPlanner, select_equilibrium
+from egta_core.planning.utilities import UtilityOracle
 from egta_core.plugins.host import load_plugins
 from egta_core.solving import run_solver
 from egtakit_domains.collaborative_transport import CollaborativeTransport
+from egtakit_domains.collaborative_transport.experiment import FOUR_ROLES
 from egtakit_domains.collaborative_transport.teams import CentralAssignment
 
 TEAMS = (2, 3, 4, 6, 8, 10)
+#: The four-role design is timed up to this team size ((64)^4 = 1.7e7 profiles in its full game).
+FOUR_ROLE_LIMIT = 4
 
 
 def states_of(robots: int, count: int) -> list[np.ndarray]:
@@ -77,6 +85,20 @@ def main() -> int:
             oracle = ProfileOracle(domain, state, k=3, steps_per_role=5)
             return explore(oracle), oracle.simulated
 
+        def aligned(state, domain=domain):
+            oracle = UtilityOracle(ProfileOracle(domain, state, k=3, steps_per_role=5), domain, "team")
+            return explore(oracle, objective=oracle.objective), oracle.simulated
+
+        approaches["best-response, team utility"] = aligned
+        if n <= FOUR_ROLE_LIMIT:
+            four = CollaborativeTransport(robots=n, roles=FOUR_ROLES, cost_to_go_rollout=100, cost_to_go=0)
+
+            def four_roles(state, domain=four):
+                oracle = UtilityOracle(ProfileOracle(domain, state, k=3, steps_per_role=5), domain, "team")
+                return explore(oracle, objective=oracle.objective), oracle.simulated
+
+            approaches["best-response, team utility, four roles"] = four_roles
+
         def assignment(state, domain=domain):
             central = CentralAssignment(lambda: domain)
             central.assign(state, 0)
@@ -109,6 +131,7 @@ def main() -> int:
             ax.plot(*zip(*points, strict=True), "o-", label=label)
         ax.axhline(50, color="black", ls="--", lw=0.8, label="50 ms (goal at N = 10)")
         ax.axhline(1, color="grey", ls=":", lw=0.8, label="1 ms (goal at N = 2)")
+        ax.axhline(100, color="grey", ls="-.", lw=0.8, label="100 ms (goal at N = 4, four roles)")
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xticks(list(TEAMS), [str(n) for n in TEAMS])

@@ -205,7 +205,13 @@ def claims_markdown(
 
 
 #: The methods ``claims.md`` pairs with its references: the paper's planners and the aligned design.
-CLAIM_METHODS = ("static L/L", "open-loop", "closed-loop", "closed-loop, team utility, rollout")
+CLAIM_METHODS = (
+    "static L/L",
+    "open-loop",
+    "closed-loop",
+    "closed-loop, team utility, rollout",
+    "closed-loop, team utility, rollout, four roles",
+)
 #: The suite's team optimum of the look-ahead: every robot charged J, the least-J profile selected.
 OPTIMUM = "closed-loop, team utility"
 OPTIMUM_NOTE = (

@@ -15,7 +15,7 @@ from egta_core.planning.episode import Episode
 from egta_core.solving.contract import Solver
 
 from .parameters import TransportParameters
-from .simulator import DONE, ROLES, TransportSimulator
+from .simulator import DONE, TransportSimulator
 
 
 class CollaborativeTransport:
@@ -38,8 +38,8 @@ class CollaborativeTransport:
         count = self.simulator.num_players
         #: ``("robot 1", ..., "robot N")``
         self.players: tuple[str, ...] = tuple(f"robot {i + 1}" for i in range(count))
-        #: leader and follower for every robot (a team needs no other role: see docs/teams.md)
-        self.roles = RoleSet([ROLES] * count)
+        #: the role library (parameter ``roles``; the paper's leader and follower by default) for every robot
+        self.roles = RoleSet([self.params.role_names] * count)
 
     @property
     def parameters(self) -> Mapping[str, float]:

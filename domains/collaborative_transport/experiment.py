@@ -40,12 +40,14 @@ def run_planners(
     horizon: int = HORIZON,
     utility: Utility = "own",
     world_factory=None,
+    search: str = "full",
 ):
     """One episode of ``mode``; each robot its own planner, domain model and seed, every robot with the
     utility design ``utility`` (:mod:`egta_core.planning.utilities`). Returns the planners too.
 
     ``world_factory`` builds the world the episode runs in when it is not the robots' model (default:
-    ``domain_factory``): noise the robots do not model, humans that do not behave as modelled."""
+    ``domain_factory``): noise the robots do not model, humans that do not behave as modelled.
+    ``search`` is the planners' (:class:`~egta_core.planning.planner.RecedingHorizonPlanner`)."""
     domain = (world_factory or domain_factory)()
     k, steps = SETTINGS[mode]
     planners = [
@@ -59,6 +61,7 @@ def run_planners(
             # planners: each robot its own seed; the random baseline already draws per robot ([seed, robot])
             seed=seed + ROBOT_SEED_OFFSET * i if mode != "random" else seed,
             utility=utility,
+            search=search,  # type: ignore[arg-type]
         )
         for i in range(2)
     ]
@@ -101,6 +104,10 @@ COORDINATION_MODES: tuple[Mode, ...] = ("open-loop", "closed-loop")
 
 #: The static-role baselines: each fixed role pair held for the whole run.
 STATIC_PAIRS = {"static L/L": (0, 0), "static L/F": (0, 1), "static F/L": (1, 0), "static F/F": (1, 1)}
+#: The role library with the two roles that give way to the humans (``yield``, ``detour``).
+FOUR_ROLES = "leader,follower,yield,detour"
+#: Fixed rules with those roles, held for the whole run (role indices of :data:`FOUR_ROLES`).
+FOUR_ROLE_STATICS = {"static Y/Y": (2, 2), "static D/D": (3, 3), "static L/Y": (0, 2), "static L/D": (0, 3)}
 #: Redraw cadences of the random baseline: those of the planners it is compared with.
 RANDOM_CADENCES = (5, 33)
 

@@ -53,6 +53,9 @@ PARAMETER_ORDER = (
     "beta",
     "min_distance",
     "load_scaling",
+    "yield_slowdown",
+    "yield_radius",
+    "detour_gain",
 )
 #: Scaled by the team's load factor (:attr:`TransportParameters.load_factor`) before the kernel sees them.
 SCALED = ("rod_mass", "rod_drag", "rod_angular_drag")
@@ -75,9 +78,11 @@ def advance_team_kernel(
 ):  # pragma: no cover
     """``steps`` steps of every state for ``N`` robots at ``offsets`` along the rod (the numpy reference's step).
 
-    ``shares`` is each robot's share of the levelling force in units of torque / half, ``fmax`` each
-    robot's force limit and ``weights (3, N)`` each robot's cost weights; ``noise (H, 3, 2)`` is the
-    humans' acceleration noise by clock, ``noise_scale`` 0 skips it (the noise-free numbers).
+    ``roles (B, N)`` holds each robot's control law (:data:`~.parameters.ROLE_LIBRARY` index: 0 leader,
+    1 follower, 2 yield, 3 detour). ``shares`` is each robot's share of the levelling force in units of
+    torque / half, ``fmax`` each robot's force limit and ``weights (3, N)`` each robot's cost weights;
+    ``noise (H, 3, 2)`` is the humans' acceleration noise by clock, ``noise_scale`` 0 skips it (the
+    noise-free numbers).
     """
     dt = p[0]
     length = p[1]
@@ -104,6 +109,9 @@ def advance_team_kernel(
     beta = p[26]
     dmin = p[27]
     ends_repel = p[28] > 0.5  # a load sized for the team: only the rod's two ends repel the humans
+    yslow = p[29]
+    yradius = p[30]
+    dgain = p[31]
     n = offsets.shape[0]
     half = length / 2.0
     inertia = mass * length * length / 12.0
@@ -129,10 +137,21 @@ def advance_team_kernel(
                 hx[h] = s[6 + 4 * h]
                 hy[h] = s[7 + 4 * h]
             for i in range(n):
-                ox = offsets[i] * c
-                oy = offsets[i] * sn
-                px[i] = s[0] + ox
-                py[i] = s[1] + oy
+                px[i] = s[0] + offsets[i] * c
+                py[i] = s[1] + offsets[i] * sn
+            # least distance from the rod segment (robot 1 to robot N) to a human
+            abx = px[n - 1] - px[0]
+            aby = py[n - 1] - py[0]
+            dh = 1e300
+            for h in range(nh):
+                rx = hx[h] - px[0]
+                ry = hy[h] - py[0]
+                t = min(max((rx * abx + ry * aby) / (length * length), 0.0), 1.0)
+                qx = hx[h] - (px[0] + t * abx)
+                qy = hy[h] - (py[0] + t * aby)
+                dh = min(dh, math.sqrt(qx * qx + qy * qy))
+            slow = min(max(dh / yradius, yslow), 1.0)  # the yield role's goal scale
+            for i in range(n):
                 vx = s[2] + omega * offsets[i] * (-sn)
                 vy = s[3] + omega * offsets[i] * c
                 tgx = goal_x + offsets[i] - px[i]
@@ -157,26 +176,22 @@ def advance_team_kernel(
                 w = min(max(1.0 - dist / wdist, 0.0), 1.0)
                 lx = (1 - w) * ugx + w * uox + uax
                 ly = (1 - w) * ugy + w * uoy + uay
-                if roles[b, i] == 0:
+                law = roles[b, i]
+                if law == 0:
                     fx, fy = lx, ly
-                else:
+                elif law == 1:
                     fx = w * beta * lx + (1 - w) * uox + uax
                     fy = w * beta * ly + (1 - w) * uoy + uay
+                elif law == 2:  # yield: the leader's law with its goal push slowed near a human
+                    fx = (1 - w) * slow * ugx + w * uox + uax
+                    fy = (1 - w) * slow * ugy + w * uoy + uay
+                else:  # detour: the leader's law with a stronger push away from the humans
+                    fx = (1 - w) * ugx + w * uox + dgain * uax
+                    fy = (1 - w) * ugy + w * uoy + dgain * uay
                 norm = math.sqrt(fx * fx + fy * fy)
                 k = min(1.0, fmax[i] / max(norm, 1e-12))
                 ux[i] = fx * k
                 uy[i] = fy * k
-            # least distance from the rod segment (robot 1 to robot N) to a human
-            abx = px[n - 1] - px[0]
-            aby = py[n - 1] - py[0]
-            dh = 1e300
-            for h in range(nh):
-                rx = hx[h] - px[0]
-                ry = hy[h] - py[0]
-                t = min(max((rx * abx + ry * aby) / (length * length), 0.0), 1.0)
-                qx = hx[h] - (px[0] + t * abx)
-                qy = hy[h] - (py[0] + t * aby)
-                dh = min(dh, math.sqrt(qx * qx + qy * qy))
             dh = max(dh, dmin)
             for i in range(n):
                 total[b, i] += (

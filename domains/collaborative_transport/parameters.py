@@ -71,6 +71,14 @@ class TransportParameters:
     avoidance_radius: float = 2.0  #: m; humans farther than this are ignored by u^ca
     weight_distance: float = 4.06  #: w = clip(1 - distance to goal / weight_distance, 0, 1)
     beta: float = 0.61  #: the follower copies beta of its leader control (0 < beta < 1)
+    #: the role library: role names from :data:`ROLE_LIBRARY`, comma-separated, in the order of the role
+    #: indices (the paper's two by default; ``leader,follower,yield,detour`` adds the two that give way)
+    roles: str = "leader,follower"
+    #: ``yield``: the goal push is scaled by clip(d_h / yield_radius, yield_slowdown, 1), d_h the least
+    #: rod-human distance — a leader that slows down as a human comes near and lets it pass
+    yield_slowdown: float = 0.2
+    yield_radius: float = 2.5  #: m; where ``yield`` starts slowing down
+    detour_gain: float = 3.0  #: ``detour``: a leader whose push away from the humans (u^ca) is this many times stronger
     robot1_max_force: float = 5.6  #: N; robot 1's force is saturated to this norm
     robot2_max_force: float = 5.6  #: N; robot 2's
     # costs: robot i's g^i = p^i_1 + p^i_2 / d_h + p^i_3 * ||u^i||, each robot its own p^i
@@ -92,6 +100,9 @@ class TransportParameters:
     def __post_init__(self) -> None:
         for field in dataclasses.fields(self):
             value = getattr(self, field.name)
+            if field.name == "roles":
+                role_names(value)  # checked: known names, at least two, none twice
+                continue
             if not isinstance(value, int | float) or isinstance(value, bool) or not math.isfinite(value):
                 raise EgtaError(f"parameter {field.name!r} must be a finite number, got {value!r}")
         positive = [
@@ -106,6 +117,7 @@ class TransportParameters:
             "weight_distance",
             "min_distance",
             "terminal_speed",
+            "yield_radius",
         ]
         for name in positive:
             if getattr(self, name) <= 0:
@@ -131,6 +143,7 @@ class TransportParameters:
             "cost_to_go",
             "cost_to_go_rollout",
             "human_noise",
+            "detour_gain",
         ]
         for name in non_negative:
             if getattr(self, name) < 0:
@@ -141,10 +154,17 @@ class TransportParameters:
             raise EgtaError(f"parameter 'load_scaling' must be 0 or 1, got {self.load_scaling!r}")
         if self.humans not in (1, 2, 3):
             raise EgtaError(f"parameter 'humans' must be 1, 2 or 3, got {self.humans!r}")
+        if not 0 < self.yield_slowdown <= 1:
+            raise EgtaError(f"parameter 'yield_slowdown' must be in (0, 1], got {self.yield_slowdown!r}")
         if not 0 < self.beta < 1:
             raise EgtaError(
                 f"parameter 'beta' must be strictly between 0 and 1 (the paper's 0 < β < 1), got {self.beta!r}"
             )
+
+    @property
+    def role_names(self) -> tuple[str, ...]:
+        """The role library's names, in the order of the role indices."""
+        return role_names(self.roles)
 
     @property
     def load_factor(self) -> float:
@@ -162,10 +182,13 @@ class TransportParameters:
         A name of :data:`BOTH_ROBOTS` (``time_cost``, ``proximity_cost``, ``control_cost``,
         ``max_force``) sets that parameter for both robots; ``robot2_control_cost`` sets one.
         """
-        values = {}
+        values: dict[str, Any] = {}
         for name, raw in overrides.items():
             if name not in self.names() and name not in BOTH_ROBOTS:
                 raise UnknownNameError("parameter", name, [*self.names(), *BOTH_ROBOTS])
+            if name == "roles":
+                values[name] = ",".join(role_names(raw))
+                continue
             try:
                 value = float(raw)
             except (TypeError, ValueError):
@@ -218,6 +241,29 @@ class TransportParameters:
 #: The largest team the domain simulates.
 MAX_ROBOTS = 10
 
+#: Every role a robot can take (the ``roles`` parameter chooses from these; the control laws are in
+#: :mod:`.simulator`): the paper's ``leader`` and ``follower``, and two leaders that give way to the
+#: humans — ``yield`` slows down as a human comes near, ``detour`` steers around them more strongly.
+ROLE_LIBRARY = ("leader", "follower", "yield", "detour")
+
+
+def role_names(value: Any) -> tuple[str, ...]:
+    """The role names of a ``roles`` value (``"leader,follower,yield"`` or a sequence of names), checked:
+    every name in :data:`ROLE_LIBRARY`, at least two, none twice; refused in one line naming the problem."""
+    names = [n.strip() for n in value.split(",")] if isinstance(value, str) else [str(n).strip() for n in value]
+    unknown = [n for n in names if n not in ROLE_LIBRARY]
+    if unknown:
+        raise EgtaError(
+            f"parameter 'roles': unknown role {unknown[0]!r}; choose from {', '.join(ROLE_LIBRARY)} (comma-separated)"
+        )
+    if len(names) < 2:
+        raise EgtaError(f"parameter 'roles' needs at least two roles, got {value!r}")
+    twice = [n for n in names if names.count(n) > 1]
+    if twice:
+        raise EgtaError(f"parameter 'roles': {twice[0]!r} is listed twice")
+    return tuple(names)
+
+
 #: Shorthands that set a per-robot parameter for both robots at once.
 BOTH_ROBOTS: dict[str, tuple[str, str]] = {
     name: (f"robot1_{name}", f"robot2_{name}") for name in ("time_cost", "proximity_cost", "control_cost", "max_force")
@@ -269,6 +315,10 @@ DESCRIPTIONS: dict[str, tuple[str, str]] = {
     "avoidance_radius": ("m", "humans farther than this are ignored by u^ca"),
     "weight_distance": ("m", "w = clip(1 - distance to goal / weight_distance, 0, 1) blends the leader's terms"),
     "beta": ("", "the follower copies beta of its leader's control (0 < beta < 1)"),
+    "roles": ("", "the role library, comma-separated from leader, follower, yield, detour (default: the paper's two)"),
+    "yield_slowdown": ("", "yield: the goal push times clip(d_h / yield_radius, yield_slowdown, 1)"),
+    "yield_radius": ("m", "yield: slows down when the least rod-human distance d_h is below this"),
+    "detour_gain": ("", "detour: a leader whose push away from the humans is this many times the leader's"),
     "robot1_max_force": ("N", "robot 1's force is saturated to this norm (max_force=V sets both robots)"),
     "robot2_max_force": ("N", "robot 2's force limit"),
     "robot1_time_cost": ("1/step", "p^1_1: robot 1's cost per step (time_cost=V sets both robots)"),

@@ -14,7 +14,8 @@ from egta_core.planning.episode_files import NO_MATPLOTLIB, matplotlib_available
 
 from .simulator import DONE
 
-ROLE_COLOURS = {"leader": "#d62728", "follower": "#1f77b4"}
+#: Each role's colour (colour-blind-safe pairs: red/blue for the paper's roles, orange/purple for the others).
+ROLE_COLOURS = {"leader": "#d62728", "follower": "#1f77b4", "yield": "#ff7f0e", "detour": "#9467bd"}
 HUMAN_COLOURS = ("#e6b800", "#2ca02c", "#9467bd")
 
 
@@ -179,8 +180,10 @@ def _draw(ax, domain, episode: Episode, upto: int, title: str) -> None:
                 ax.plot(*robots[t, i], "o", color=ROLE_COLOURS[role], ms=5 if t != upto else 8, alpha=fade[t])
     handles = [
         Line2D([], [], color=ROD_COLOUR, lw=2, label="rod; fainter = earlier"),
-        Line2D([], [], marker="o", ls="", color=ROLE_COLOURS["leader"], label="robot end, leader"),
-        Line2D([], [], marker="o", ls="", color=ROLE_COLOURS["follower"], label="robot end, follower"),
+        *(
+            Line2D([], [], marker="o", ls="", color=ROLE_COLOURS[role], label=f"robot end, {role}")
+            for role in domain.roles[0]
+        ),
         *(
             Line2D([], [], marker="o", ls="", color=c, label=f"human {i + 1}, same instants")
             for i, c in enumerate(HUMAN_COLOURS[: sim.humans])
@@ -215,7 +218,7 @@ def _draw_roles(ax, domain, episode: Episode, steps_per_role: int | None = None)
     ax.set_xlim(0, max(episode.steps, 1))
     ax.set_xlabel(f"step (dt = {domain.params.dt:g} s; thin lines: role switches)")
     ax.legend(
-        handles=[Patch(color=c, label=r) for r, c in ROLE_COLOURS.items()],
+        handles=[Patch(color=ROLE_COLOURS[r], label=r) for r in domain.roles[0]],
         fontsize=7,
         loc="upper left",
         bbox_to_anchor=(1.02, 1.0),

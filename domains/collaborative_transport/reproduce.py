@@ -45,6 +45,7 @@ from .experiment import (
 from .findings import suite_findings
 from .scenarios import PAPER, Scenario, suite
 from .suite import (
+    FOUR_ROLE_METHOD,
     PAPER_SOLVER,
     PAPER_SOLVER_OPTIONS,
     REFERENCE,
@@ -52,6 +53,7 @@ from .suite import (
     WORLDS,
     ScenarioResult,
     claim_fractions,
+    crossing_summary,
     method_summary,
     paired_rows,
     paired_summary,
@@ -246,7 +248,10 @@ def reproduce(
         if worlds:
             world_runs = [row for result in results for row in result.worlds]
             write_text_atomic(out / "suite_worlds.csv", csv_text(world_runs))
-        write_text_atomic(out / "suite.md", suite_markdown(summary_rows, scenarios, paired, worlds, world_draws))
+        crossing = crossing_summary(results)
+        write_text_atomic(
+            out / "suite.md", suite_markdown(summary_rows, scenarios, paired, worlds, world_draws, crossing)
+        )
         for label in solvers:
             methods = ("open-loop", "closed-loop")
             if label.startswith(PAPER_SOLVER) and paper_factory is not None:
@@ -438,6 +443,7 @@ def suite_markdown(
     paired: Sequence[Mapping[str, Any]] = (),
     worlds: Mapping[str, Sequence[Mapping[str, Any]]] | None = None,
     world_draws: int = DEFAULT_WORLD_DRAWS,
+    crossing: Mapping[str, Any] | None = None,
 ) -> str:
     """``suite.md``: each method's means over the suite with 95 % intervals, then each method paired
     against :data:`~.suite.REFERENCE` on the same scenarios (``paired``: :func:`~.suite.paired_summary`),
@@ -469,6 +475,8 @@ def suite_markdown(
         )
     if paired:
         lines += _paired_markdown(paired)
+    if crossing:
+        lines += _crossing_markdown(crossing, scenarios)
     for world, rows_of_world in (worlds or {}).items():
         if not rows_of_world:
             continue
@@ -489,7 +497,13 @@ def suite_markdown(
 
 
 #: The methods whose paired comparisons ``suite.md`` states in words (:mod:`.findings`).
-FINDING_METHODS = ("open-loop", "closed-loop", "closed-loop, team utility", "closed-loop, team utility, rollout")
+FINDING_METHODS = (
+    "open-loop",
+    "closed-loop",
+    "closed-loop, team utility",
+    "closed-loop, team utility, rollout",
+    FOUR_ROLE_METHOD,
+)
 
 
 def _paired_markdown(
@@ -535,6 +549,32 @@ def _paired_markdown(
     found = suite_findings(paired, [m for m in FINDING_METHODS if m in by_method])
     if found:
         lines += ["", "In words (written from the table):", ""] + [f"- {f}" for f in found]
+    return lines
+
+
+def _crossing_markdown(crossing: Mapping[str, Any], scenarios: int) -> list[str]:
+    """The crossing section of ``suite.md`` (:func:`~.suite.crossing_summary`), in words."""
+    reference, names = crossing["reference"], crossing["scenarios"]
+    lines = [
+        "",
+        "## Where a human crosses the rod's path",
+        "",
+        f"The {len(names)} of {scenarios} scenarios in which a human comes within {crossing['distance']:g} m of "
+        f"{reference}'s rod. Each method's J as a change from {reference}'s in the same scenario (mean of the "
+        "per-scenario percentages, paired-t 95 % interval), and its minimum human distance against "
+        f"{reference}'s (higher keeps the humans farther):",
+        "",
+    ]
+    for row in crossing["rows"]:
+        j, d = row["j_percent"], row["distance"]
+        if not np.isfinite(j.mean):
+            continue
+        j_interval = f" [{j.low:+.1f}, {j.high:+.1f}]" if np.isfinite(j.low) else ""
+        d_interval = f" [{-d.high:+.2f}, {-d.low:+.2f}]" if np.isfinite(d.low) else ""
+        lines.append(
+            f"- {row['method']}: J {j.mean:+.1f} %{j_interval} of {reference}'s, lower in {j.wins} of {j.scenarios}; "
+            f"minimum human distance {-d.mean:+.2f} m{d_interval}, farther in {d.wins}, closer in {d.losses}."
+        )
     return lines
 
 

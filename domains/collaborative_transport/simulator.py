@@ -17,7 +17,8 @@ Robot 1 holds the rod's left end (``x_r - L/2 (cos a, sin a)``), robot 2 its rig
 ``robots = N > 2`` (parameter; egtakit's extension to teams) the ``N`` robots hold the rod at
 points spaced evenly from its left end (robot 1) to its right end (robot ``N``): offsets
 ``r_i = -L/2 + (i - 1) L / (N - 1)`` along it. Odd-numbered robots take robot 1's costs and
-force limit, even-numbered robots robot 2's. Roles: 0 = ``leader``, 1 = ``follower``.
+force limit, even-numbered robots robot 2's. Roles: the ``roles`` parameter's names, by index
+(default: 0 = ``leader``, 1 = ``follower``), each one of the control laws below.
 
 Dynamics per step ``dt`` (semi-implicit Euler), with each robot's force ``u^i``:
 
@@ -46,6 +47,15 @@ Controllers (the roles), per robot, as the paper writes them:
   weight_distance, 0, 1)`` goes to one near the goal; the force is saturated to
   ``max_force``.
 
+Two more roles, egtakit's, that trade progress against the humans (``--param
+roles=leader,follower,yield,detour``; the paper's two stay the default):
+
+- ``u_yield = (1 - w) s u^g + w u^o + u^ca`` with ``s = clip(d_h / yield_radius, yield_slowdown, 1)``:
+  a leader that slows its push to the goal as a human comes within ``yield_radius`` of the rod
+  (``d_h``, the least rod-human distance), letting the human pass first;
+- ``u_detour = (1 - w) u^g + w u^o + detour_gain u^ca``: a leader that steers around the humans with
+  a push ``detour_gain`` times the leader's.
+
 Stage cost of robot ``i``: ``p^i_1 + p^i_2 / d_h + p^i_3 |u^i|`` (each robot its own
 preference vector ``p^i``) with ``d_h`` the least distance from the rod (a segment) to a
 human; each robot's force is saturated at its own limit. A look-ahead's cost-to-go
@@ -68,7 +78,7 @@ from egta_core.errors import EgtaError
 from egta_core.jit import activate
 
 from . import kernel
-from .parameters import TransportParameters
+from .parameters import ROLE_LIBRARY, TransportParameters
 
 STATE_SIZE = 20
 DONE = 18  #: index of the done flag
@@ -76,8 +86,8 @@ CLOCK = 19  #: index of the clock (steps since the episode began)
 #: Steps of noise a realization holds (the clock wraps around past it).
 NOISE_STEPS = 4096
 HUMAN_SLOTS = 3
-ROLES = ("leader", "follower")
-LEADER, FOLLOWER = 0, 1
+ROLES = ("leader", "follower")  #: the paper's roles (the default role library)
+LEADER, FOLLOWER, YIELD, DETOUR = 0, 1, 2, 3  #: the control laws, indices of ROLE_LIBRARY
 _SIGNS = np.array([-1.0, 1.0])  # robot 1: left end, robot 2: right end
 
 
@@ -139,6 +149,9 @@ class TransportSimulator:
         self.human_goals = np.array(
             [[getattr(p, f"human{h + 1}_goal_x"), getattr(p, f"human{h + 1}_goal_y")] for h in range(self.humans)]
         )
+        #: each role index's control law (an index of ROLE_LIBRARY)
+        self.role_names = p.role_names
+        self.laws = np.array([ROLE_LIBRARY.index(name) for name in self.role_names], dtype=np.int64)
         self.max_force = np.array(p.team("max_force"))
         self.weights = np.array([p.team("time_cost"), p.team("proximity_cost"), p.team("control_cost")])  # (3, N)
 
@@ -182,8 +195,9 @@ class TransportSimulator:
         return _segment_distance(robots[:, 0], robots[:, -1], humans, self.parameters.rod_length)
 
     # -------------------------------------------------------------- dynamics
-    def controls(self, states: np.ndarray, roles: np.ndarray) -> np.ndarray:
-        """Each robot's force under ``roles``, ``(B, N, 2)``, saturated at its ``max_force``."""
+    def controls(self, states: np.ndarray, laws: np.ndarray) -> np.ndarray:
+        """Each robot's force under its control law ``laws (B, N)`` (indices of ``ROLE_LIBRARY``),
+        ``(B, N, 2)``, saturated at its ``max_force``."""
         p = self.parameters
         cos, sin = np.cos(states[:, 4]), np.sin(states[:, 4])
         direction = np.stack([cos, sin], axis=-1)  # (B, 2)
@@ -206,14 +220,21 @@ class TransportSimulator:
         w = np.clip(1.0 - distance / p.weight_distance, 0.0, 1.0)[..., None]
         u_leader = (1 - w) * u_goal + w * u_orient + u_avoid
         u_follower = w * p.beta * u_leader + (1 - w) * u_orient + u_avoid
-        forces = np.where((roles == LEADER)[..., None], u_leader, u_follower)
+        forces = np.where((laws == LEADER)[..., None], u_leader, u_follower)
+        if (laws >= YIELD).any():  # the roles that give way to the humans
+            slow = np.clip(self.human_distance(states) / p.yield_radius, p.yield_slowdown, 1.0)[:, None, None]
+            u_yield = (1 - w) * slow * u_goal + w * u_orient + u_avoid
+            u_detour = (1 - w) * u_goal + w * u_orient + p.detour_gain * u_avoid
+            forces = np.where((laws == YIELD)[..., None], u_yield, forces)
+            forces = np.where((laws == DETOUR)[..., None], u_detour, forces)
         norm = np.sqrt(np.einsum("brk,brk->br", forces, forces))
         return forces * np.minimum(1.0, self.max_force[None] / np.maximum(norm, 1e-12))[..., None]
 
-    def step(self, states: np.ndarray, roles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """One step of every state: ``(new states (B, 19), stage costs (B, N))``."""
+    def step(self, states: np.ndarray, laws: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """One step of every state under the control laws ``laws (B, N)``: ``(new states (B, 20), stage
+        costs (B, N))``."""
         p = self.parameters
-        forces = self.controls(states, roles)
+        forces = self.controls(states, laws)
         effort = np.sqrt(np.einsum("brk,brk->br", forces, forces))
         distance = np.maximum(self.human_distance(states), p.min_distance)
         p1, p2, p3 = self.weights
@@ -265,12 +286,18 @@ class TransportSimulator:
         n = self.num_players
         if roles.shape != (len(states), n):
             raise EgtaError(f"roles must have shape ({len(states)}, {n}), got {roles.shape}")
-        if ((roles < 0) | (roles > 1)).any():
-            raise EgtaError("roles must be 0 (leader) or 1 (follower)")
+        if ((roles < 0) | (roles >= len(self.laws))).any():
+            named = ", ".join(f"{i} ({name})" for i, name in enumerate(self.role_names))
+            raise EgtaError(f"roles must be role indices: {named}")
+        return self._advance(states, self.laws[np.asarray(roles, dtype=np.int64)], steps)
+
+    def _advance(self, states: np.ndarray, laws: np.ndarray, steps: int) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`advance` with control laws (indices of ``ROLE_LIBRARY``) instead of role indices."""
+        n = self.num_players
         if self.compiled:
             return kernel.advance_team_kernel(
                 np.ascontiguousarray(states),
-                np.ascontiguousarray(roles, dtype=np.int64),
+                np.ascontiguousarray(laws, dtype=np.int64),
                 int(steps),
                 self._kernel_parameters,
                 self.offsets,
@@ -282,7 +309,7 @@ class TransportSimulator:
             )
         total = np.zeros((len(states), n))
         for _ in range(int(steps)):
-            states, costs = self.step(states, roles)
+            states, costs = self.step(states, laws)
             total += costs
         return states, total
 
@@ -296,8 +323,8 @@ class TransportSimulator:
         """
         p = self.parameters
         if p.cost_to_go_rollout > 0:
-            leading = np.zeros((len(states), self.num_players), dtype=np.int64)
-            end, cost = self.advance(states, leading, int(p.cost_to_go_rollout))
+            leading = np.full((len(states), self.num_players), LEADER, dtype=np.int64)  # the leader's law
+            end, cost = self._advance(np.asarray(states, dtype=float), leading, int(p.cost_to_go_rollout))
             return cost + self._distance_cost(end)
         return self._distance_cost(states)
 

@@ -25,7 +25,16 @@ from egta_core.planning.statistics import cluster_rate_interval, mean_interval, 
 from egta_core.planning.utilities import Utility
 
 from .claims import CLAIMS, evaluate_runs
-from .experiment import RANDOM_CADENCES, STATIC_PAIRS, aggregate, run_planners, run_random, run_static
+from .experiment import (
+    FOUR_ROLE_STATICS,
+    FOUR_ROLES,
+    RANDOM_CADENCES,
+    STATIC_PAIRS,
+    aggregate,
+    run_planners,
+    run_random,
+    run_static,
+)
 from .report import summarize
 from .scenarios import Scenario
 
@@ -33,6 +42,9 @@ from .scenarios import Scenario
 ALIGNED: tuple[Utility, ...] = ("team", "marginal")
 #: The rollout cost-to-go's horizon in the suite's rollout method: the episode's own (no search).
 ROLLOUT_STEPS = 100
+#: The planner with the four-role library (:data:`~.experiment.FOUR_ROLES`): team utility, the rollout,
+#: and best-response exploration of the 64 x 64 game (seed-free, so the robots still agree).
+FOUR_ROLE_METHOD = "closed-loop, team utility, rollout, four roles"
 
 #: Worlds that are not the robots' model, run beside the suite (``suite_worlds.csv``): what each world
 #: changes. ``noisy``: every human's acceleration gets a noise the robots do not model (m/s^2 per step, a
@@ -173,7 +185,7 @@ def run_scenario(
     """
     parameters = scenario.parameters(base)
 
-    def factory(**extra: float):
+    def factory(**extra: Any):
         return lambda: domain_factory(**{**parameters, **extra})
 
     result = ScenarioResult(scenario)
@@ -194,8 +206,11 @@ def run_scenario(
             record(method, seed, *run_random(factory(), seed=seed, cadence=cadence))
     for name, roles in STATIC_PAIRS.items():
         record(name, 0, *run_static(factory(), roles))
+    if variants:  # fixed rules with the roles that give way to the humans
+        for name, roles in FOUR_ROLE_STATICS.items():
+            record(name, 0, *run_static(factory(roles=FOUR_ROLES), roles))
     planned: dict[str, tuple] = {}
-    plans: list[tuple[str, Any, Callable[[], Any], dict[str, float], Utility]] = [
+    plans: list[tuple[str, Any, Callable[[], Any], dict[str, Any], Utility]] = [
         ("open-loop", "open-loop", solver_factory, {}, utility),
         ("closed-loop", "closed-loop", solver_factory, {}, utility),
     ]
@@ -204,6 +219,8 @@ def run_scenario(
         # and the cost-to-go as a value: the simulated cost of finishing, every robot leading (no hand weight)
         rollout = {"cost_to_go_rollout": float(ROLLOUT_STEPS), "cost_to_go": 0.0}
         plans.append(("closed-loop, team utility, rollout", "closed-loop", solver_factory, rollout, "team"))
+        # and with the two roles that give way to the humans: 64 strategies a robot, explored (FOUR_ROLE_METHOD)
+        plans.append((FOUR_ROLE_METHOD, "closed-loop", solver_factory, {**rollout, "roles": FOUR_ROLES}, "team"))
     if variants and parameters.get("cost_to_go", 0) != 0:
         plans += [
             ("open-loop, no cost-to-go", "open-loop", solver_factory, {"cost_to_go": 0.0}, utility),
@@ -216,7 +233,12 @@ def run_scenario(
         ]
     for method, mode, solvers, extra, utility in plans:
         domain, episode, planners = run_planners(
-            factory(**extra), mode, solvers, seed=scenario.seeds_from, utility=utility
+            factory(**extra),
+            mode,
+            solvers,
+            seed=scenario.seeds_from,
+            utility=utility,
+            search="best-response" if method == FOUR_ROLE_METHOD else "full",
         )
         summary = record(method, scenario.seeds_from, domain, episode, planners)
         planned[method] = (episode, planners, summary)
@@ -476,6 +498,52 @@ def paired_rows(
                 }
             )
     return out
+
+
+#: A scenario's humans cross the rod's path when one comes within this distance (m) of static L/L's rod.
+CROSSING_DISTANCE = 1.5
+#: The methods the crossing analysis compares with static L/L.
+CROSSING_METHODS = ("closed-loop", "closed-loop, team utility, rollout", FOUR_ROLE_METHOD)
+
+
+def crossing_summary(
+    results: Sequence[ScenarioResult],
+    methods: Sequence[str] = CROSSING_METHODS,
+    reference: str = REFERENCE,
+    distance: float = CROSSING_DISTANCE,
+) -> dict[str, Any]:
+    """Where a human crosses the rod's path (comes within ``distance`` of ``reference``'s rod): each
+    method's J as a percentage change from the reference's in the same scenario, and its minimum human
+    distance minus the reference's, paired over those scenarios
+    (:func:`~egta_core.planning.statistics.paired_comparison`). Returns ``{"scenarios": [...], "rows":
+    [...]}``, a row per method with ``j_percent`` and ``distance`` comparisons."""
+    by: dict[tuple[str, str], dict[str, float]] = {}
+    for result in results:
+        for row in result.runs:
+            by.setdefault((row["method"], row["scenario"]), row)
+    crossing = [
+        r.scenario.name
+        for r in results
+        if (reference, r.scenario.name) in by and by[(reference, r.scenario.name)]["min_human_distance"] < distance
+    ]
+    rows = []
+    for method in methods:
+        shared = [name for name in crossing if (method, name) in by]
+        if not shared:
+            continue
+        base = {name: by[(reference, name)] for name in shared}
+        mine = {name: by[(method, name)] for name in shared}
+        percent = paired_comparison(
+            {n: [100.0 * (mine[n]["team_objective"] / base[n]["team_objective"] - 1.0)] for n in shared},
+            {n: [0.0] for n in shared},
+        )
+        # more distance is better: compare the negated distances, so that a win keeps the humans farther
+        farther = paired_comparison(
+            {n: [-float(mine[n]["min_human_distance"])] for n in shared},
+            {n: [-float(base[n]["min_human_distance"])] for n in shared},
+        )
+        rows.append({"method": method, "reference": reference, "j_percent": percent, "distance": farther})
+    return {"scenarios": crossing, "rows": rows, "distance": distance, "reference": reference}
 
 
 def claim_fractions(results: Sequence[ScenarioResult]) -> list[dict[str, Any]]:

@@ -19,7 +19,9 @@ from egtakit_domains.collaborative_transport import CollaborativeTransport
 SETTINGS = {"open-loop": (3, 33), "closed-loop": (3, 5)}
 
 
-def _robot(player: int, seed: int, mode: str, solver: str, parameters: dict, search: str, connection) -> None:
+def _robot(
+    player: int, seed: int, mode: str, solver: str, parameters: dict, search: str, utility: str, connection
+) -> None:
     """One robot: its own domain model, planner and seed; talks to the world over a pipe only."""
     from egta_core.planning.planner import RecedingHorizonPlanner
     from egta_core.plugins.host import load_plugins
@@ -34,6 +36,7 @@ def _robot(player: int, seed: int, mode: str, solver: str, parameters: dict, sea
         mode=mode,
         seed=seed,
         search=search,
+        utility=utility,
     )
     while True:
         message = connection.recv()
@@ -65,12 +68,19 @@ class RemoteRobot:
         return role
 
 
-def _run(mode: str, solver: str, seeds: tuple[int, ...], parameters: dict | None = None, search: str = "full"):
+def _run(
+    mode: str,
+    solver: str,
+    seeds: tuple[int, ...],
+    parameters: dict | None = None,
+    search: str = "full",
+    utility: str = "own",
+):
     parameters = parameters or {}
     context = multiprocessing.get_context("spawn")  # nothing shared with the world, not even memory
     pipes = [context.Pipe() for _ in seeds]
     processes = [
-        context.Process(target=_robot, args=(i, seed, mode, solver, parameters, search, child), daemon=True)
+        context.Process(target=_robot, args=(i, seed, mode, solver, parameters, search, utility, child), daemon=True)
         for i, (seed, (_, child)) in enumerate(zip(seeds, pipes, strict=True))
     ]
     for process in processes:
@@ -132,7 +142,7 @@ def test_robots_in_separate_processes_with_their_own_seeds_form_the_selected_pro
         assert roles == expected, f"step {step}: roles {roles} are not the selected profile's {expected}"
 
 
-def _assert_one_profile_at_every_switch(mode, episode, robots):
+def _assert_one_profile_at_every_switch(mode, episode, robots, role_count: int = 2):
     k = SETTINGS[mode][0]
     for switch in episode.switches:
         step = switch["step"]
@@ -142,7 +152,7 @@ def _assert_one_profile_at_every_switch(mode, episode, robots):
         profiles = {s[1] for s in selections}
         assert len(profiles) == 1, f"step {step}: the robots selected different profiles {profiles}"
         (profile,) = profiles
-        expected = [strategy // 2 ** (k - 1) for strategy in profile]
+        expected = [strategy // role_count ** (k - 1) for strategy in profile]  # the first segment's role
         assert roles == expected, f"step {step}: roles {roles} are not the selected profile's {expected}"
 
 
@@ -154,6 +164,29 @@ def test_a_team_of_four_exploring_in_separate_processes_forms_the_selected_profi
     _assert_one_profile_at_every_switch("closed-loop", episode, robots)
     taken = {tuple(s["roles"]) for s in episode.switches}
     assert len(taken) > 1 or len(set(next(iter(taken)))) > 1, "the team never differentiated its roles"
+
+
+@pytest.mark.parametrize(
+    ("utility", "parameters", "search"),
+    [
+        (
+            "team",
+            {"roles": "leader,follower,yield,detour", "cost_to_go_rollout": 100.0, "cost_to_go": 0.0},
+            "best-response",
+        ),
+        ("marginal", {}, "full"),
+    ],
+    ids=["team-four-roles-rollout", "marginal"],
+)
+def test_aligned_utilities_and_new_roles_in_separate_processes_form_the_selected_profile(utility, parameters, search):
+    """The suite's aligned designs: least-J selection and seed-free exploration keep independent robots together."""
+    scenario = {**_suite_parameters(3), **parameters}
+    episode, robots = _run("closed-loop", "pure-or-least-regret", (17, 4711), scenario, search=search, utility=utility)
+    assert len(episode.switches) >= 5
+    library = CollaborativeTransport(**scenario).roles[0]
+    _assert_one_profile_at_every_switch("closed-loop", episode, robots, role_count=len(library))
+    if len(library) == 4:  # the new roles are taken, not only offered
+        assert any(r not in ("leader", "follower") for s in episode.switches for r in s["roles"]), "no new role taken"
 
 
 def test_with_noisy_humans_robots_in_separate_processes_still_form_the_selected_profile():

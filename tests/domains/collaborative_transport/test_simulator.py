@@ -153,8 +153,56 @@ def test_parameters_are_validated_and_overridable_by_name():
 
 def test_bad_roles_are_refused():
     sim = TransportSimulator()
-    with pytest.raises(EgtaError, match="roles must be 0"):
+    with pytest.raises(EgtaError, match=r"roles must be role indices: 0 \(leader\), 1 \(follower\)"):
         sim.advance(sim.initial_state()[None], np.array([[0, 2]]), 1)
+
+
+@pytest.mark.parametrize(
+    ("value", "message"),
+    [
+        ("leader,walker", "unknown role 'walker'; choose from leader, follower, yield, detour"),
+        ("leader", "needs at least two roles"),
+        ("leader,follower,leader", "'leader' is listed twice"),
+    ],
+)
+def test_the_role_library_is_a_checked_parameter(value, message):
+    with pytest.raises(EgtaError, match=message):
+        CollaborativeTransport(roles=value)
+
+
+def test_the_role_library_names_each_robots_roles_and_defaults_to_the_papers():
+    assert CollaborativeTransport().roles[0] == ("leader", "follower")
+    four = CollaborativeTransport(roles=" leader, follower,yield ,detour")
+    assert [tuple(r) for r in four.roles] == [("leader", "follower", "yield", "detour")] * 2
+    assert four.parameters["roles"] == "leader,follower,yield,detour"  # one spelling: one cache key
+    reordered = TransportSimulator(TransportParameters().with_overrides({"roles": "follower,leader"}))
+    paper = TransportSimulator()
+    state = paper.initial_state()[None]
+    swapped = reordered.advance(state, np.array([[1, 0]]), 20)  # role 1 is the leader here
+    np.testing.assert_array_equal(swapped[1], paper.advance(state, np.array([[0, 1]]), 20)[1])
+
+
+def _near_human(sim):
+    state = sim.initial_state()
+    state[6:8] = state[0:2] + np.array([0.0, 1.2])  # a human 1.2 m above the rod's midpoint
+    return state[None]
+
+
+def test_yield_slows_its_push_to_the_goal_as_a_human_comes_near():
+    sim = TransportSimulator(TransportParameters().with_overrides({"roles": "leader,follower,yield,detour"}))
+    far = sim.initial_state()[None]
+    near = _near_human(sim)
+    lead_near, yield_near = (sim.controls(near, np.array([[law, law]]))[0] for law in (0, 2))
+    lead_far, yield_far = (sim.controls(far, np.array([[law, law]]))[0] for law in (0, 2))
+    np.testing.assert_allclose(yield_far, lead_far)  # no human within yield_radius: a leader
+    assert np.linalg.norm(yield_near[0]) < np.linalg.norm(lead_near[0])  # slower near the human
+
+
+def test_detour_pushes_harder_away_from_the_humans_than_the_leader():
+    sim = TransportSimulator(TransportParameters().with_overrides({"roles": "leader,follower,yield,detour"}))
+    near = _near_human(sim)
+    lead, detour = (sim.controls(near, np.array([[law, law]]))[0] for law in (0, 3))
+    assert detour[0, 1] < lead[0, 1]  # the human is above: detour pushes further down
 
 
 HETEROGENEOUS = {
@@ -168,7 +216,14 @@ HETEROGENEOUS = {
 }
 
 
-@pytest.mark.parametrize("overrides", [{}, {"humans": 1}, HETEROGENEOUS], ids=["paper", "one-human", "heterogeneous"])
+FOUR_ROLES = {"roles": "leader,follower,yield,detour", **HETEROGENEOUS}
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [{}, {"humans": 1}, HETEROGENEOUS, FOUR_ROLES],
+    ids=["paper", "one-human", "heterogeneous", "four-roles"],
+)
 def test_compiled_kernel_gives_the_reference_numbers(overrides):
     from egtakit_domains.collaborative_transport import kernel
 
@@ -184,7 +239,7 @@ def test_compiled_kernel_gives_the_reference_numbers(overrides):
     states[:, 6:8] += rng.normal(size=(32, 2))
     states[:, 14:16] += rng.normal(size=(32, 2))
     states[:3, DONE] = 1.0
-    roles = rng.integers(0, 2, (32, 2))
+    roles = rng.integers(0, len(parameters.role_names), (32, 2))
     for steps in (0, 1, 7, 60):
         a_states, a_costs = reference.advance(states, roles, steps)
         b_states, b_costs = compiled.advance(states, roles, steps)

@@ -31,7 +31,9 @@ def test_one_row_per_scenario_method_and_seed(results):
     runs = [row for result in results for row in result.runs]
     assert all(tuple(row) == RUN_COLUMNS for row in runs)
     keys = {(r["scenario"], r["method"], r["seed"]) for r in runs}
-    assert len(keys) == len(runs) == 3 * (2 * 5 + 4 + 9)  # 9 planned: 2 modes, 3 aligned, 4 variants
+    # 5 random seeds at 2 cadences, 4 static pairs and 4 with the roles that give way, 10 planned: 2 modes,
+    # 3 aligned, the four-role planner, 4 variants
+    assert len(keys) == len(runs) == 3 * (2 * 5 + 4 + 4 + 10)
     seeds = {r["seed"] for r in runs if r["scenario"] == "suite-002" and r["method"] == "random"}
     assert seeds == set(range(10, 15))  # random seeds differ from scenario to scenario
     assert [r.scenario.name for r in results] == ["suite-000", "suite-001", "suite-002"]  # order kept
@@ -48,7 +50,7 @@ def test_a_run_that_never_arrives_never_scores_below_one_that_does(results):
 
 def test_the_summary_gives_each_method_its_mean_and_interval_over_scenarios(results):
     rows = {r["method"]: r for r in method_summary(results)}
-    assert len(rows) == 15 and all(r["scenarios"] == 3 for r in rows.values())
+    assert len(rows) == 20 and all(r["scenarios"] == 3 for r in rows.values())
     closed = rows["closed-loop"]
     per_scenario = [next(r["player_1_cost"] for r in result.runs if r["method"] == "closed-loop") for result in results]
     assert closed["player_1_cost"] == pytest.approx(np.mean(per_scenario))

@@ -157,8 +157,8 @@ def test_reproduce_writes_every_runs_files_the_suite_and_the_claims(small_case_s
         assert (tmp_path / name).stat().st_size > 100, name
     with open(tmp_path / "suite.csv", newline="") as handle:
         runs = list(csv.DictReader(handle))
-    # per scenario: 5 random seeds at each of 2 cadences, 4 static pairs, 9 planned runs
-    assert len(runs) == 2 * (2 * 5 + 4 + 9)
+    # per scenario: 5 random seeds at each of 2 cadences, 4 + 4 static pairs, 10 planned runs
+    assert len(runs) == 2 * (2 * 5 + 4 + 4 + 10)
     assert {r["scenario"] for r in runs} == {"suite-000", "suite-001"}
     with open(tmp_path / "coordination.csv", newline="") as handle:
         coordination = [r for r in csv.DictReader(handle) if r["scope"].startswith("suite")]
