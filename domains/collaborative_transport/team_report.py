@@ -205,7 +205,12 @@ def paired_markdown(paired: Sequence[Mapping[str, Any]], *, title: str = "Paired
 
 
 #: The team methods whose paired comparisons ``teams.md`` states in words.
-TEAM_FINDING_METHODS = ("egta best-response", "egta best-response, team utility", "central optimum (J)")
+TEAM_FINDING_METHODS = (
+    "egta best-response",
+    "egta best-response, team utility",
+    "egta best-response, team utility, rollout, four roles",
+    "central optimum (J)",
+)
 #: The decentralized design whose share of the gap to the central optimum ``teams.md`` reports.
 ALIGNED_TEAM_METHOD = "egta best-response, team utility"
 

@@ -16,6 +16,9 @@ Methods, each on the same scenarios (the evaluation suite's, with ``robots = N``
   tells every robot its role;
 - ``egta best-response, team utility`` — the exploring planner with every robot charged the team
   objective ``J`` (:mod:`egta_core.planning.utilities`);
+- ``egta best-response, team utility, rollout, four roles`` — the same with the four-role library
+  (``leader,follower,yield,detour``: 64 strategies a robot) and the rollout cost-to-go, where
+  N <= :data:`FOUR_ROLE_TEAM_LIMIT` (the suite's four-role planner, for teams);
 - ``central optimum (J)`` — the profile of least ``J`` over the whole look-ahead table at every
   replan (where the table has at most :data:`FULL_GAME_LIMIT` profiles: N <= 4), the team optimum
   of the look-ahead; computed by every robot alike with the ``team`` utility, it needs the whole
@@ -60,6 +63,9 @@ FULL_GAME_LIMIT = 4096
 DEFAULT_ROBOTS = (2, 4, 6, 8, 10)
 #: Scenarios per team size by default (the suite's first ones).
 DEFAULT_TEAM_SCENARIOS = 20
+#: The four-role planner runs up to this team size ((64)^4 = 1.7e7 profiles; beyond, its rollouts
+#: make a team run minutes longer).
+FOUR_ROLE_TEAM_LIMIT = 4
 
 METHODS = (
     "egta best-response",
@@ -67,6 +73,7 @@ METHODS = (
     "egta best-response, k = 2",
     "egta full game, k = 2",
     "egta best-response, team utility",
+    "egta best-response, team utility, rollout, four roles",
     "central optimum (J)",
     "assignment (oracle)",
     "assignment (oracle), free",
@@ -164,7 +171,7 @@ class CentralAssignment:
 
 
 def _planners(
-    domain_factory, search: str, seed: int, k: int = K, utility: Utility = "own"
+    domain_factory: Callable[[], Any], search: str, seed: int, k: int = K, utility: Utility = "own"
 ) -> list[RecedingHorizonPlanner]:
     from egta_core.api import default_host
 
@@ -277,6 +284,22 @@ def run_team_scenario(
     planners = _planners(factory, "best-response", seed, utility="team")
     episode = run_episode(domain, planners, horizon=HORIZON, steps_per_role=STEPS_PER_ROLE)
     rows.append(_planned_row(scenario, robots, "egta best-response, team utility", domain, episode, planners))
+    if robots <= FOUR_ROLE_TEAM_LIMIT:
+        from .experiment import FOUR_ROLES
+
+        four = {**parameters, "roles": FOUR_ROLES, "cost_to_go_rollout": 100.0, "cost_to_go": 0.0}
+
+        def four_factory():
+            return domain_class(**four)
+
+        domain = four_factory()
+        planners = _planners(four_factory, "best-response", seed, utility="team")
+        episode = run_episode(domain, planners, horizon=HORIZON, steps_per_role=STEPS_PER_ROLE)
+        rows.append(
+            _planned_row(
+                scenario, robots, "egta best-response, team utility, rollout, four roles", domain, episode, planners
+            )
+        )
     if (2**K) ** robots <= FULL_GAME_LIMIT:  # the team optimum of J over the whole look-ahead table
         domain = factory()
         planners = _planners(factory, "full", seed, utility="team")
