@@ -59,6 +59,7 @@ from .suite import (
     paired_summary,
     paired_worlds,
     paper_solver,
+    price_summary,
     run_scenario,
     run_suite,
 )
@@ -250,7 +251,8 @@ def reproduce(
             write_text_atomic(out / "suite_worlds.csv", csv_text(world_runs))
         crossing = crossing_summary(results)
         write_text_atomic(
-            out / "suite.md", suite_markdown(summary_rows, scenarios, paired, worlds, world_draws, crossing)
+            out / "suite.md",
+            suite_markdown(summary_rows, scenarios, paired, worlds, world_draws, crossing, price_summary(results)),
         )
         for label in solvers:
             methods = ("open-loop", "closed-loop")
@@ -444,6 +446,7 @@ def suite_markdown(
     worlds: Mapping[str, Sequence[Mapping[str, Any]]] | None = None,
     world_draws: int = DEFAULT_WORLD_DRAWS,
     crossing: Mapping[str, Any] | None = None,
+    prices: Sequence[Mapping[str, Any]] = (),
 ) -> str:
     """``suite.md``: each method's means over the suite with 95 % intervals, then each method paired
     against :data:`~.suite.REFERENCE` on the same scenarios (``paired``: :func:`~.suite.paired_summary`),
@@ -477,6 +480,21 @@ def suite_markdown(
         lines += _paired_markdown(paired)
     if crossing:
         lines += _crossing_markdown(crossing, scenarios)
+    if prices:
+        lines += [
+            "",
+            "## Price of anarchy",
+            "",
+            "At each replan of robot 1 that built the whole look-ahead table: J of the selected profile over the "
+            "table's least J (1: the team optimum of the look-ahead). Exploring planners do not build the table "
+            "and are not listed.",
+            "",
+            "| method | replans | mean | largest | replans above the least J |",
+            "|---|---:|---:|---:|---:|",
+        ]
+        lines += [
+            f"| {p['method']} | {p['replans']} | {p['mean']:.4f} | {p['max']:.4f} | {p['above']:.0%} |" for p in prices
+        ]
     for world, rows_of_world in (worlds or {}).items():
         if not rows_of_world:
             continue

@@ -12,6 +12,7 @@ and the switches at which independent robots miscoordinated.
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 from collections.abc import Callable, Mapping, Sequence
@@ -116,6 +117,10 @@ RUN_COLUMNS = (
     "time_to_goal",
     "switches",
     "miscoordinated",
+    "replans_priced",
+    "price_of_anarchy_mean",
+    "price_of_anarchy_max",
+    "replans_above_optimum",
 )
 
 
@@ -136,8 +141,19 @@ class ScenarioResult:
     worlds: list[dict[str, Any]] = field(default_factory=list)
 
 
+def _prices(planners) -> tuple[int, float, float, int]:
+    """Robot 1's replans that built the full table: ``(count, mean and max price of anarchy, how many
+    selected a profile above the table's least J)``; NaNs where none did (exploration, fixed rules)."""
+    prices = [r.price_of_anarchy for r in planners[0].history] if planners else []
+    prices = [p for p in prices if math.isfinite(p)]
+    if not prices:
+        return 0, math.nan, math.nan, 0
+    return len(prices), float(np.mean(prices)), float(max(prices)), sum(p > 1 + 1e-9 for p in prices)
+
+
 def _run_row(scenario: Scenario, method: str, seed: int, summary: Mapping[str, Any], planners=None) -> dict:
     switches, missed = miscoordinated_switches(planners) if planners else (0, 0)
+    priced, poa_mean, poa_max, above = _prices(planners)
     return {
         "scenario": scenario.name,
         "humans": scenario.humans,
@@ -159,6 +175,11 @@ def _run_row(scenario: Scenario, method: str, seed: int, summary: Mapping[str, A
         "time_to_goal": summary["time_to_goal"],
         "switches": switches,
         "miscoordinated": missed,
+        # J of the selected profile over the look-ahead table's least J, at each of robot 1's replans
+        "replans_priced": priced,
+        "price_of_anarchy_mean": poa_mean,
+        "price_of_anarchy_max": poa_max,
+        "replans_above_optimum": above,
     }
 
 
@@ -434,6 +455,25 @@ def method_summary(results: Sequence[ScenarioResult]) -> list[dict[str, Any]]:
         entry |= {"switches": planned, "miscoordinated": missed}
         out.append(entry)
     return out
+
+
+def price_summary(results: Sequence[ScenarioResult]) -> list[dict[str, Any]]:
+    """Per planned method whose robots build the full table: over every replan of robot 1 in the suite,
+    the mean and largest price of anarchy (J of the selection over the table's least J) and the share
+    of replans that selected a profile above the least J."""
+    totals: dict[str, list[float]] = {}
+    for result in results:
+        for row in result.runs:
+            if row["replans_priced"]:
+                cell = totals.setdefault(row["method"], [0, 0.0, 0.0, 0])
+                cell[0] += row["replans_priced"]
+                cell[1] += row["price_of_anarchy_mean"] * row["replans_priced"]
+                cell[2] = max(cell[2], row["price_of_anarchy_max"])
+                cell[3] += row["replans_above_optimum"]
+    return [
+        {"method": m, "replans": int(n), "mean": total / n, "max": top, "above": int(above) / n}
+        for m, (n, total, top, above) in totals.items()
+    ]
 
 
 def paired_summary(

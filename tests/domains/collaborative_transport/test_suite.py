@@ -207,3 +207,19 @@ def test_world_draws_is_checked(tmp_path):
     done = run_egta("reproduce", "--world-draws", "-1", "--out", str(tmp_path / "a"), check=False)
     assert done.returncode == 2 and "--world-draws" in done.stderr
     assert not (tmp_path / "a").exists()
+
+
+def test_the_team_utility_selects_the_least_j_of_the_table_at_every_replan(results):
+    from egtakit_domains.collaborative_transport.suite import price_summary
+
+    runs = [row for result in results for row in result.runs]
+    team = [r for r in runs if r["method"] == "closed-loop, team utility"]
+    assert all(r["replans_priced"] > 0 and r["replans_above_optimum"] == 0 for r in team)
+    assert all(r["price_of_anarchy_max"] == pytest.approx(1.0) for r in team)  # the team optimum is selected
+    own = [r for r in runs if r["method"] == "closed-loop"]
+    assert all(r["price_of_anarchy_mean"] >= 1 - 1e-12 for r in own)
+    explored = [r for r in runs if r["method"].endswith("four roles")]
+    assert explored and all(r["replans_priced"] == 0 for r in explored)  # exploration builds no table
+    prices = {p["method"]: p for p in price_summary(results)}
+    assert prices["closed-loop, team utility"]["above"] == 0 and "static L/L" not in prices
+    assert "## Price of anarchy" in suite_markdown([], 3, prices=list(prices.values()))
