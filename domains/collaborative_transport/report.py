@@ -246,7 +246,12 @@ def plot_trajectory(domain, episode: Episode, path: Path, title: str = "") -> No
         figsize=(8.4, 7.4 + 0.2 * extra),
         dpi=120,
         gridspec_kw={"height_ratios": [6, 1 + 0.3 * extra]},
-        constrained_layout=True,
+    )
+    # a fixed layout (inches from the edges: the legends' column on the right, the two-line title on top);
+    # constrained_layout gave the same picture at 40 % of the figure's drawing time
+    width, height = fig.get_size_inches()
+    fig.subplots_adjust(
+        left=0.75 / width, right=1 - 2.1 / width, top=1 - 0.55 / height, bottom=0.55 / height, hspace=0.9 / height * 2.5
     )
     summary = summarize(domain, episode)
     caption = (

@@ -31,7 +31,7 @@ from egta_core.building.executors import forked_map
 from egta_core.errors import EgtaError
 from egta_core.planning.utilities import Utility
 
-from .claims import CLAIMS, OPTIMUM, claims_markdown, selection_margin
+from .claims import CLAIMS, OPTIMUM, OPTIMUM_NOTE, claims_markdown, selection_margin
 from .experiment import (
     COORDINATION_MODES,
     PAPER_TABLE,
@@ -250,9 +250,13 @@ def reproduce(
             world_runs = [row for result in results for row in result.worlds]
             write_text_atomic(out / "suite_worlds.csv", csv_text(world_runs))
         crossing = crossing_summary(results)
+        shown = {REFERENCE, *FINDING_METHODS} - {OPTIMUM}
+        optimum = [r for r in paired_rows(runs, OPTIMUM) if r["method"] in shown]
         write_text_atomic(
             out / "suite.md",
-            suite_markdown(summary_rows, scenarios, paired, worlds, world_draws, crossing, price_summary(results)),
+            suite_markdown(
+                summary_rows, scenarios, paired, worlds, world_draws, crossing, price_summary(results), optimum
+            ),
         )
         for label in solvers:
             methods = ("open-loop", "closed-loop")
@@ -447,6 +451,7 @@ def suite_markdown(
     world_draws: int = DEFAULT_WORLD_DRAWS,
     crossing: Mapping[str, Any] | None = None,
     prices: Sequence[Mapping[str, Any]] = (),
+    optimum: Sequence[Mapping[str, Any]] = (),
 ) -> str:
     """``suite.md``: each method's means over the suite with 95 % intervals, then each method paired
     against :data:`~.suite.REFERENCE` on the same scenarios (``paired``: :func:`~.suite.paired_summary`),
@@ -478,6 +483,8 @@ def suite_markdown(
         )
     if paired:
         lines += _paired_markdown(paired)
+    if optimum:
+        lines += _paired_markdown(optimum, intro=OPTIMUM_NOTE)
     if crossing:
         lines += _crossing_markdown(crossing, scenarios)
     if prices:

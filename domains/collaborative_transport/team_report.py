@@ -204,6 +204,27 @@ def paired_markdown(paired: Sequence[Mapping[str, Any]], *, title: str = "Paired
     return "\n".join(lines) + "\n"
 
 
+#: The central references of J: the optimum over the whole table (N <= 4), a central search beyond.
+CENTRAL_REFERENCES = ("central optimum (J)", "central search (J)")
+
+
+def central_markdown(rows: Sequence[Mapping[str, Any]]) -> str:
+    """``teams.md``'s tables of the decentralized planners and static leaders against each central
+    reference of J, at the team sizes where it ran (a positive difference: what the method leaves)."""
+    shown = {TEAM_REFERENCE, *TEAM_FINDING_METHODS} - set(CENTRAL_REFERENCES)
+    text = ""
+    for reference in CENTRAL_REFERENCES:
+        paired = [r for r in paired_teams(rows, reference) if r["method"] in shown]
+        if paired:
+            text += paired_markdown(
+                paired,
+                intro=f"Each method minus {reference} at the same N on the same scenarios (where {reference} ran): "
+                "what a decentralized planner leaves to a central one that sees everything; differences, "
+                "intervals and counts as above.",
+            )
+    return text
+
+
 #: The team methods whose paired comparisons ``teams.md`` states in words.
 TEAM_FINDING_METHODS = (
     "egta best-response",
@@ -390,6 +411,7 @@ def write_team_experiment(rows: Sequence[Mapping[str, Any]], out: Path) -> list[
         + markdown(summary)
         + paired_markdown(paired_teams(rows))
         + "".join(f"- {line}\n" for line in gap_lines(summary))
+        + central_markdown(rows)
         + sections,
     )
     written = ["teams.csv", "teams.md"]

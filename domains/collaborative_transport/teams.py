@@ -23,6 +23,9 @@ Methods, each on the same scenarios (the evaluation suite's, with ``robots = N``
   replan (where the table has at most :data:`FULL_GAME_LIMIT` profiles: N <= 4), the team optimum
   of the look-ahead; computed by every robot alike with the ``team`` utility, it needs the whole
   table — computation no robot of a larger team can afford;
+- ``central search (J)`` — where the table is too large for the central optimum (N > 4): a central
+  coordinate descent on ``J`` from several starts (every robot leading, every robot following,
+  alternating, the previous plan), :class:`CentralSearch`;
 - ``assignment (oracle), free`` — the oracle without role capacities: it may choose every robot
   leading;
 - ``random`` — each robot a uniform role at every switch (its own seed);
@@ -75,6 +78,7 @@ METHODS = (
     "egta best-response, team utility",
     "egta best-response, team utility, rollout, four roles",
     "central optimum (J)",
+    "central search (J)",
     "assignment (oracle)",
     "assignment (oracle), free",
     "random",
@@ -168,6 +172,54 @@ class CentralAssignment:
     def provider(self, robot: int) -> Callable[[np.ndarray, int], int]:
         """The role provider of one robot (the oracle answers for all)."""
         return lambda state, step: int(self.assign(state, step)[robot])
+
+
+class CentralSearch:
+    """A central planner of J where the whole table is too large (see the module docstring): at each
+    switch, coordinate descent on J — one robot at a time moves to its role sequence of least J, the
+    others held — from several starts (every robot leading, every robot following, alternating roles,
+    and the previous plan shifted by one segment), the profile of least J found taken by every robot.
+    Identical interests make each descent end at a pure equilibrium of the team game; the starts are
+    the central planner's extra information and computation."""
+
+    def __init__(self, domain_factory: Callable[[], Any], *, k: int = K, steps_per_role: int = STEPS_PER_ROLE):
+        self.domain = domain_factory()
+        self.k = k
+        self.steps_per_role = steps_per_role
+        self.robots = len(self.domain.roles)
+        self.roles = len(self.domain.roles[0])
+        self.plan: tuple[int, ...] | None = None
+        self.step = -1
+        self.seconds: list[float] = []
+        self.profiles: list[int] = []
+
+    def starts(self) -> list[tuple[int, ...]]:
+        """All lead, all follow, alternating, and the previous plan with its first segment dropped."""
+        last = self.roles**self.k - 1
+        lead, follow = constant_strategy(0, self.roles, self.k), constant_strategy(1, self.roles, self.k)
+        out = [(lead,) * self.robots, (follow,) * self.robots, tuple((lead, follow)[i % 2] for i in range(self.robots))]
+        if self.plan is not None:  # the rest of the last plan, holding its last segment
+            out.append(tuple(min(last, (s * self.roles) % self.roles**self.k + s % self.roles) for s in self.plan))
+        return list(dict.fromkeys(out))
+
+    def assign(self, state: np.ndarray, step: int) -> tuple[int, ...]:
+        """Every robot's strategy for this switch (computed once per switch)."""
+        from egta_core.planning.utilities import UtilityOracle
+
+        if step == self.step and self.plan is not None:
+            return self.plan
+        start = time.perf_counter()
+        base = ProfileOracle(self.domain, state, k=self.k, steps_per_role=self.steps_per_role)
+        oracle = UtilityOracle(base, self.domain, "team")
+        found = explore(oracle, self.starts(), objective=oracle.objective)
+        self.plan, self.step = found.profile, step
+        self.seconds.append(time.perf_counter() - start)
+        self.profiles.append(base.simulated)
+        return self.plan
+
+    def provider(self, robot: int) -> Callable[[np.ndarray, int], int]:
+        """The role provider of one robot (the central search answers for all): its first segment's role."""
+        return lambda state, step: int(self.assign(state, step)[robot] // self.roles ** (self.k - 1))
 
 
 def _planners(
@@ -305,6 +357,23 @@ def run_team_scenario(
         planners = _planners(factory, "full", seed, utility="team")
         episode = run_episode(domain, planners, horizon=HORIZON, steps_per_role=STEPS_PER_ROLE)
         rows.append(_planned_row(scenario, robots, "central optimum (J)", domain, episode, planners))
+    else:  # beyond the table: a central search over J
+        search = CentralSearch(factory)
+        domain = factory()
+        episode = run_episode(
+            domain, [search.provider(i) for i in range(robots)], horizon=HORIZON, steps_per_role=STEPS_PER_ROLE
+        )
+        rows.append(
+            _row(
+                scenario,
+                robots,
+                "central search (J)",
+                summarize(domain, episode),
+                replans=len(search.seconds),
+                median_replan_ms=1e3 * _median(search.seconds),
+                profiles_per_replan=_median(search.profiles),
+            )
+        )
     for method, free in (("assignment (oracle)", False), ("assignment (oracle), free", True)):
         central = CentralAssignment(factory, free=free)
         domain = factory()

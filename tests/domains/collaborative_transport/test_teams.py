@@ -166,3 +166,25 @@ def test_plan_a_team_on_the_command_line(tmp_path):
     assert "closed-loop: player costs [" in done.stdout and done.stdout.count(",") >= 4
     header = (tmp_path / "trajectory.csv").read_text().splitlines()[0]
     assert "robot4_x" in header and "role:robot 4" in header
+
+
+def test_the_central_search_ends_where_no_robot_alone_lowers_j():
+    from egta_core.planning.exploration import ProfileOracle
+    from egta_core.planning.utilities import team_objective
+    from egtakit_domains.collaborative_transport.teams import CentralSearch, constant_strategy
+
+    domain = CollaborativeTransport(robots=6)
+    search = CentralSearch(lambda: CollaborativeTransport(robots=6))
+    lead, follow = constant_strategy(0, 2, 3), constant_strategy(1, 2, 3)
+    assert search.starts()[:3] == [(lead,) * 6, (follow,) * 6, (lead, follow) * 3]
+    state = domain.initial_state()
+    plan = search.assign(state, 0)
+    assert search.assign(state, 0) is plan and len(search.seconds) == 1  # once per switch
+    oracle = ProfileOracle(domain, state, k=3, steps_per_role=5)
+    j = float(team_objective(domain, oracle.costs([plan]))[0])
+    for robot in range(6):
+        for strategy in range(8):
+            moved = plan[:robot] + (strategy,) + plan[robot + 1 :]
+            assert float(team_objective(domain, oracle.costs([moved]))[0]) >= j - 1e-9 * abs(j)
+    shifted = tuple((s % 4) * 2 + s % 2 for s in plan)  # the rest of the plan, its last segment held
+    assert shifted in search.starts()  # the previous plan is a start too
