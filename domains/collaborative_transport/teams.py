@@ -226,9 +226,14 @@ def _planners(
     domain_factory: Callable[[], Any], search: str, seed: int, k: int = K, utility: Utility = "own"
 ) -> list[RecedingHorizonPlanner]:
     from egta_core.api import default_host
+    from egta_core.building.cache import MemoryCache
 
     robots = len(domain_factory().roles)
     solver = default_host().solver("pure-or-least-regret") if search == "full" else None
+    # The robots' models are the same, so each would simulate the same profiles: in this experiment they
+    # share one cache (what a robot selects is unchanged; robot 1 plans first and pays the simulation, so
+    # the slowest robot's replan time is still what one robot alone would take)
+    shared = MemoryCache()
     return [
         RecedingHorizonPlanner(
             domain_factory(),
@@ -240,6 +245,7 @@ def _planners(
             seed=seed + 1000 * i,  # each robot its own seed (neither search draws from it)
             search=search,  # type: ignore[arg-type]
             utility=utility,
+            cache=shared,
         )
         for i in range(robots)
     ]
