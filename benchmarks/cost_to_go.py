@@ -1,6 +1,9 @@
 """The cost-to-go on the tuning set: a hand weight against a rollout value, closed loop, k = 2, 3, 6.
 
-    python benchmarks/cost_to_go.py [SCENARIOS]   (default 10: the tuning set's first 10 scenarios)
+    python benchmarks/cost_to_go.py [SCENARIOS] [--rollout-only] [--ks 2,3,4,5,6]
+
+(default 10 scenarios: the tuning set's first 10; ``--rollout-only`` skips the weights, ``--ks`` the
+look-aheads to run, default 2, 3, 6)
 
 For each cost-to-go (weight 0, weight 1, and the rollout with no weight) and each utility (own, team),
 how many scenarios arrive and the mean team objective J (the robots' own costs summed, scored).
@@ -9,7 +12,6 @@ The tuning set is disjoint from the evaluation suite, so nothing here is tuned o
 
 from __future__ import annotations
 
-import sys
 import time
 
 import numpy as np
@@ -28,13 +30,15 @@ CONFIGURATIONS = {
 }
 
 
-def run(count: int) -> None:
+def run(count: int, ks: tuple[int, ...] = (2, 3, 6), rollout_only: bool = False) -> None:
     """Print one line per (utility, cost-to-go, k)."""
     base = CollaborativeTransport().parameters
     scenarios = tuning_set(count)
     for utility in ("own", "team"):
         for label, extra in CONFIGURATIONS.items():
-            for k in (2, 3, 6):
+            if rollout_only and not label.startswith("rollout"):
+                continue
+            for k in ks:
                 arrived, objective, start = 0, [], time.perf_counter()
                 for scenario in scenarios:
                     parameters = {**scenario.parameters(base), **extra}
@@ -62,4 +66,11 @@ def run(count: int) -> None:
 
 
 if __name__ == "__main__":
-    run(int(sys.argv[1]) if len(sys.argv) > 1 else 10)
+    import argparse
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("scenarios", type=int, nargs="?", default=10)
+    parser.add_argument("--rollout-only", action="store_true", help="only the rollout cost-to-go")
+    parser.add_argument("--ks", default="2,3,6", help="look-aheads k, comma-separated (default 2,3,6)")
+    args = parser.parse_args()
+    run(args.scenarios, tuple(int(k) for k in args.ks.split(",")), args.rollout_only)

@@ -8,6 +8,7 @@ Stable forms (scripts depend on them)::
     egta solve GAME [--solver NAME[:key=value,...]]... [--seed N] [--format table|csv|json] [--full GAME]
     egta convert IN OUT
     egta reduce GAME (--dpr N[,N...] | --hr N[,N...]) -o OUT [--needed]
+    egta explore GAME --eps E [--solver NAME] [--start S/S/...] [--max-iterations N] -o RUN
     egta game DOMAIN [--k K] [--steps-per-role S] [--param name=value]... -o GAME
     egta plan DOMAIN [--mode open-loop|closed-loop|random] [--solver NAME[:key=value,...]] [--k K]
               [--steps-per-role S] [--horizon T] [--seed N] [--search auto|full|best-response]
@@ -36,7 +37,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from egta_core import __version__
-from egta_core.cli import cache, convert, game, listing, plan, reduce, reproduce, solve
+from egta_core.cli import cache, convert, explore, game, listing, plan, reduce, reproduce, solve
 from egta_core.cli.common import EXIT_OK, EXIT_PLUGIN_BUG, EXIT_USER_ERROR, FORMATTER, Parser
 from egta_core.errors import EgtaError, PluginBugError
 
@@ -45,6 +46,7 @@ _PARSERS = (
     listing.add_parsers,
     solve.add_parser,
     reduce.add_parser,
+    explore.add_parser,
     convert.add_parser,
     game.add_parser,
     plan.add_parser,

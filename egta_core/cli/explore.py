@@ -1,0 +1,181 @@
+"""``egta explore``: the double-oracle loop on a complete game file (see ``egta explore --help``)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from egta_core.cli.common import (
+    EXIT_OK,
+    FORMATTER,
+    SOLVER_HELP,
+    count,
+    finite,
+    prepare_output_folder,
+    solver_factory,
+)
+from egta_core.errors import EgtaError
+
+if TYPE_CHECKING:
+    from egta_core.plugins.host import PluginHost
+
+
+def add_parser(commands: argparse._SubParsersAction) -> None:
+    """Add ``explore`` to the ``egta`` parser."""
+    explore = commands.add_parser(
+        "explore",
+        help="grow each player's strategies by best responses (double oracle) on a game file",
+        description="Run the double-oracle loop on a complete normal-form GAME (.csv, .nfg or .json): each "
+        "iteration solves the game restricted to the players' populations (--solver; default: pure equilibria "
+        "where the restricted game has one, else Lemke-Howson for two players, replicator dynamics beyond), "
+        "finds each player's best response to it among all its strategies, and adds those that gain more than "
+        "--eps. It stops when no player gains more than --eps — a certificate: the answer is an "
+        "eps-equilibrium of the whole game — or when a budget runs out, and says which. Every cell the loop "
+        "reads counts as a simulation. Writes RUN/history.csv (one row per iteration), RUN/result.json "
+        "(iterations, cells, regret in the whole game, stop, populations, equilibrium) and RUN/gain.png.",
+        epilog="examples:\n  egta explore game.nfg --eps 1e-6 -o run\n"
+        "  egta explore kuhn.csv --eps 1e-9 --start 0/0 --solver lemke-howson -o kuhn-run",
+        formatter_class=FORMATTER,
+    )
+    explore.add_argument("game", metavar="GAME", help="a complete normal-form game file (.csv, .nfg or .json)")
+    explore.add_argument(
+        "--eps",
+        type=finite("--eps", positive=False),
+        required=True,
+        metavar="E",
+        help="stop when no player's best response gains more than E (cost units)",
+    )
+    explore.add_argument("-o", "--out", type=Path, required=True, metavar="RUN", help="output folder")
+    explore.add_argument("--solver", metavar="NAME", help=f"the restricted games' solver: {SOLVER_HELP}")
+    explore.add_argument(
+        "--start",
+        metavar="S/S/...",
+        help="each player's first strategies, by index or label, players separated by '/', strategies by ',' "
+        "(default: every player's first strategy)",
+    )
+    explore.add_argument("--max-iterations", type=count(1), default=100, metavar="N", help="budget (default: 100)")
+    explore.add_argument("--max-cells", type=count(1), default=None, metavar="N", help="budget of cells read")
+    explore.add_argument(
+        "--time-limit", type=finite("--time-limit", positive=True), default=None, metavar="S", help="budget, seconds"
+    )
+    explore.add_argument("--seed", type=int, default=0, help="the restricted games' solver's seed (default: 0)")
+    explore.set_defaults(run=run, plugins=True)
+
+
+def _starts(text: str | None, game) -> list[list[int]] | None:
+    if text is None:
+        return None
+    groups = text.split("/")
+    if len(groups) != game.num_players:
+        raise EgtaError(f"--start: {len(groups)} groups for {game.num_players} players (separate players with '/')")
+    out = []
+    for i, group in enumerate(groups):
+        chosen = []
+        for item in (s.strip() for s in group.split(",")):
+            if item in game.strategies[i]:
+                chosen.append(game.strategies[i].index(item))
+            elif item.isdigit() and int(item) < game.shape[i]:
+                chosen.append(int(item))
+            else:
+                raise EgtaError(
+                    f"--start: player {game.players[i]!r} has no strategy {item!r} "
+                    f"(an index 0..{game.shape[i] - 1} or one of its labels)"
+                )
+        out.append(chosen)
+    return out
+
+
+def run(args: argparse.Namespace, host: PluginHost) -> int:
+    """``egta explore``; the exit status."""
+    from egta_core.atomic import write_text_atomic
+    from egta_core.exploring import double_oracle
+    from egta_core.formats import load_game
+    from egta_core.games.protocol import is_role_symmetric
+
+    game = load_game(args.game)
+    if is_role_symmetric(game):
+        raise EgtaError(f"{args.game}: a role-symmetric game; egta explore runs on normal-form games")
+    if not game.is_complete:
+        raise EgtaError(
+            f"{args.game}: {len(game.missing_profiles())} profiles are missing; exploring a table needs all"
+        )
+    starts = _starts(args.start, game)
+    solver = solver_factory(host, args.solver)() if args.solver else None
+    out = prepare_output_folder(args.out)
+    result = double_oracle(
+        game,
+        epsilon=args.eps,
+        solver=solver,
+        starts=starts,
+        max_iterations=args.max_iterations,
+        max_cells=args.max_cells,
+        time_limit=args.time_limit,
+        seed=args.seed,
+        log=sys.stderr,
+    )
+    rows = [step.row() for step in result.history]
+    header = list(rows[0])
+    lines = [",".join(header)] + [",".join(_csv_cell(row[h]) for h in header) for row in rows]
+    write_text_atomic(out / "history.csv", "\n".join(lines) + "\n")
+    summary = result.summary(game)
+    write_text_atomic(out / "result.json", json.dumps(summary, indent=1) + "\n")
+    written = ["history.csv", "result.json"]
+    from egta_core.planning.episode_files import matplotlib_available
+
+    if matplotlib_available():
+        _plot(result, out / "gain.png")
+        written.append("gain.png")
+    verdict = (
+        f"converged: every gain <= {args.eps:g}, an eps-equilibrium of the whole game"
+        if result.certified
+        else f"stopped ({result.stop}) without a certificate: the largest gain is {summary['largest_gain']:.6g}"
+    )
+    print(
+        f"{verdict}; {result.iterations} iterations, population "
+        f"{'/'.join(str(len(p)) for p in result.populations)} of {'/'.join(str(s) for s in game.shape)}, "
+        f"{result.cells} of {result.total_cells} cells ({result.cells / result.total_cells:.1%}); regret in the "
+        f"whole game {result.regret:.3g}; wrote {out}/{', '.join(written)}"
+    )
+    return EXIT_OK
+
+
+def _csv_cell(value: object) -> str:
+    if isinstance(value, float):
+        return "" if math.isnan(value) else repr(value)
+    text = str(value)
+    return f'"{text}"' if "," in text else text
+
+
+def _plot(result, path: Path) -> None:
+    import io
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from egta_core.atomic import write_bytes_atomic
+
+    gains = [max(step.gains) for step in result.history]
+    cells = [step.cells for step in result.history]
+    floor = max(min([g for g in gains if g > 0], default=1e-16), 1e-16) / 10
+    shown = [max(g, floor) for g in gains]
+    fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.6), dpi=110, constrained_layout=True)
+    for ax, x, label in ((axes[0], range(1, len(gains) + 1), "iteration"), (axes[1], cells, "cells read")):
+        ax.plot(list(x), shown, "o-", color="#1f77b4", ms=3)
+        if result.epsilon > 0:
+            ax.axhline(result.epsilon, color="black", ls="--", lw=0.8, label=f"eps = {result.epsilon:g}")
+            ax.legend(fontsize=8)
+        ax.set_yscale("log")
+        ax.set_xlabel(label)
+        ax.set_ylabel("largest best-response gain (cost, log)")
+        ax.grid(alpha=0.3, which="both")
+    fig.suptitle(f"double oracle: {result.stop} after {result.iterations} iterations", fontsize=10)
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png")
+    plt.close(fig)
+    write_bytes_atomic(path, buffer.getvalue())

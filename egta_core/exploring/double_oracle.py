@@ -1,0 +1,291 @@
+"""The double-oracle loop on a complete table, every cell it reads counted as a simulation.
+
+Each iteration: the **restricted game** (every player limited to its population) is solved by the
+meta-solver (any solver; the answer every robot of the planner would select,
+:func:`~egta_core.planning.planner.select_equilibrium`: pure before mixed, least social cost, smallest
+profile — no seed enters); each player's **best response** to the others' restricted equilibrium is
+found among *all* its strategies, reading only the cells ``(s_i, profile of the others' supports)``;
+its **gain** is the player's expected cost in the restricted equilibrium minus that best response's.
+A best response within ``tie`` of a strategy already in the population adds nothing (ties go to the
+population: at gain 0 an argmax is not a new strategy).
+
+It stops, and says why, when
+
+- ``converged``: every player's gain is at most ``epsilon`` — a certificate: the restricted
+  equilibrium, extended with zeros, is an ``epsilon``-equilibrium of the whole game (each gain was
+  measured against every strategy of the table);
+- ``stalled``: some gain exceeds ``epsilon`` but every best response is already in its population
+  (the meta-solver's answer is only approximate; its regret in the restricted game is then the gap);
+- ``iterations``, ``cells`` or ``time``: a budget ran out before either.
+
+The answer's regret in the whole game is reported too (:attr:`ExplorationRun.regret`), computed from
+the whole table — the checking mode's privilege, not counted as cells.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from egta_core.errors import EgtaError
+from egta_core.games.metagame import MetaGame
+
+#: Why a run stopped (:attr:`ExplorationRun.stop`).
+STOPS = ("converged", "stalled", "iterations", "cells", "time")
+
+
+@dataclass(frozen=True)
+class ExploreStep:
+    """One iteration of the loop: what the restricted game was and what each player gained."""
+
+    iteration: int
+    population_sizes: tuple[int, ...]
+    #: per player, the strategies added after this iteration (indices of the whole game)
+    added: tuple[tuple[int, ...], ...]
+    #: per player, its best response's gain over its restricted-equilibrium cost
+    gains: tuple[float, ...]
+    #: distinct cells of the table read so far
+    cells: int
+    seconds: float
+    #: the restricted equilibrium's regret in the restricted game (what the meta-solver left)
+    restricted_regret: float
+
+    def row(self) -> dict[str, Any]:
+        """A flat row for ``history.csv``."""
+        return {
+            "iteration": self.iteration,
+            "population": "/".join(str(s) for s in self.population_sizes),
+            "added": "/".join(";".join(str(s) for s in a) for a in self.added),
+            "largest_gain": max(self.gains),
+            "gains": "/".join(f"{g:.6g}" for g in self.gains),
+            "cells": self.cells,
+            "seconds": self.seconds,
+            "restricted_regret": self.restricted_regret,
+        }
+
+
+@dataclass
+class ExplorationRun:
+    """What a run found: the final populations and equilibrium, why it stopped, and its history."""
+
+    populations: list[list[int]]
+    #: the final restricted equilibrium as a mixed profile of the whole game (zeros off the populations)
+    strategies: list[np.ndarray]
+    stop: str
+    epsilon: float
+    cells: int
+    total_cells: int
+    #: regret of :attr:`strategies` in the whole game (from the whole table; not counted in :attr:`cells`)
+    regret: float
+    history: list[ExploreStep] = field(default_factory=list)
+
+    @property
+    def iterations(self) -> int:
+        """Iterations run."""
+        return len(self.history)
+
+    @property
+    def certified(self) -> bool:
+        """Whether the stop certifies an ``epsilon``-equilibrium of the whole game."""
+        return self.stop == "converged"
+
+    def summary(self, game: MetaGame) -> dict[str, Any]:
+        """The JSON summary: ``iterations``, ``cells``, ``regret``, ``stop`` and the rest, labelled."""
+        return {
+            "iterations": self.iterations,
+            "cells": self.cells,
+            "total_cells": self.total_cells,
+            "cells_fraction": self.cells / self.total_cells,
+            "regret": self.regret,
+            "epsilon": self.epsilon,
+            "stop": self.stop,
+            "certified": self.certified,
+            "largest_gain": max(self.history[-1].gains) if self.history else math.nan,
+            "population": {
+                player: [game.strategies[i][s] for s in pop]
+                for i, (player, pop) in enumerate(zip(game.players, self.populations, strict=True))
+            },
+            "equilibrium": {
+                player: {game.strategies[i][s]: float(p) for s, p in enumerate(self.strategies[i]) if p > 0}
+                for i, player in enumerate(game.players)
+            },
+        }
+
+
+class CountingTable:
+    """A complete game's cost table read block by block, each distinct cell counted once."""
+
+    def __init__(self, game: MetaGame) -> None:
+        game.require_complete("exploring a table")
+        self.costs = game.costs
+        self.seen = np.zeros(game.shape, dtype=bool)
+
+    def block(self, indices: Sequence[Sequence[int] | np.ndarray]) -> np.ndarray:
+        """Costs of every profile in the product of ``indices`` (one index list per player)."""
+        grid = np.ix_(*[np.asarray(i, dtype=np.int64) for i in indices])
+        self.seen[grid] = True
+        return self.costs[grid]
+
+    @property
+    def cells(self) -> int:
+        """Distinct cells read."""
+        return int(self.seen.sum())
+
+
+def _expected_costs(block: np.ndarray, player: int, others: Sequence[np.ndarray]) -> np.ndarray:
+    """Player ``player``'s expected cost of each of its strategies in ``block`` (its axis whole, the others'
+    axes their supports) against the others' probabilities ``others`` (in player order, ``player`` skipped)."""
+    values = block[..., player]
+    axis = 0
+    for j in range(values.ndim):
+        if j == player:
+            axis += 1
+            continue
+        values = np.tensordot(values, others[j if j < player else j - 1], axes=([axis], [0]))
+    return values
+
+
+def double_oracle(
+    game: MetaGame,
+    *,
+    epsilon: float,
+    solver: Any = None,
+    starts: Sequence[Sequence[int]] | None = None,
+    max_iterations: int = 100,
+    max_cells: int | None = None,
+    time_limit: float | None = None,
+    tie: float = 1e-12,
+    seed: int = 0,
+    log=None,
+) -> ExplorationRun:
+    """Run the loop of the module docstring on the complete ``game``.
+
+    Parameters
+    ----------
+    game : MetaGame
+        Complete; costs (lower is better).
+    epsilon : float
+        The certified stop: every player's gain at most this (in cost units).
+    solver : Solver, optional
+        The meta-solver for the restricted games (default: ``pure-or-least-regret`` where the
+        restricted game has a pure equilibrium, else ``lemke-howson`` for two players and
+        ``replicator-dynamics`` beyond — the planner's own choice, :func:`default_meta_solver`).
+    starts : sequence of sequence of int, optional
+        Each player's first population (default: its first strategy).
+    max_iterations, max_cells, time_limit
+        Budgets: iterations, distinct cells read, seconds.
+    tie : float
+        A best response within ``tie`` (relative to the table's cost range) of a population strategy is
+        not new.
+    seed : int
+        Passed to the meta-solver (the loop itself draws nothing).
+    log : file, optional
+        A progress line per iteration.
+    """
+    from egta_core.planning.planner import select_equilibrium
+    from egta_core.solving.running import run_solver
+
+    if not (math.isfinite(epsilon) and epsilon >= 0):
+        raise EgtaError(f"epsilon must be a number >= 0, got {epsilon!r}")
+    if max_iterations < 1:
+        raise EgtaError(f"max_iterations must be at least 1, got {max_iterations}")
+    table = CountingTable(game)
+    n = game.num_players
+    shape = game.shape
+    populations = [list(dict.fromkeys(int(s) for s in start)) for start in starts] if starts else [[0]] * n
+    populations = [list(p) for p in populations]
+    if len(populations) != n:
+        raise EgtaError(f"--start needs one population per player ({n}), got {len(populations)}")
+    for i, pop in enumerate(populations):
+        bad = [s for s in pop if not 0 <= s < shape[i]]
+        if not pop or bad:
+            raise EgtaError(f"player {game.players[i]!r}: start strategies must be in 0..{shape[i] - 1}, got {pop}")
+    scale = game.cost_scale
+    begin = time.perf_counter()
+    history: list[ExploreStep] = []
+    stop = "iterations"  # unless the loop ends otherwise
+    strategies: list[np.ndarray] = []
+    for iteration in range(1, max_iterations + 1):
+        restricted = MetaGame(table.block(populations))
+        meta = solver if solver is not None else default_meta_solver(restricted)
+        chosen = select_equilibrium(run_solver(meta, restricted, seed=seed, bootstrap=0))
+        strategies = []
+        for i, pop in enumerate(populations):
+            full = np.zeros(shape[i])
+            full[pop] = chosen.strategies[i]
+            strategies.append(full)
+        gains: list[float] = []
+        added: list[tuple[int, ...]] = []
+        for i in range(n):
+            supports = [np.flatnonzero(strategies[j] > 0) for j in range(n)]
+            indices = [np.arange(shape[i]) if j == i else supports[j] for j in range(n)]
+            block = table.block(indices)
+            others = [strategies[j][supports[j]] for j in range(n) if j != i]
+            values = _expected_costs(block, i, others)
+            own = float(values @ strategies[i])
+            best = float(values.min())
+            gains.append(max(own - best, 0.0))
+            near = np.flatnonzero(values <= best + tie * scale)
+            known = any(s in populations[i] for s in near) or own - best <= epsilon
+            added.append(() if known else (int(near[0]),))
+        step = ExploreStep(
+            iteration,
+            tuple(len(p) for p in populations),
+            tuple(added),
+            tuple(gains),
+            table.cells,
+            time.perf_counter() - begin,
+            float(chosen.regret),
+        )
+        history.append(step)
+        if log is not None:
+            print(
+                f"iteration {iteration}: population {'/'.join(str(len(p)) for p in populations)}, largest gain "
+                f"{max(gains):.6g}, {table.cells} of {game.num_profiles} cells ({step.seconds:.2f} s)",
+                file=log,
+                flush=True,
+            )
+        if max(gains) <= epsilon:
+            stop = "converged"
+            break
+        if not any(added):
+            stop = "stalled"
+            break
+        for i, new in enumerate(added):
+            populations[i].extend(new)
+        if max_cells is not None and table.cells >= max_cells:
+            stop = "cells"
+            break
+        if time_limit is not None and time.perf_counter() - begin >= time_limit:
+            stop = "time"
+            break
+    # after a budget stop the populations may have grown past the last solve: the answer stays the last
+    # solved restricted equilibrium, whose gains the history's last row holds
+    return ExplorationRun(
+        populations=[sorted(p) for p in populations],
+        strategies=strategies,
+        stop=stop,
+        epsilon=float(epsilon),
+        cells=table.cells,
+        total_cells=game.num_profiles,
+        regret=float(game.regret(strategies)),
+        history=history,
+    )
+
+
+def default_meta_solver(restricted: MetaGame) -> Any:
+    """The meta-solver when none is given: pure equilibria where the restricted game has one, else an
+    exact mixed solver for two players (``lemke-howson``), replicator dynamics beyond."""
+    from egta_core.api import default_host
+
+    host = default_host()
+    if restricted.pure_equilibria():
+        return host.solver("pure-or-least-regret")
+    if restricted.num_players == 2:
+        return host.solver("lemke-howson")
+    return host.solver("replicator-dynamics")
