@@ -129,11 +129,17 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
     if matplotlib_available():
         _plot(result, out / "gain.png")
         written.append("gain.png")
-    verdict = (
-        f"converged: every gain <= {args.eps:g}, an eps-equilibrium of the whole game"
-        if result.certified
-        else f"stopped ({result.stop}) without a certificate: the largest gain is {summary['largest_gain']:.6g}"
-    )
+    if result.certified:
+        verdict = f"converged: every gain <= {args.eps:g}, an eps-equilibrium of the whole game"
+        if result.noise_bound:
+            verdict += f" (with the sampling error, +/- {result.noise_bound:.3g} a cell, counted)"
+    elif result.stop == "noise":
+        verdict = (
+            f"stopped (noise) without a certificate: the largest gain {summary['largest_gain']:.6g} is within the "
+            f"samples' error band (2 x {result.noise_bound:.3g}) of eps; sample the cells more or raise --eps"
+        )
+    else:
+        verdict = f"stopped ({result.stop}) without a certificate: the largest gain is {summary['largest_gain']:.6g}"
     print(
         f"{verdict}; {result.iterations} iterations, population "
         f"{'/'.join(str(len(p)) for p in result.populations)} of {'/'.join(str(s) for s in game.shape)}, "

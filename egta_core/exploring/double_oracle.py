@@ -14,6 +14,12 @@ It stops, and says why, when
 - ``converged``: every player's gain is at most ``epsilon`` — a certificate: the restricted
   equilibrium, extended with zeros, is an ``epsilon``-equilibrium of the whole game (each gain was
   measured against every strategy of the table);
+- ``noise`` (a sampled game): every gain is at most ``epsilon + 2 b`` but not at most
+  ``epsilon - 2 b``, ``b`` the bound on every mean cost's sampling error
+  (:func:`~egta_core.games.samples.hoeffding_epsilon`, which holds with the run's confidence): the
+  samples cannot tell whether a gain is within ``epsilon``, so the loop stops *without* a certificate
+  (sample the cells more, or raise ``epsilon``). On a sampled game ``converged`` needs every gain
+  ``+ 2 b <= epsilon``: a gain measured on means is off by at most ``2 b``;
 - ``stalled``: some gain exceeds ``epsilon`` but every best response is already in its population
   (the meta-solver's answer is only approximate; its regret in the restricted game is then the gap);
 - ``iterations``, ``cells`` or ``time``: a budget ran out before either.
@@ -36,7 +42,7 @@ from egta_core.errors import EgtaError
 from egta_core.games.metagame import MetaGame
 
 #: Why a run stopped (:attr:`ExplorationRun.stop`).
-STOPS = ("converged", "stalled", "iterations", "cells", "time")
+STOPS = ("converged", "noise", "stalled", "iterations", "cells", "time")
 
 
 @dataclass(frozen=True)
@@ -83,6 +89,8 @@ class ExplorationRun:
     #: regret of :attr:`strategies` in the whole game (from the whole table; not counted in :attr:`cells`)
     regret: float
     history: list[ExploreStep] = field(default_factory=list)
+    #: a sampled game: the bound on every mean cost's sampling error (0 for a deterministic table)
+    noise_bound: float = 0.0
 
     @property
     def iterations(self) -> int:
@@ -103,6 +111,7 @@ class ExplorationRun:
             "cells_fraction": self.cells / self.total_cells,
             "regret": self.regret,
             "epsilon": self.epsilon,
+            "noise_bound": self.noise_bound,
             "stop": self.stop,
             "certified": self.certified,
             "largest_gain": max(self.history[-1].gains) if self.history else math.nan,
@@ -162,6 +171,7 @@ def double_oracle(
     tie: float = 1e-12,
     seed: int = 0,
     log=None,
+    confidence: float = 0.95,
 ) -> ExplorationRun:
     """Run the loop of the module docstring on the complete ``game``.
 
@@ -186,6 +196,8 @@ def double_oracle(
         Passed to the meta-solver (the loop itself draws nothing).
     log : file, optional
         A progress line per iteration.
+    confidence : float
+        A sampled game: the confidence of the sampling bound behind ``noise`` and ``converged``.
     """
     from egta_core.planning.planner import select_equilibrium
     from egta_core.solving.running import run_solver
@@ -206,6 +218,11 @@ def double_oracle(
         if not pop or bad:
             raise EgtaError(f"player {game.players[i]!r}: start strategies must be in 0..{shape[i] - 1}, got {pop}")
     scale = game.cost_scale
+    band = 0.0
+    if game.samples is not None:
+        from egta_core.games.samples import hoeffding_epsilon
+
+        band = 2.0 * hoeffding_epsilon(game, confidence=confidence)
     begin = time.perf_counter()
     history: list[ExploreStep] = []
     stop = "iterations"  # unless the loop ends otherwise
@@ -250,8 +267,11 @@ def double_oracle(
                 file=log,
                 flush=True,
             )
-        if max(gains) <= epsilon:
+        if max(gains) + band <= epsilon:
             stop = "converged"
+            break
+        if max(gains) <= epsilon + band:
+            stop = "noise"
             break
         if not any(added):
             stop = "stalled"
@@ -275,6 +295,7 @@ def double_oracle(
         total_cells=game.num_profiles,
         regret=float(game.regret(strategies)),
         history=history,
+        noise_bound=band / 2,
     )
 
 

@@ -108,3 +108,22 @@ def test_bad_settings_are_refused_in_one_line():
     incomplete[0, 0] = np.nan
     with pytest.raises(EgtaError, match="complete"):
         double_oracle(MetaGame(incomplete), epsilon=0)
+
+
+def _sampled_rps(samples_per_profile: int, noise: float) -> MetaGame:
+    rng = np.random.default_rng(11)
+    payoff = np.array([[0, 1, -1], [-1, 0, 1], [1, -1, 0]], dtype=float)
+    profiles, costs = [], []
+    for a, b in itertools.product(range(3), repeat=2):
+        for _ in range(samples_per_profile):
+            draw = rng.uniform(-noise, noise)
+            profiles.append((a, b))
+            costs.append((-payoff[a, b] + draw, payoff[a, b] - draw))
+    return MetaGame.from_samples((3, 3), profiles, costs)
+
+
+def test_on_a_sampled_game_no_certificate_while_the_gain_lies_within_the_noise_band():
+    few = double_oracle(_sampled_rps(4, 0.5), epsilon=0.05)
+    assert few.noise_bound > 0.05 and few.stop == "noise" and not few.certified
+    many = double_oracle(_sampled_rps(40000, 0.01), epsilon=0.05)
+    assert many.noise_bound < 0.025 and many.stop == "converged" and many.certified
