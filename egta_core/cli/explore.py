@@ -7,14 +7,18 @@ import json
 import math
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from egta_core.cli.common import (
     EXIT_OK,
     FORMATTER,
     SOLVER_HELP,
+    cache_options,
     count,
+    defaults_of,
     finite,
+    open_cache,
+    parameters,
     prepare_output_folder,
     solver_factory,
 )
@@ -28,8 +32,10 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     """Add ``explore`` to the ``egta`` parser."""
     explore = commands.add_parser(
         "explore",
-        help="grow each player's strategies by best responses (double oracle) on a game file",
-        description="Run the double-oracle loop on a complete normal-form GAME (.csv, .nfg or .json): each "
+        help="grow each player's strategies by best responses (double oracle) on a game file or a domain",
+        description="Run the double-oracle loop on a complete normal-form GAME (.csv, .nfg or .json), or on a "
+        "DOMAIN's role-sequence game from its start state (--k, --steps-per-role, --param as for 'egta game'; "
+        "each profile simulated when the loop first reads it, through the profile cache): each "
         "iteration solves the game restricted to the players' populations (--solver; default: pure equilibria "
         "where the restricted game has one, else Lemke-Howson for two players, replicator dynamics beyond), "
         "finds each player's best response to it among all its strategies, and adds those that gain more than "
@@ -38,10 +44,26 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         "reads counts as a simulation. Writes RUN/history.csv (one row per iteration), RUN/result.json "
         "(iterations, cells, regret in the whole game, stop, populations, equilibrium) and RUN/gain.png.",
         epilog="examples:\n  egta explore game.nfg --eps 1e-6 -o run\n"
-        "  egta explore kuhn.csv --eps 1e-9 --start 0/0 --solver lemke-howson -o kuhn-run",
+        "  egta explore kuhn.csv --eps 1e-9 --start 0/0 --solver lemke-howson -o kuhn-run\n"
+        "  egta explore collaborative-transport --param robots=3 --k 5 --steps-per-role 5 --eps 1e-6 --check -o t3",
         formatter_class=FORMATTER,
     )
-    explore.add_argument("game", metavar="GAME", help="a complete normal-form game file (.csv, .nfg or .json)")
+    explore.add_argument(
+        "game", metavar="GAME|DOMAIN", help="a complete normal-form game file (.csv, .nfg or .json), or a domain"
+    )
+    explore.add_argument("--k", type=count(1), help="DOMAIN: role switches looked ahead (default: the domain's)")
+    explore.add_argument(
+        "--steps-per-role", type=count(1), metavar="S", help="DOMAIN: steps each role is held (default: the domain's)"
+    )
+    explore.add_argument(
+        "--param", action="append", default=[], metavar="NAME=VALUE", help="DOMAIN: override a parameter (repeatable)"
+    )
+    explore.add_argument(
+        "--check",
+        action="store_true",
+        help="DOMAIN: build the whole game once at the end to report the answer's regret in it (not counted as cells)",
+    )
+    cache_options(explore)
     explore.add_argument(
         "--eps",
         type=finite("--eps", positive=False),
@@ -70,8 +92,9 @@ def _starts(text: str | None, game) -> list[list[int]] | None:
     if text is None:
         return None
     groups = text.split("/")
-    if len(groups) != game.num_players:
-        raise EgtaError(f"--start: {len(groups)} groups for {game.num_players} players (separate players with '/')")
+    players = len(game.shape)
+    if len(groups) != players:
+        raise EgtaError(f"--start: {len(groups)} groups for {players} players (separate players with '/')")
     out = []
     for i, group in enumerate(groups):
         chosen = []
@@ -96,12 +119,33 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
     from egta_core.formats import load_game
     from egta_core.games.protocol import is_role_symmetric
 
-    game = load_game(args.game)
-    if is_role_symmetric(game):
-        raise EgtaError(f"{args.game}: a role-symmetric game; egta explore runs on normal-form games")
-    if not game.is_complete:
-        raise EgtaError(
-            f"{args.game}: {len(game.missing_profiles())} profiles are missing; exploring a table needs all"
+    source = Path(args.game)
+    game: Any
+    if source.exists() or source.suffix.lower() in (".csv", ".nfg", ".json"):
+        for option in ("k", "steps_per_role", "check", "param"):
+            if getattr(args, option):
+                raise EgtaError(f"--{option.replace('_', '-')} applies to a DOMAIN, not to a game file")
+        game = load_game(args.game)
+        if is_role_symmetric(game):
+            raise EgtaError(f"{args.game}: a role-symmetric game; egta explore runs on normal-form games")
+        if not game.is_complete:
+            raise EgtaError(
+                f"{args.game}: {len(game.missing_profiles())} profiles are missing; exploring a table needs all"
+            )
+    else:
+        from egta_core.exploring.double_oracle import DomainTable
+
+        if args.game not in host.domains:
+            raise EgtaError(f"{args.game!r} is neither a game file nor an installed domain (see 'egta domains')")
+        domain = host.domain(args.game, **parameters(args.param))
+        defaults = defaults_of(domain)
+        game = DomainTable(
+            domain,
+            domain.initial_state(),
+            k=args.k or defaults.k,
+            steps_per_role=args.steps_per_role or defaults.steps_for("game"),
+            cache=open_cache(args),
+            check=args.check,
         )
     starts = _starts(args.start, game)
     solver = solver_factory(host, args.solver)() if args.solver else None
@@ -140,11 +184,16 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
         )
     else:
         verdict = f"stopped ({result.stop}) without a certificate: the largest gain is {summary['largest_gain']:.6g}"
+    simulated = getattr(game, "simulated", None)
+    if simulated is not None:
+        summary["simulated"] = simulated
+        write_text_atomic(out / "result.json", json.dumps(summary, indent=1) + "\n")
+    regret = "not computed (--check builds the whole game)" if math.isnan(result.regret) else f"{result.regret:.3g}"
     print(
         f"{verdict}; {result.iterations} iterations, population "
         f"{'/'.join(str(len(p)) for p in result.populations)} of {'/'.join(str(s) for s in game.shape)}, "
         f"{result.cells} of {result.total_cells} cells ({result.cells / result.total_cells:.1%}); regret in the "
-        f"whole game {result.regret:.3g}; wrote {out}/{', '.join(written)}"
+        f"whole game {regret}; wrote {out}/{', '.join(written)}"
     )
     return EXIT_OK
 

@@ -102,14 +102,15 @@ class ExplorationRun:
         """Whether the stop certifies an ``epsilon``-equilibrium of the whole game."""
         return self.stop == "converged"
 
-    def summary(self, game: MetaGame) -> dict[str, Any]:
-        """The JSON summary: ``iterations``, ``cells``, ``regret``, ``stop`` and the rest, labelled."""
+    def summary(self, game: Any) -> dict[str, Any]:
+        """The JSON summary: ``iterations``, ``cells``, ``regret``, ``stop`` and the rest, labelled by
+        ``game``'s (a MetaGame's or a DomainTable's) players and strategies."""
         return {
             "iterations": self.iterations,
             "cells": self.cells,
             "total_cells": self.total_cells,
             "cells_fraction": self.cells / self.total_cells,
-            "regret": self.regret,
+            "regret": None if math.isnan(self.regret) else self.regret,
             "epsilon": self.epsilon,
             "noise_bound": self.noise_bound,
             "stop": self.stop,
@@ -131,8 +132,13 @@ class CountingTable:
 
     def __init__(self, game: MetaGame) -> None:
         game.require_complete("exploring a table")
+        self.game = game
         self.costs = game.costs
         self.seen = np.zeros(game.shape, dtype=bool)
+        self.shape = game.shape
+        self.players = game.players
+        self.strategies = game.strategies
+        self.scale = game.cost_scale
 
     def block(self, indices: Sequence[Sequence[int] | np.ndarray]) -> np.ndarray:
         """Costs of every profile in the product of ``indices`` (one index list per player)."""
@@ -144,6 +150,71 @@ class CountingTable:
     def cells(self) -> int:
         """Distinct cells read."""
         return int(self.seen.sum())
+
+    def regret(self, strategies: Sequence[np.ndarray]) -> float:
+        """The regret of a mixed profile in the whole game (from the whole table: not counted as cells)."""
+        return float(self.game.regret(list(strategies)))
+
+
+class DomainTable:
+    """A domain's role-sequence game from a state, simulated cell by cell as the loop reads it.
+
+    Cells are evaluated by the one profile-evaluation engine (through
+    :class:`~egta_core.planning.exploration.ProfileOracle`: the cache, retries and failures as in
+    every build), so a rerun with the same cache simulates nothing new. :attr:`cells` counts the
+    distinct profiles read; :attr:`simulated` those simulated now (the rest came from the cache).
+    The whole game is never built: :meth:`regret` is NaN unless ``check`` builds it once at the end.
+    """
+
+    def __init__(
+        self, domain: Any, state: np.ndarray, *, k: int, steps_per_role: int, cache: Any = None, check: bool = False
+    ) -> None:
+        from egta_core.building.builder import sequence_labels
+        from egta_core.planning.exploration import ProfileOracle
+
+        self.domain, self.state, self.k, self.steps_per_role = domain, np.asarray(state, dtype=float), k, steps_per_role
+        self.oracle = ProfileOracle(domain, self.state, k=k, steps_per_role=steps_per_role, cache=cache)
+        self.shape = tuple(len(r) ** k for r in domain.roles)
+        self.players = (
+            tuple(domain.players) if hasattr(domain, "players") else tuple(f"P{i + 1}" for i in range(len(self.shape)))
+        )
+        self.strategies = tuple(tuple(sequence_labels(list(r), k)) for r in domain.roles)
+        self.check = check
+        self._largest = 0.0
+
+    @property
+    def scale(self) -> float:
+        """The largest absolute cost read so far (ties are relative to it)."""
+        return max(self._largest, 1e-300)
+
+    def block(self, indices: Sequence[Sequence[int] | np.ndarray]) -> np.ndarray:
+        """Costs of every profile in the product of ``indices``, simulating those not read before."""
+        import itertools
+
+        lists = [[int(s) for s in i] for i in indices]
+        profiles = list(itertools.product(*lists))
+        costs = self.oracle.costs(profiles).reshape(*[len(i) for i in lists], len(self.shape))
+        self._largest = max(self._largest, float(np.abs(costs).max()))
+        return costs
+
+    @property
+    def cells(self) -> int:
+        """Distinct profiles read."""
+        return self.oracle.evaluated
+
+    @property
+    def simulated(self) -> int:
+        """Profiles simulated (not read from the cache)."""
+        return self.oracle.simulated
+
+    def regret(self, strategies: Sequence[np.ndarray]) -> float:
+        """With ``check``: the regret in the whole game, built once here (not counted as cells); else NaN."""
+        if not self.check:
+            return math.nan
+        from egta_core.building.builder import build_domain_metagame
+
+        game = build_domain_metagame(self.domain, self.state, k=self.k, steps_per_role=self.steps_per_role)
+        return float(game.regret(list(strategies)))
 
 
 def _expected_costs(block: np.ndarray, player: int, others: Sequence[np.ndarray]) -> np.ndarray:
@@ -160,7 +231,7 @@ def _expected_costs(block: np.ndarray, player: int, others: Sequence[np.ndarray]
 
 
 def double_oracle(
-    game: MetaGame,
+    game: MetaGame | CountingTable | DomainTable,
     *,
     epsilon: float,
     solver: Any = None,
@@ -177,8 +248,9 @@ def double_oracle(
 
     Parameters
     ----------
-    game : MetaGame
-        Complete; costs (lower is better).
+    game : MetaGame or DomainTable
+        A complete game (costs, lower is better), read as a :class:`CountingTable`; or a
+        :class:`DomainTable`, simulated as the loop reads it.
     epsilon : float
         The certified stop: every player's gain at most this (in cost units).
     solver : Solver, optional
@@ -206,9 +278,10 @@ def double_oracle(
         raise EgtaError(f"epsilon must be a number >= 0, got {epsilon!r}")
     if max_iterations < 1:
         raise EgtaError(f"max_iterations must be at least 1, got {max_iterations}")
-    table = CountingTable(game)
-    n = game.num_players
-    shape = game.shape
+    table = CountingTable(game) if isinstance(game, MetaGame) else game
+    shape = table.shape
+    n = len(shape)
+    total = int(np.prod(shape))
     populations = [list(dict.fromkeys(int(s) for s in start)) for start in starts] if starts else [[0]] * n
     populations = [list(p) for p in populations]
     if len(populations) != n:
@@ -216,10 +289,9 @@ def double_oracle(
     for i, pop in enumerate(populations):
         bad = [s for s in pop if not 0 <= s < shape[i]]
         if not pop or bad:
-            raise EgtaError(f"player {game.players[i]!r}: start strategies must be in 0..{shape[i] - 1}, got {pop}")
-    scale = game.cost_scale
+            raise EgtaError(f"player {table.players[i]!r}: start strategies must be in 0..{shape[i] - 1}, got {pop}")
     band = 0.0
-    if game.samples is not None:
+    if isinstance(game, MetaGame) and game.samples is not None:
         from egta_core.games.samples import hoeffding_epsilon
 
         band = 2.0 * hoeffding_epsilon(game, confidence=confidence)
@@ -247,7 +319,7 @@ def double_oracle(
             own = float(values @ strategies[i])
             best = float(values.min())
             gains.append(max(own - best, 0.0))
-            near = np.flatnonzero(values <= best + tie * scale)
+            near = np.flatnonzero(values <= best + tie * table.scale)
             known = any(s in populations[i] for s in near) or own - best <= epsilon
             added.append(() if known else (int(near[0]),))
         step = ExploreStep(
@@ -263,7 +335,7 @@ def double_oracle(
         if log is not None:
             print(
                 f"iteration {iteration}: population {'/'.join(str(len(p)) for p in populations)}, largest gain "
-                f"{max(gains):.6g}, {table.cells} of {game.num_profiles} cells ({step.seconds:.2f} s)",
+                f"{max(gains):.6g}, {table.cells} of {total} cells ({step.seconds:.2f} s)",
                 file=log,
                 flush=True,
             )
@@ -292,8 +364,8 @@ def double_oracle(
         stop=stop,
         epsilon=float(epsilon),
         cells=table.cells,
-        total_cells=game.num_profiles,
-        regret=float(game.regret(strategies)),
+        total_cells=total,
+        regret=table.regret(strategies),
         history=history,
         noise_bound=band / 2,
     )

@@ -64,3 +64,25 @@ def test_explore_refuses_what_it_cannot_run_in_one_line(tmp_path):
     save_game(MetaGame(costs), holes)
     bad = run_egta("explore", str(holes), "--eps", "1", "-o", str(tmp_path / "d"), check=False)
     assert bad.returncode == 2 and "1 profiles are missing" in bad.stderr
+
+
+def test_explore_a_domain_simulates_a_sliver_of_the_game_and_a_rerun_nothing_new(tmp_path):
+    cache = tmp_path / "profiles.sqlite"
+    args = ["collaborative-transport", "--param", "robots=3", "--k", "5", "--steps-per-role", "5", "--eps", "1e-6"]
+    done = run_egta("explore", *args, "--check", "--cache", str(cache), "-o", str(tmp_path / "t3"))
+    assert done.stdout.startswith("converged: every gain <= 1e-06, an eps-equilibrium of the whole game")
+    result = json.loads((tmp_path / "t3" / "result.json").read_text())
+    assert result["total_cells"] == 32**3 and result["cells"] <= 0.1 * 32**3  # <= 10 % of the profiles simulated
+    assert result["regret"] <= 1e-6 and result["simulated"] == result["cells"]  # --check: in the whole game
+    again = run_egta("explore", *args, "--cache", str(cache), "-o", str(tmp_path / "again"))
+    rerun = json.loads((tmp_path / "again" / "result.json").read_text())
+    assert rerun["simulated"] == 0 and rerun["cells"] == result["cells"] and rerun["regret"] is None
+    assert "regret in the whole game not computed (--check builds the whole game)" in again.stdout
+
+
+def test_explore_says_what_applies_to_a_domain_and_what_to_a_file(tmp_path):
+    game = _rps(tmp_path)
+    bad = run_egta("explore", str(game), "--eps", "1", "--k", "2", "-o", str(tmp_path / "a"), check=False)
+    assert bad.returncode == 2 and "--k applies to a DOMAIN, not to a game file" in bad.stderr
+    bad = run_egta("explore", "no-such-thing", "--eps", "1", "-o", str(tmp_path / "b"), check=False)
+    assert bad.returncode == 2 and "is neither a game file nor an installed domain" in bad.stderr
