@@ -74,6 +74,12 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     explore.add_argument("-o", "--out", type=Path, required=True, metavar="RUN", help="output folder")
     explore.add_argument("--solver", metavar="NAME", help=f"the restricted games' solver: {SOLVER_HELP}")
     explore.add_argument(
+        "--eval-solver",
+        metavar="NAME",
+        help="another solver for the final restricted game, reported beside the loop's answer in result.json "
+        "('evaluation': its equilibrium and regret in the whole game)",
+    )
+    explore.add_argument(
         "--start",
         metavar="S/S/...",
         help="each player's first strategies, by index or label, players separated by '/', strategies by ',' "
@@ -160,6 +166,7 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
         time_limit=args.time_limit,
         seed=args.seed,
         log=sys.stderr,
+        evaluation_solver=solver_factory(host, args.eval_solver)() if args.eval_solver else None,
     )
     rows = [step.row() for step in result.history]
     header = list(rows[0])

@@ -91,6 +91,9 @@ class ExplorationRun:
     history: list[ExploreStep] = field(default_factory=list)
     #: a sampled game: the bound on every mean cost's sampling error (0 for a deterministic table)
     noise_bound: float = 0.0
+    #: with an evaluation solver: its answer on the final restricted game, as a mixed profile of the whole
+    #: game, and that answer's regret in the whole game (the loop's own answer stays :attr:`strategies`)
+    evaluation: dict[str, Any] | None = None
 
     @property
     def iterations(self) -> int:
@@ -114,6 +117,16 @@ class ExplorationRun:
             "epsilon": self.epsilon,
             "noise_bound": self.noise_bound,
             "stop": self.stop,
+            "evaluation": None
+            if self.evaluation is None
+            else {
+                "solver": self.evaluation["solver"],
+                "regret": None if math.isnan(self.evaluation["regret"]) else self.evaluation["regret"],
+                "equilibrium": {
+                    player: {game.strategies[i][s]: float(p) for s, p in enumerate(mixed) if p > 0}
+                    for i, (player, mixed) in enumerate(zip(game.players, self.evaluation["strategies"], strict=True))
+                },
+            },
             "certified": self.certified,
             "largest_gain": max(self.history[-1].gains) if self.history else math.nan,
             "population": {
@@ -243,6 +256,7 @@ def double_oracle(
     seed: int = 0,
     log=None,
     confidence: float = 0.95,
+    evaluation_solver: Any = None,
 ) -> ExplorationRun:
     """Run the loop of the module docstring on the complete ``game``.
 
@@ -270,6 +284,10 @@ def double_oracle(
         A progress line per iteration.
     confidence : float
         A sampled game: the confidence of the sampling bound behind ``noise`` and ``converged``.
+    evaluation_solver : Solver, optional
+        A second solver for the final restricted game, reported beside the loop's answer
+        (:attr:`ExplorationRun.evaluation`): evaluating with the solver that drove the exploration can
+        mislead, so the answer that is reported may come from another.
     """
     from egta_core.planning.planner import select_equilibrium
     from egta_core.solving.running import run_solver
@@ -299,7 +317,9 @@ def double_oracle(
     history: list[ExploreStep] = []
     stop = "iterations"  # unless the loop ends otherwise
     strategies: list[np.ndarray] = []
+    solved: list[list[int]] = []  # the populations of the last restricted game solved
     for iteration in range(1, max_iterations + 1):
+        solved = [list(p) for p in populations]
         restricted = MetaGame(table.block(populations))
         meta = solver if solver is not None else default_meta_solver(restricted)
         chosen = select_equilibrium(run_solver(meta, restricted, seed=seed, bootstrap=0))
@@ -358,6 +378,21 @@ def double_oracle(
             break
     # after a budget stop the populations may have grown past the last solve: the answer stays the last
     # solved restricted equilibrium, whose gains the history's last row holds
+    evaluation = None
+    if evaluation_solver is not None:
+        answer = select_equilibrium(
+            run_solver(evaluation_solver, MetaGame(table.block(solved)), seed=seed, bootstrap=0)
+        )
+        mixed = []
+        for i, pop in enumerate(solved):
+            full = np.zeros(shape[i])
+            full[pop] = answer.strategies[i]
+            mixed.append(full)
+        evaluation = {
+            "solver": getattr(evaluation_solver, "name", type(evaluation_solver).__name__),
+            "strategies": mixed,
+            "regret": table.regret(mixed),
+        }
     return ExplorationRun(
         populations=[sorted(p) for p in populations],
         strategies=strategies,
@@ -368,6 +403,7 @@ def double_oracle(
         regret=table.regret(strategies),
         history=history,
         noise_bound=band / 2,
+        evaluation=evaluation,
     )
 
 

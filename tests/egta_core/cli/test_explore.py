@@ -86,3 +86,22 @@ def test_explore_says_what_applies_to_a_domain_and_what_to_a_file(tmp_path):
     assert bad.returncode == 2 and "--k applies to a DOMAIN, not to a game file" in bad.stderr
     bad = run_egta("explore", "no-such-thing", "--eps", "1", "-o", str(tmp_path / "b"), check=False)
     assert bad.returncode == 2 and "is neither a game file nor an installed domain" in bad.stderr
+
+
+def test_an_evaluation_solver_reports_its_own_answer_beside_the_loops(tmp_path):
+    run_egta(
+        "explore",
+        str(_rps(tmp_path)),
+        "--eps",
+        "1e-9",
+        "--eval-solver",
+        "vertex-enumeration",
+        "-o",
+        str(tmp_path / "e"),
+    )
+    result = json.loads((tmp_path / "e" / "result.json").read_text())
+    evaluation = result["evaluation"]
+    assert evaluation["solver"] == "vertex-enumeration" and evaluation["regret"] <= 1e-9
+    assert set(evaluation["equilibrium"]["P1"]) == {"R", "P", "S"}
+    plain = run_egta("explore", str(_rps(tmp_path)), "--eps", "1e-9", "-o", str(tmp_path / "p"))
+    assert plain.returncode == 0 and json.loads((tmp_path / "p" / "result.json").read_text())["evaluation"] is None
