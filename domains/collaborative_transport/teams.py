@@ -33,11 +33,12 @@ Methods, each on the same scenarios (the evaluation suite's, with ``robots = N``
   2, 4, ... follow, for the whole run.
 
 One row per (scenario, N, method): team cost (the paper's team objective, time and proximity to
-the humans; scored: a run that does not arrive pays the documented failure penalty), the robots'
-own costs summed (what each EGTA planner minimises for its robot: time, proximity *and* control
-effort, also scored), success, collisions, time to goal, the median replan time of the
-slowest robot, and profiles simulated per replan. For N <= 4 the best-response planner is also
-run at every state where the full-game planner replanned (same k), and the two selections compared.
+the humans; scored: a run that does not arrive pays the documented failure penalty), each robot's
+own cost (``robot_costs``, ``;``-separated), the robots' own costs summed (what each EGTA planner
+minimises for its robot: time, proximity *and* control effort, also scored), success,
+collisions, time to goal, the median replan time of the slowest robot, and profiles simulated
+per replan. For N <= 4 the best-response planner is also run at every state where the
+full-game planner replanned (same k), and the two selections compared.
 """
 
 from __future__ import annotations
@@ -94,6 +95,7 @@ TEAM_COLUMNS = (
     "team_cost",
     "raw_team_cost",
     "team_objective",
+    "robot_costs",
     "success",
     "collisions",
     "clean",
@@ -260,6 +262,8 @@ def _row(scenario: Scenario, robots: int, method: str, summary: Mapping[str, Any
         "raw_team_cost": summary["team_cost"],
         # J, the declared team objective: the robots' own costs summed (effort included)
         "team_objective": float(sum(summary["scored_player_costs"])),
+        # each robot's own cost (scored), robot 1 first, separated by ';' (N varies from row to row)
+        "robot_costs": ";".join(f"{float(c):.6g}" for c in summary["scored_player_costs"]),
         "success": int(summary["success"]),
         "collisions": summary["collisions"],
         "clean": int(summary["success"] and summary["collisions"] == 0),

@@ -188,3 +188,14 @@ def test_the_central_search_ends_where_no_robot_alone_lowers_j():
             assert float(team_objective(domain, oracle.costs([moved]))[0]) >= j - 1e-9 * abs(j)
     shifted = tuple((s % 4) * 2 + s % 2 for s in plan)  # the rest of the plan, its last segment held
     assert shifted in search.starts()  # the previous plan is a start too
+
+
+def test_teams_csv_carries_each_robots_own_cost_beside_their_sum(tmp_path):
+    import pandas as pd
+
+    rows = run_team_scenario(suite(1)[0], 3, CollaborativeTransport().parameters, CollaborativeTransport)
+    write_team_experiment(rows, tmp_path)
+    frame = pd.read_csv(tmp_path / "teams.csv")
+    for _, row in frame.iterrows():
+        costs = [float(c) for c in row["robot_costs"].split(";")]
+        assert len(costs) == 3 and abs(sum(costs) - row["team_objective"]) <= 1e-4 * row["team_objective"]
