@@ -72,6 +72,18 @@ def world_seed(scenario: Scenario, draw: int) -> int:
     return 1000 * scenario.seeds_from + draw + 1
 
 
+def world_draws(
+    scenario: Scenario, parameters: Mapping[str, Any], worlds: Mapping[str, tuple[Mapping[str, float], int]]
+) -> list[tuple[str, Mapping[str, float], int, int]]:
+    """Every ``(world, its changes, draw, noise seed)`` to run on ``scenario``: ``draws`` realizations of a
+    noisy world (:func:`world_seed`), one of a deterministic one (its draws would all be the same)."""
+    out = []
+    for name, (changes, draws) in worlds.items():
+        noisy = float({**parameters, **changes}.get("human_noise", 0.0)) > 0
+        out += [(name, changes, draw, world_seed(scenario, draw)) for draw in range(draws if noisy else 1)]
+    return out
+
+
 def drawn_world(domain: Any, seed: int) -> Any:
     """``domain`` with its simulator's noise realization drawn from ``seed`` where the simulator is noisy
     (:class:`~egta_core.contracts.Stochastic`); a deterministic domain is returned unchanged."""
@@ -300,33 +312,30 @@ def run_worlds(
     """
     parameters = scenario.parameters(base)
     rows: list[dict[str, Any]] = []
-    for name, (changes, draws) in worlds.items():
-        noisy = float({**parameters, **changes}.get("human_noise", 0.0)) > 0
-        for draw in range(draws if noisy else 1):
-            seed = world_seed(scenario, draw)
+    for name, changes, draw, seed in world_draws(scenario, parameters, worlds):
 
-            def model(extra: Mapping[str, float]):
-                return lambda: domain_factory(**{**parameters, **extra})
+        def model(extra: Mapping[str, float]):
+            return lambda: domain_factory(**{**parameters, **extra})
 
-            def world(extra: Mapping[str, float], seed: int = seed, changes: Mapping[str, float] = changes):
-                return lambda: drawn_world(domain_factory(**{**parameters, **extra, **changes}), seed)
+        def world(extra: Mapping[str, float], seed: int = seed, changes: Mapping[str, float] = changes):
+            return lambda: drawn_world(domain_factory(**{**parameters, **extra, **changes}), seed)
 
-            for method in WORLD_METHODS:
-                if method in STATIC_PAIRS:
-                    domain, episode = run_static(world({}), STATIC_PAIRS[method])
-                    planners = None
-                else:
-                    mode, extra, design = _world_plan(method, utility)
-                    domain, episode, planners = run_planners(
-                        model(extra),
-                        mode,  # type: ignore[arg-type]
-                        solver_factory,
-                        seed=scenario.seeds_from,
-                        utility=design,
-                        world_factory=world(extra),
-                    )
-                row = _run_row(scenario, method, scenario.seeds_from, summarize(domain, episode), planners)
-                rows.append({"world": name, "draw": draw, **row})
+        for method in WORLD_METHODS:
+            if method in STATIC_PAIRS:
+                domain, episode = run_static(world({}), STATIC_PAIRS[method])
+                planners = None
+            else:
+                mode, extra, design = _world_plan(method, utility)
+                domain, episode, planners = run_planners(
+                    model(extra),
+                    mode,  # type: ignore[arg-type]
+                    solver_factory,
+                    seed=scenario.seeds_from,
+                    utility=design,
+                    world_factory=world(extra),
+                )
+            row = _run_row(scenario, method, scenario.seeds_from, summarize(domain, episode), planners)
+            rows.append({"world": name, "draw": draw, **row})
     return rows
 
 

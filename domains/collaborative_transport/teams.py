@@ -440,7 +440,7 @@ def run_team_worlds(
     """:data:`TEAM_WORLD_METHODS` on one scenario in worlds that are not the robots' model
     (see :func:`~.suite.run_worlds`: the same worlds, draws and seeds); rows as :func:`run_team_scenario`'s
     with ``world`` and ``draw``."""
-    from .suite import drawn_world, world_seed
+    from .suite import drawn_world, world_draws
 
     parameters = {**scenario.parameters(base), "robots": float(robots)}
 
@@ -448,22 +448,20 @@ def run_team_worlds(
         return domain_class(**parameters)
 
     rows = []
-    for name, (changes, draws) in worlds.items():
-        noisy = float({**parameters, **changes}.get("human_noise", 0.0)) > 0
-        for draw in range(draws if noisy else 1):
-            for method in TEAM_WORLD_METHODS:
-                world = drawn_world(domain_class(**{**parameters, **changes}), world_seed(scenario, draw))
-                if method == "static leaders":
-                    episode = run_episode(
-                        world, [_static_provider(0)] * robots, horizon=HORIZON, steps_per_role=STEPS_PER_ROLE
-                    )
-                    row = _row(scenario, robots, method, summarize(world, episode))
-                else:
-                    utility: Utility = "team" if method.endswith("team utility") else "own"
-                    planners = _planners(model, "best-response", seed, utility=utility)
-                    episode = run_episode(world, planners, horizon=HORIZON, steps_per_role=STEPS_PER_ROLE)
-                    row = _planned_row(scenario, robots, method, world, episode, planners)
-                rows.append({"world": name, "draw": draw, **row})
+    for name, changes, draw, noise_seed in world_draws(scenario, parameters, worlds):
+        for method in TEAM_WORLD_METHODS:
+            world = drawn_world(domain_class(**{**parameters, **changes}), noise_seed)
+            if method == "static leaders":
+                episode = run_episode(
+                    world, [_static_provider(0)] * robots, horizon=HORIZON, steps_per_role=STEPS_PER_ROLE
+                )
+                row = _row(scenario, robots, method, summarize(world, episode))
+            else:
+                utility: Utility = "team" if method.endswith("team utility") else "own"
+                planners = _planners(model, "best-response", seed, utility=utility)
+                episode = run_episode(world, planners, horizon=HORIZON, steps_per_role=STEPS_PER_ROLE)
+                row = _planned_row(scenario, robots, method, world, episode, planners)
+            rows.append({"world": name, "draw": draw, **row})
     return rows
 
 
