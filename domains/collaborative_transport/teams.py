@@ -368,39 +368,9 @@ def run_team_scenario(
         episode = run_episode(domain, planners, horizon=HORIZON, steps_per_role=STEPS_PER_ROLE)
         rows.append(_planned_row(scenario, robots, "central optimum (J)", domain, episode, planners))
     else:  # beyond the table: a central search over J
-        search = CentralSearch(factory)
-        domain = factory()
-        episode = run_episode(
-            domain, [search.provider(i) for i in range(robots)], horizon=HORIZON, steps_per_role=STEPS_PER_ROLE
-        )
-        rows.append(
-            _row(
-                scenario,
-                robots,
-                "central search (J)",
-                summarize(domain, episode),
-                replans=len(search.seconds),
-                median_replan_ms=1e3 * _median(search.seconds),
-                profiles_per_replan=_median(search.profiles),
-            )
-        )
+        rows.append(_central_row(scenario, robots, "central search (J)", factory, CentralSearch(factory)))
     for method, free in (("assignment (oracle)", False), ("assignment (oracle), free", True)):
-        central = CentralAssignment(factory, free=free)
-        domain = factory()
-        episode = run_episode(
-            domain, [central.provider(i) for i in range(robots)], horizon=HORIZON, steps_per_role=STEPS_PER_ROLE
-        )
-        rows.append(
-            _row(
-                scenario,
-                robots,
-                method,
-                summarize(domain, episode),
-                replans=len(central.seconds),
-                median_replan_ms=1e3 * _median(central.seconds),
-                profiles_per_replan=_median(central.profiles),
-            )
-        )
+        rows.append(_central_row(scenario, robots, method, factory, CentralAssignment(factory, free=free)))
     generator = np.random.default_rng([seed, robots, scenario.index])
     draws = generator.integers(0, 2, size=(HORIZON // STEPS_PER_ROLE + 1, robots))
     domain = factory()
@@ -463,6 +433,24 @@ def run_team_worlds(
                 row = _planned_row(scenario, robots, method, world, episode, planners)
             rows.append({"world": name, "draw": draw, **row})
     return rows
+
+
+def _central_row(scenario: Scenario, robots: int, method: str, factory, central) -> dict[str, Any]:
+    """One episode of a central planner (:class:`CentralSearch`, :class:`CentralAssignment`: it answers for
+    every robot, once a switch) and its row, with the central planner's replan times and profiles."""
+    domain = factory()
+    episode = run_episode(
+        domain, [central.provider(i) for i in range(robots)], horizon=HORIZON, steps_per_role=STEPS_PER_ROLE
+    )
+    return _row(
+        scenario,
+        robots,
+        method,
+        summarize(domain, episode),
+        replans=len(central.seconds),
+        median_replan_ms=1e3 * _median(central.seconds),
+        profiles_per_replan=_median(central.profiles),
+    )
 
 
 def _random_provider(draws: np.ndarray, robot: int) -> Callable[[np.ndarray, int], int]:
