@@ -289,7 +289,7 @@ def double_oracle(
         (:attr:`ExplorationRun.evaluation`): evaluating with the solver that drove the exploration can
         mislead, so the answer that is reported may come from another.
     """
-    from egta_core.planning.planner import select_equilibrium
+    from egta_core.planning.selection import select_equilibrium
     from egta_core.solving.running import run_solver
 
     if not (math.isfinite(epsilon) and epsilon >= 0):

@@ -2,7 +2,8 @@
 
 Stage *plan* of the pipeline (domain -> build -> game -> solve -> **plan**). Modules:
 
-- ``planner``        :class:`RecedingHorizonPlanner`, one per robot, with deterministic equilibrium selection;
+- ``planner``        :class:`RecedingHorizonPlanner`, one per robot;
+- ``selection``      the deterministic equilibrium selection every robot (and the exploration loop) applies;
 - ``exploration``    planning without the full game: best-response exploration of pure profiles;
 - ``episode``        one episode: the world advances, each robot's planner picks only its own role;
 - ``episode_files``  an episode's ``trajectory.csv``, ``summary.json`` and figure, for any domain;
@@ -17,7 +18,7 @@ from egta_core._lazy import lazy_exports
 _EXPORTS = {
     "RecedingHorizonPlanner": "egta_core.planning.planner",
     "PlanRecord": "egta_core.planning.planner",
-    "select_equilibrium": "egta_core.planning.planner",
+    "select_equilibrium": "egta_core.planning.selection",
     "Episode": "egta_core.planning.episode",
     "run_episode": "egta_core.planning.episode",
     "explore": "egta_core.planning.exploration",
@@ -42,5 +43,6 @@ if TYPE_CHECKING:
     from egta_core.planning.episode import Episode, run_episode
     from egta_core.planning.episode_files import write_episode
     from egta_core.planning.exploration import explore
-    from egta_core.planning.planner import PlanRecord, RecedingHorizonPlanner, select_equilibrium
+    from egta_core.planning.planner import PlanRecord, RecedingHorizonPlanner
+    from egta_core.planning.selection import select_equilibrium
     from egta_core.planning.utilities import team_objective, utility_game

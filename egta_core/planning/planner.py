@@ -65,6 +65,7 @@ from egta_core.contracts import MODES, Domain, Mode, Stochastic, implements
 from egta_core.errors import EgtaError
 from egta_core.games.metagame import MetaGame
 from egta_core.planning.exploration import ProfileOracle, explore
+from egta_core.planning.selection import select_equilibrium
 from egta_core.planning.utilities import (
     UTILITIES,
     Utility,
@@ -74,7 +75,7 @@ from egta_core.planning.utilities import (
     team_objective,
     utility_game,
 )
-from egta_core.solving.contract import EQUILIBRIUM_TOLERANCE, Solver
+from egta_core.solving.contract import Solver
 from egta_core.solving.results import Equilibrium, SolverResult
 from egta_core.solving.running import run_solver
 
@@ -94,34 +95,6 @@ def observation_seed(state: np.ndarray, step: int) -> int:
     rounded = np.round(np.asarray(state, dtype=float), 6) + 0.0  # + 0.0: -0.0 and 0.0 hash alike
     digest = hashlib.sha256(rounded.tobytes() + int(step).to_bytes(8, "little", signed=True)).digest()
     return int.from_bytes(digest[:4], "little")
-
-
-def select_equilibrium(
-    result: SolverResult, tolerance: float = EQUILIBRIUM_TOLERANCE, objective: np.ndarray | None = None
-) -> Equilibrium:
-    """The equilibrium every robot selects from ``result``; see the module docstring.
-
-    Pure before mixed, then the least team objective — ``objective`` (``J`` of every profile, the
-    game's shape) in expectation, or the sum of the players' costs in the solved game when it is not
-    given — then the smallest profile: no seed enters.
-    """
-    if not result.equilibria:
-        raise EgtaError(f"solver {result.solver!r} returned no profile ({result.status}: {result.message})")
-    candidates = [e for e in result.equilibria if e.concept_gap <= tolerance]
-    if not candidates:
-        candidates = [min(result.equilibria, key=lambda e: e.regret)]
-    if objective is None:
-        team = {id(e): float(e.costs.sum()) for e in candidates}
-    else:
-        team = {id(e): expected_objective(objective, e.strategies) for e in candidates}
-    scale = max(1e-300, max(float(np.abs(e.costs).max()) for e in candidates))
-    if objective is not None:
-        scale = max(1e-300, max(abs(v) for v in team.values()))
-
-    def key(e: Equilibrium) -> tuple:
-        return (not e.is_pure, round(team[id(e)] / scale, 9), e.pure_profile())
-
-    return min(candidates, key=key)
 
 
 def miscoordinated_switches(planners: list[RecedingHorizonPlanner]) -> tuple[int, int]:
