@@ -32,16 +32,18 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     """Add ``explore`` to the ``egta`` parser."""
     explore = commands.add_parser(
         "explore",
-        help="grow each player's strategies by best responses (double oracle) on a game file or a domain",
-        description="Run the double-oracle loop on a complete normal-form GAME (.csv, .nfg or .json), or on a "
+        help="grow each player's strategies by best responses (double oracle / PSRO) on a game file or a domain",
+        description="Run the exploration loop on a complete GAME file (.csv, .nfg or .json; a role-symmetric game "
+        "gets one population per role), or on a "
         "DOMAIN's role-sequence game from its start state (--k, --steps-per-role, --param as for 'egta game'; "
         "each profile simulated when the loop first reads it, through the profile cache): each "
         "iteration solves the game restricted to the players' populations (--solver; default: pure equilibria "
         "where the restricted game has one, else Lemke-Howson for two players, replicator dynamics beyond), "
-        "finds each player's best response to it among all its strategies, and adds those that gain more than "
-        "--eps. It stops when no player gains more than --eps — a certificate: the answer is an "
-        "eps-equilibrium of the whole game — or when a budget runs out, and says which. Every cell the loop "
-        "reads counts as a simulation. Writes RUN/history.csv (one row per iteration), RUN/result.json "
+        "asks an oracle (--oracle; default: exhaustive, every strategy) for each player's best response to it, "
+        "measures its gain through the table, and adds those that gain more than "
+        "--eps. It stops when no player gains more than --eps — with an exhaustive oracle a certificate: the "
+        "answer is an eps-equilibrium of the whole game — or when a budget runs out, and says which. Every cell "
+        "the loop reads counts as a simulation. Writes RUN/history.csv (one row per iteration), RUN/result.json "
         "(iterations, cells, regret in the whole game, stop, populations, equilibrium) and RUN/gain.png.",
         epilog="examples:\n  egta explore game.nfg --eps 1e-6 -o run\n"
         "  egta explore kuhn.csv --eps 1e-9 --start 0/0 --solver lemke-howson -o kuhn-run\n"
@@ -73,6 +75,27 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     )
     explore.add_argument("-o", "--out", type=Path, required=True, metavar="RUN", help="output folder")
     explore.add_argument("--solver", metavar="NAME", help=f"the restricted games' solver: {SOLVER_HELP}")
+    explore.add_argument(
+        "--oracle",
+        metavar="NAME",
+        default="exhaustive",
+        help="the best-response oracle (see 'egta oracles'; default: exhaustive)",
+    )
+    explore.add_argument(
+        "--samples",
+        type=count(1),
+        default=1,
+        metavar="N",
+        help="DOMAIN with a noisy simulator: read each profile as the mean of N seeded noise realizations (default: 1)",
+    )
+    explore.add_argument(
+        "--workers",
+        type=count(1),
+        default=1,
+        metavar="W",
+        help="DOMAIN: simulate in W processes (the same populations for any W: seeds are keyed on the profile "
+        "and the sample, not on the worker)",
+    )
     explore.add_argument(
         "--eval-solver",
         metavar="NAME",
@@ -122,6 +145,7 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
     """``egta explore``; the exit status."""
     from egta_core.atomic import write_text_atomic
     from egta_core.exploring import double_oracle
+    from egta_core.exploring.tables import DomainTable
     from egta_core.formats import load_game
     from egta_core.games.protocol import is_role_symmetric
 
@@ -131,20 +155,23 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
         for option in ("k", "steps_per_role", "check", "param"):
             if getattr(args, option):
                 raise EgtaError(f"--{option.replace('_', '-')} applies to a DOMAIN, not to a game file")
+        for option in ("samples", "workers"):
+            if getattr(args, option) != 1:
+                raise EgtaError(f"--{option.replace('_', '-')} applies to a DOMAIN, not to a game file")
         game = load_game(args.game)
-        if is_role_symmetric(game):
-            raise EgtaError(f"{args.game}: a role-symmetric game; egta explore runs on normal-form games")
         if not game.is_complete:
-            raise EgtaError(
-                f"{args.game}: {len(game.missing_profiles())} profiles are missing; exploring a table needs all"
-            )
+            missing = len(game.missing) if is_role_symmetric(game) else len(game.missing_profiles())
+            raise EgtaError(f"{args.game}: {missing} profiles are missing; exploring a table needs all")
     else:
-        from egta_core.exploring.double_oracle import DomainTable
-
         if args.game not in host.domains:
             raise EgtaError(f"{args.game!r} is neither a game file nor an installed domain (see 'egta domains')")
         domain = host.domain(args.game, **parameters(args.param))
         defaults = defaults_of(domain)
+        executor = None
+        if args.workers > 1:
+            import concurrent.futures
+
+            executor = concurrent.futures.ProcessPoolExecutor(args.workers)
         game = DomainTable(
             domain,
             domain.initial_state(),
@@ -152,27 +179,43 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
             steps_per_role=args.steps_per_role or defaults.steps_for("game"),
             cache=open_cache(args),
             check=args.check,
+            samples=args.samples,
+            seed=args.seed,
+            executor=executor,
+            parallelism=args.workers,
         )
-    starts = _starts(args.start, game)
+    table = game
+    if not isinstance(game, DomainTable) and is_role_symmetric(game):
+        from egta_core.exploring.tables import RoleSymmetricTable
+
+        table = RoleSymmetricTable(game)
+    starts = _starts(args.start, table)
+    oracle = host.oracle(args.oracle)
     solver = solver_factory(host, args.solver)() if args.solver else None
     out = prepare_output_folder(args.out)
-    result = double_oracle(
-        game,
-        epsilon=args.eps,
-        solver=solver,
-        starts=starts,
-        max_iterations=args.max_iterations,
-        max_cells=args.max_cells,
-        time_limit=args.time_limit,
-        seed=args.seed,
-        log=sys.stderr,
-        evaluation_solver=solver_factory(host, args.eval_solver)() if args.eval_solver else None,
-    )
+    try:
+        result = double_oracle(
+            table,
+            epsilon=args.eps,
+            solver=solver,
+            oracle=oracle,
+            starts=starts,
+            max_iterations=args.max_iterations,
+            max_cells=args.max_cells,
+            time_limit=args.time_limit,
+            seed=args.seed,
+            log=sys.stderr,
+            evaluation_solver=solver_factory(host, args.eval_solver)() if args.eval_solver else None,
+        )
+    finally:
+        executor = getattr(table, "oracle", None) and table.oracle.executor
+        if executor is not None:
+            executor.shutdown()
     rows = [step.row() for step in result.history]
     header = list(rows[0])
     lines = [",".join(header)] + [",".join(_csv_cell(row[h]) for h in header) for row in rows]
     write_text_atomic(out / "history.csv", "\n".join(lines) + "\n")
-    summary = result.summary(game)
+    summary = result.summary(table)
     write_text_atomic(out / "result.json", json.dumps(summary, indent=1) + "\n")
     written = ["history.csv", "result.json"]
     from egta_core.planning.episode_files import matplotlib_available
@@ -180,7 +223,12 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
     if matplotlib_available():
         _plot(result, out / "gain.png")
         written.append("gain.png")
-    if result.certified:
+    if result.stop == "converged" and not result.certified:
+        verdict = (
+            f"converged against what oracle {result.oracle!r} found (every gain <= {args.eps:g}); it does not search "
+            "every strategy, so this is no certificate for the whole game"
+        )
+    elif result.certified:
         verdict = f"converged: every gain <= {args.eps:g}, an eps-equilibrium of the whole game"
         if result.noise_bound:
             verdict += f" (with the sampling error, +/- {result.noise_bound:.3g} a cell, counted)"
@@ -191,14 +239,14 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
         )
     else:
         verdict = f"stopped ({result.stop}) without a certificate: the largest gain is {summary['largest_gain']:.6g}"
-    simulated = getattr(game, "simulated", None)
+    simulated = getattr(table, "simulated", None)
     if simulated is not None:
         summary["simulated"] = simulated
         write_text_atomic(out / "result.json", json.dumps(summary, indent=1) + "\n")
     regret = "not computed (--check builds the whole game)" if math.isnan(result.regret) else f"{result.regret:.3g}"
     print(
         f"{verdict}; {result.iterations} iterations, population "
-        f"{'/'.join(str(len(p)) for p in result.populations)} of {'/'.join(str(s) for s in game.shape)}, "
+        f"{'/'.join(str(len(p)) for p in result.populations)} of {'/'.join(str(s) for s in table.shape)}, "
         f"{result.cells} of {result.total_cells} cells ({result.cells / result.total_cells:.1%}); regret in the "
         f"whole game {regret}; wrote {out}/{', '.join(written)}"
     )

@@ -1,4 +1,4 @@
-"""``egta plugins``, ``egta solvers`` and ``egta domains``: what is installed."""
+"""``egta plugins``, ``egta solvers``, ``egta domains`` and ``egta oracles``: what is installed."""
 
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ if TYPE_CHECKING:
 
 
 def add_parsers(commands: argparse._SubParsersAction) -> None:
-    """Add ``plugins``, ``solvers`` and ``domains`` to the ``egta`` parser."""
+    """Add ``plugins``, ``solvers``, ``domains`` and ``oracles`` to the ``egta`` parser."""
     plugins = commands.add_parser(
         "plugins",
         help="list installed plugins and their status",
@@ -49,6 +49,15 @@ def add_parsers(commands: argparse._SubParsersAction) -> None:
     domains.add_argument("--params", metavar="DOMAIN", help="show this domain's parameters")
     domains.set_defaults(run=run_domains, plugins=True)
 
+    oracles = commands.add_parser(
+        "oracles",
+        help="list available best-response oracles (egta explore --oracle)",
+        description="List every registered best-response oracle for strategy exploration with a one-line summary.",
+        epilog="example:\n  egta oracles",
+        formatter_class=FORMATTER,
+    )
+    oracles.set_defaults(run=run_oracles, plugins=True)
+
 
 def run_plugins(args: argparse.Namespace, host: PluginHost) -> int:
     """``egta plugins``: one row per plugin, then the optional packages plugins lack."""
@@ -73,6 +82,11 @@ def run_plugins(args: argparse.Namespace, host: PluginHost) -> int:
 def run_solvers(args: argparse.Namespace, host: PluginHost) -> int:
     """``egta solvers``."""
     return _list(host.solvers, "solver")
+
+
+def run_oracles(args: argparse.Namespace, host: PluginHost) -> int:
+    """``egta oracles``."""
+    return _list(host.oracles, "oracle")
 
 
 def run_domains(args: argparse.Namespace, host: PluginHost) -> int:

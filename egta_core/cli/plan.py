@@ -61,10 +61,12 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     plan.add_argument("--horizon", type=count(1), metavar="T", help="episode length in steps (default: the domain's)")
     plan.add_argument(
         "--search",
-        choices=["auto", "full", "best-response"],
+        choices=["auto", "full", "best-response", "explore"],
         default="auto",
         help="full: build and solve the whole meta-game; best-response: explore pure profiles, each confirmed "
-        "against every unilateral deviation (for teams); auto (default): full up to 4096 profiles",
+        "against every unilateral deviation (for teams); explore: the exploration loop (double oracle / PSRO, "
+        "as egta explore; mixed equilibria too, certified against every strategy); auto (default): full up to "
+        "4096 profiles, best-response beyond",
     )
     plan.add_argument(
         "--seed", type=count(0), default=0, help="seed of the solver and the random baseline (default: 0)"

@@ -1,19 +1,21 @@
-"""The double-oracle loop on a complete table, every cell it reads counted as a simulation.
+"""The exploration loop — double oracle for two players, PSRO with any meta-solver beyond — on any table.
 
-Each iteration: the **restricted game** (every player limited to its population) is solved by the
-meta-solver (any solver; the answer every robot of the planner would select,
-:func:`~egta_core.planning.planner.select_equilibrium`: pure before mixed, least social cost, smallest
-profile — no seed enters); each player's **best response** to the others' restricted equilibrium is
-found among *all* its strategies, reading only the cells ``(s_i, profile of the others' supports)``;
-its **gain** is the player's expected cost in the restricted equilibrium minus that best response's.
-A best response within ``tie`` of a strategy already in the population adds nothing (ties go to the
-population: at gain 0 an argmax is not a new strategy).
+Each iteration: the **restricted game** (every player, or every role of a role-symmetric game, limited
+to its population) is solved by the meta-solver (any solver; the answer every robot of the planner
+would select, :func:`~egta_core.planning.selection.select_equilibrium`: pure before mixed, least social
+cost, smallest profile — no seed enters); each player's **oracle** proposes a best response to the
+others' restricted equilibrium (the default, :class:`~egta_core.exploring.oracles.ExhaustiveOracle`,
+searches *all* its strategies, reading only the cells ``(s_i, profile of the others' supports)``); the
+proposal's **gain** — the player's expected cost in the restricted equilibrium minus the proposal's —
+is measured through the table (the simulator), whatever the oracle computed. A proposal already in the
+population adds nothing (ties go to the population: at gain 0 an argmax is not a new strategy).
 
 It stops, and says why, when
 
-- ``converged``: every player's gain is at most ``epsilon`` — a certificate: the restricted
-  equilibrium, extended with zeros, is an ``epsilon``-equilibrium of the whole game (each gain was
-  measured against every strategy of the table);
+- ``converged``: every player's gain is at most ``epsilon`` — with an exhaustive oracle a certificate:
+  the restricted equilibrium, extended with zeros, is an ``epsilon``-equilibrium of the whole game
+  (each gain was measured against every strategy of the table); with a local oracle (``parametric``)
+  only against what it found (:attr:`ExplorationRun.certified` says which);
 - ``noise`` (a sampled game): every gain is at most ``epsilon + 2 b`` but not at most
   ``epsilon - 2 b``, ``b`` the bound on every mean cost's sampling error
   (:func:`~egta_core.games.samples.hoeffding_epsilon`, which holds with the run's confidence): the
@@ -24,8 +26,9 @@ It stops, and says why, when
   (the meta-solver's answer is only approximate; its regret in the restricted game is then the gap);
 - ``iterations``, ``cells`` or ``time``: a budget ran out before either.
 
-The answer's regret in the whole game is reported too (:attr:`ExplorationRun.regret`), computed from
-the whole table — the checking mode's privilege, not counted as cells.
+The answer's regret in the largest game the table can evaluate is reported too
+(:attr:`ExplorationRun.regret`): the whole table of a game file — the checking mode's privilege, not
+counted as cells —, the whole domain game with ``check``, every strategy added so far on a function table.
 """
 
 from __future__ import annotations
@@ -39,6 +42,9 @@ from typing import Any
 import numpy as np
 
 from egta_core.errors import EgtaError
+from egta_core.exploring.contract import BestResponseOracle, ExplorableTable
+from egta_core.exploring.oracles import ExhaustiveOracle
+from egta_core.exploring.tables import CountingTable, RoleSymmetricTable
 from egta_core.games.metagame import MetaGame
 
 #: Why a run stopped (:attr:`ExplorationRun.stop`).
@@ -94,6 +100,9 @@ class ExplorationRun:
     #: with an evaluation solver: its answer on the final restricted game, as a mixed profile of the whole
     #: game, and that answer's regret in the whole game (the loop's own answer stays :attr:`strategies`)
     evaluation: dict[str, Any] | None = None
+    #: the oracle's name, and whether it searched every strategy (only then is ``converged`` a certificate)
+    oracle: str = "exhaustive"
+    exhaustive: bool = True
 
     @property
     def iterations(self) -> int:
@@ -102,8 +111,9 @@ class ExplorationRun:
 
     @property
     def certified(self) -> bool:
-        """Whether the stop certifies an ``epsilon``-equilibrium of the whole game."""
-        return self.stop == "converged"
+        """Whether the stop certifies an ``epsilon``-equilibrium of the whole game (an exhaustive oracle's
+        ``converged``; a local oracle's ``converged`` holds only against what it searched)."""
+        return self.stop == "converged" and self.exhaustive
 
     def summary(self, game: Any) -> dict[str, Any]:
         """The JSON summary: ``iterations``, ``cells``, ``regret``, ``stop`` and the rest, labelled by
@@ -128,6 +138,8 @@ class ExplorationRun:
                 },
             },
             "certified": self.certified,
+            "oracle": self.oracle,
+            "oracle_exhaustive": self.exhaustive,
             "largest_gain": max(self.history[-1].gains) if self.history else math.nan,
             "population": {
                 player: [game.strategies[i][s] for s in pop]
@@ -140,114 +152,12 @@ class ExplorationRun:
         }
 
 
-class CountingTable:
-    """A complete game's cost table read block by block, each distinct cell counted once."""
-
-    def __init__(self, game: MetaGame) -> None:
-        game.require_complete("exploring a table")
-        self.game = game
-        self.costs = game.costs
-        self.seen = np.zeros(game.shape, dtype=bool)
-        self.shape = game.shape
-        self.players = game.players
-        self.strategies = game.strategies
-        self.scale = game.cost_scale
-
-    def block(self, indices: Sequence[Sequence[int] | np.ndarray]) -> np.ndarray:
-        """Costs of every profile in the product of ``indices`` (one index list per player)."""
-        grid = np.ix_(*[np.asarray(i, dtype=np.int64) for i in indices])
-        self.seen[grid] = True
-        return self.costs[grid]
-
-    @property
-    def cells(self) -> int:
-        """Distinct cells read."""
-        return int(self.seen.sum())
-
-    def regret(self, strategies: Sequence[np.ndarray]) -> float:
-        """The regret of a mixed profile in the whole game (from the whole table: not counted as cells)."""
-        return float(self.game.regret(list(strategies)))
-
-
-class DomainTable:
-    """A domain's role-sequence game from a state, simulated cell by cell as the loop reads it.
-
-    Cells are evaluated by the one profile-evaluation engine (through
-    :class:`~egta_core.planning.exploration.ProfileOracle`: the cache, retries and failures as in
-    every build), so a rerun with the same cache simulates nothing new. :attr:`cells` counts the
-    distinct profiles read; :attr:`simulated` those simulated now (the rest came from the cache).
-    The whole game is never built: :meth:`regret` is NaN unless ``check`` builds it once at the end.
-    """
-
-    def __init__(
-        self, domain: Any, state: np.ndarray, *, k: int, steps_per_role: int, cache: Any = None, check: bool = False
-    ) -> None:
-        from egta_core.building.builder import sequence_labels
-        from egta_core.planning.exploration import ProfileOracle
-
-        self.domain, self.state, self.k, self.steps_per_role = domain, np.asarray(state, dtype=float), k, steps_per_role
-        self.oracle = ProfileOracle(domain, self.state, k=k, steps_per_role=steps_per_role, cache=cache)
-        self.shape = tuple(len(r) ** k for r in domain.roles)
-        self.players = (
-            tuple(domain.players) if hasattr(domain, "players") else tuple(f"P{i + 1}" for i in range(len(self.shape)))
-        )
-        self.strategies = tuple(tuple(sequence_labels(list(r), k)) for r in domain.roles)
-        self.check = check
-        self._largest = 0.0
-
-    @property
-    def scale(self) -> float:
-        """The largest absolute cost read so far (ties are relative to it)."""
-        return max(self._largest, 1e-300)
-
-    def block(self, indices: Sequence[Sequence[int] | np.ndarray]) -> np.ndarray:
-        """Costs of every profile in the product of ``indices``, simulating those not read before."""
-        import itertools
-
-        lists = [[int(s) for s in i] for i in indices]
-        profiles = list(itertools.product(*lists))
-        costs = self.oracle.costs(profiles).reshape(*[len(i) for i in lists], len(self.shape))
-        self._largest = max(self._largest, float(np.abs(costs).max()))
-        return costs
-
-    @property
-    def cells(self) -> int:
-        """Distinct profiles read."""
-        return self.oracle.evaluated
-
-    @property
-    def simulated(self) -> int:
-        """Profiles simulated (not read from the cache)."""
-        return self.oracle.simulated
-
-    def regret(self, strategies: Sequence[np.ndarray]) -> float:
-        """With ``check``: the regret in the whole game, built once here (not counted as cells); else NaN."""
-        if not self.check:
-            return math.nan
-        from egta_core.building.builder import build_domain_metagame
-
-        game = build_domain_metagame(self.domain, self.state, k=self.k, steps_per_role=self.steps_per_role)
-        return float(game.regret(list(strategies)))
-
-
-def _expected_costs(block: np.ndarray, player: int, others: Sequence[np.ndarray]) -> np.ndarray:
-    """Player ``player``'s expected cost of each of its strategies in ``block`` (its axis whole, the others'
-    axes their supports) against the others' probabilities ``others`` (in player order, ``player`` skipped)."""
-    values = block[..., player]
-    axis = 0
-    for j in range(values.ndim):
-        if j == player:
-            axis += 1
-            continue
-        values = np.tensordot(values, others[j if j < player else j - 1], axes=([axis], [0]))
-    return values
-
-
 def double_oracle(
-    game: MetaGame | CountingTable | DomainTable,
+    game: MetaGame | Any,
     *,
     epsilon: float,
     solver: Any = None,
+    oracle: BestResponseOracle | None = None,
     starts: Sequence[Sequence[int]] | None = None,
     max_iterations: int = 100,
     max_cells: int | None = None,
@@ -258,26 +168,31 @@ def double_oracle(
     confidence: float = 0.95,
     evaluation_solver: Any = None,
 ) -> ExplorationRun:
-    """Run the loop of the module docstring on the complete ``game``.
+    """Run the loop of the module docstring on ``game``.
 
     Parameters
     ----------
-    game : MetaGame or DomainTable
-        A complete game (costs, lower is better), read as a :class:`CountingTable`; or a
-        :class:`DomainTable`, simulated as the loop reads it.
+    game : MetaGame, RoleSymmetricGame or ExplorableTable
+        A complete game (costs, lower is better), read as a :class:`CountingTable` (a role-symmetric one
+        as a :class:`RoleSymmetricTable`: one population per role); or any table
+        (:class:`DomainTable`, simulated as the loop reads it; :class:`FunctionTable`, an open strategy set).
     epsilon : float
         The certified stop: every player's gain at most this (in cost units).
     solver : Solver, optional
         The meta-solver for the restricted games (default: ``pure-or-least-regret`` where the
         restricted game has a pure equilibrium, else ``lemke-howson`` for two players and
         ``replicator-dynamics`` beyond — the planner's own choice, :func:`default_meta_solver`).
+    oracle : BestResponseOracle, optional
+        Proposes each player's next strategy (default: :class:`ExhaustiveOracle`, every strategy of the
+        table). Its proposal's gain is measured through the table; a stop certifies an equilibrium of the
+        whole game only with an exhaustive oracle.
     starts : sequence of sequence of int, optional
         Each player's first population (default: its first strategy).
     max_iterations, max_cells, time_limit
         Budgets: iterations, distinct cells read, seconds.
     tie : float
-        A best response within ``tie`` (relative to the table's cost range) of a population strategy is
-        not new.
+        The default oracle's tie: a best response within ``tie`` (relative to the table's cost range) of a
+        population strategy is not new.
     seed : int
         Passed to the meta-solver (the loop itself draws nothing).
     log : file, optional
@@ -289,6 +204,7 @@ def double_oracle(
         (:attr:`ExplorationRun.evaluation`): evaluating with the solver that drove the exploration can
         mislead, so the answer that is reported may come from another.
     """
+    from egta_core.games.role_symmetric import RoleSymmetricGame
     from egta_core.planning.selection import select_equilibrium
     from egta_core.solving.running import run_solver
 
@@ -296,52 +212,64 @@ def double_oracle(
         raise EgtaError(f"epsilon must be a number >= 0, got {epsilon!r}")
     if max_iterations < 1:
         raise EgtaError(f"max_iterations must be at least 1, got {max_iterations}")
-    table = CountingTable(game) if isinstance(game, MetaGame) else game
-    shape = table.shape
-    n = len(shape)
-    total = int(np.prod(shape))
+    table: ExplorableTable
+    if isinstance(game, MetaGame):
+        table = CountingTable(game, confidence=confidence)
+    elif isinstance(game, RoleSymmetricGame):
+        table = RoleSymmetricTable(game, confidence=confidence)
+    elif isinstance(game, ExplorableTable):
+        table = game
+    else:
+        raise EgtaError(
+            f"cannot explore a {type(game).__name__}: give a MetaGame, a RoleSymmetricGame or an ExplorableTable "
+            "(egta_core.exploring.contract)"
+        )
+    if oracle is None:
+        oracle = ExhaustiveOracle(tie=tie)
+    n = len(table.shape)
     populations = [list(dict.fromkeys(int(s) for s in start)) for start in starts] if starts else [[0]] * n
     populations = [list(p) for p in populations]
     if len(populations) != n:
         raise EgtaError(f"--start needs one population per player ({n}), got {len(populations)}")
     for i, pop in enumerate(populations):
-        bad = [s for s in pop if not 0 <= s < shape[i]]
+        bad = [s for s in pop if not 0 <= s < table.shape[i]]
         if not pop or bad:
-            raise EgtaError(f"player {table.players[i]!r}: start strategies must be in 0..{shape[i] - 1}, got {pop}")
-    band = 0.0
-    if isinstance(game, MetaGame) and game.samples is not None:
-        from egta_core.games.samples import hoeffding_epsilon
-
-        band = 2.0 * hoeffding_epsilon(game, confidence=confidence)
+            raise EgtaError(
+                f"player {table.players[i]!r}: start strategies must be in 0..{table.shape[i] - 1}, got {pop}"
+            )
     begin = time.perf_counter()
     history: list[ExploreStep] = []
     stop = "iterations"  # unless the loop ends otherwise
     strategies: list[np.ndarray] = []
     solved: list[list[int]] = []  # the populations of the last restricted game solved
+    band = 0.0
     for iteration in range(1, max_iterations + 1):
         solved = [list(p) for p in populations]
-        restricted = MetaGame(table.block(populations))
+        restricted = table.restricted(populations)
         meta = solver if solver is not None else default_meta_solver(restricted)
         chosen = select_equilibrium(run_solver(meta, restricted, seed=seed, bootstrap=0))
-        strategies = []
-        for i, pop in enumerate(populations):
-            full = np.zeros(shape[i])
-            full[pop] = chosen.strategies[i]
-            strategies.append(full)
+        strategies = _extended(chosen.strategies, populations, table.shape)
         gains: list[float] = []
         added: list[tuple[int, ...]] = []
         for i in range(n):
-            supports = [np.flatnonzero(strategies[j] > 0) for j in range(n)]
-            indices = [np.arange(shape[i]) if j == i else supports[j] for j in range(n)]
-            block = table.block(indices)
-            others = [strategies[j][supports[j]] for j in range(n) if j != i]
-            values = _expected_costs(block, i, others)
-            own = float(values @ strategies[i])
-            best = float(values.min())
-            gains.append(max(own - best, 0.0))
-            near = np.flatnonzero(values <= best + tie * table.scale)
-            known = any(s in populations[i] for s in near) or own - best <= epsilon
-            added.append(() if known else (int(near[0]),))
+            pop = populations[i]
+            own = float(table.values(i, strategies, pop) @ strategies[i][pop])
+            proposal = oracle.best_response(table, i, strategies, list(pop))
+            if proposal is None:
+                gains.append(0.0)
+                added.append(())
+                continue
+            proposal = int(proposal)
+            if not 0 <= proposal < table.shape[i]:
+                raise EgtaError(
+                    f"oracle {getattr(oracle, 'name', type(oracle).__name__)!r} proposed strategy {proposal} for "
+                    f"player {table.players[i]!r}, which has {table.shape[i]} (0..{table.shape[i] - 1})"
+                )
+            measured = float(table.values(i, strategies, [proposal])[0])  # through the table, not the oracle
+            gain = max(own - measured, 0.0)
+            gains.append(gain)
+            added.append(() if proposal in pop or gain <= epsilon else (proposal,))
+        band = 2.0 * table.noise_bound
         step = ExploreStep(
             iteration,
             tuple(len(p) for p in populations),
@@ -355,7 +283,7 @@ def double_oracle(
         if log is not None:
             print(
                 f"iteration {iteration}: population {'/'.join(str(len(p)) for p in populations)}, largest gain "
-                f"{max(gains):.6g}, {table.cells} of {total} cells ({step.seconds:.2f} s)",
+                f"{max(gains):.6g}, {table.cells} cells ({step.seconds:.2f} s)",
                 file=log,
                 flush=True,
             )
@@ -378,16 +306,13 @@ def double_oracle(
             break
     # after a budget stop the populations may have grown past the last solve: the answer stays the last
     # solved restricted equilibrium, whose gains the history's last row holds
+    cells = table.cells
+    total = int(getattr(table, "total_cells", math.prod(table.shape)))
+    strategies = [np.pad(m, (0, size - len(m))) for m, size in zip(strategies, table.shape, strict=True)]
     evaluation = None
     if evaluation_solver is not None:
-        answer = select_equilibrium(
-            run_solver(evaluation_solver, MetaGame(table.block(solved)), seed=seed, bootstrap=0)
-        )
-        mixed = []
-        for i, pop in enumerate(solved):
-            full = np.zeros(shape[i])
-            full[pop] = answer.strategies[i]
-            mixed.append(full)
+        answer = select_equilibrium(run_solver(evaluation_solver, table.restricted(solved), seed=seed, bootstrap=0))
+        mixed = _extended(answer.strategies, solved, table.shape)
         evaluation = {
             "solver": getattr(evaluation_solver, "name", type(evaluation_solver).__name__),
             "strategies": mixed,
@@ -398,13 +323,25 @@ def double_oracle(
         strategies=strategies,
         stop=stop,
         epsilon=float(epsilon),
-        cells=table.cells,
+        cells=cells,
         total_cells=total,
         regret=table.regret(strategies),
         history=history,
         noise_bound=band / 2,
         evaluation=evaluation,
+        oracle=getattr(oracle, "name", type(oracle).__name__),
+        exhaustive=bool(getattr(oracle, "exhaustive", False)),
     )
+
+
+def _extended(restricted: Sequence[np.ndarray], populations: Sequence[Sequence[int]], shape: Sequence[int]):
+    """A restricted game's mixed profile as one of the whole game (zeros off the populations)."""
+    mixed = []
+    for probabilities, pop, size in zip(restricted, populations, shape, strict=True):
+        full = np.zeros(size)
+        full[list(pop)] = probabilities
+        mixed.append(full)
+    return mixed
 
 
 def default_meta_solver(restricted: MetaGame) -> Any:
@@ -413,6 +350,10 @@ def default_meta_solver(restricted: MetaGame) -> Any:
     from egta_core.api import default_host
 
     host = default_host()
+    if not isinstance(restricted, MetaGame):
+        # role-symmetric: a population is a role's mixture, which a pure count profile mixing a role's players
+        # over strategies is not; replicator dynamics answers with role mixtures
+        return host.solver("replicator-dynamics")
     if restricted.pure_equilibria():
         return host.solver("pure-or-least-regret")
     if restricted.num_players == 2:

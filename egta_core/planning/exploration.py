@@ -32,7 +32,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -98,6 +98,7 @@ class ProfileOracle:
     realization of it, say) and then needs its own ``cache_context`` to be cached. Profiles are evaluated
     by the build engine (:func:`~egta_core.building.builder.evaluate_profiles`): cached rows checked,
     failures retried ``retries`` times; a profile that still fails raises :class:`EgtaError` naming it.
+    ``executor`` (with its ``parallelism``) simulates them in other processes, as a build does.
     """
 
     def __init__(
@@ -111,10 +112,13 @@ class ProfileOracle:
         source: Simulator | ProfileEvaluator | None = None,
         cache_context: str | None = None,
         retries: int = 2,
+        executor: Any = None,
+        parallelism: int = 1,
     ) -> None:
         self.source = domain_source(domain) if source is None else source
         self.roles = [list(r) for r in domain.roles]
         self.retries = int(retries)
+        self.executor, self.parallelism = executor, int(parallelism)
         self.state = np.asarray(state, dtype=float)
         self.k = int(k)
         self.steps_per_role = int(steps_per_role)
@@ -153,6 +157,8 @@ class ProfileOracle:
                 cache=self.cache,
                 cache_context=self.context,
                 retries=self.retries,
+                executor=self.executor,
+                parallelism=self.parallelism,
             )
             if report.failed:
                 label, message = next(iter(report.failed.items()))

@@ -33,8 +33,12 @@ seeded start, the paper's) lets two robots select different equilibria.
 **Search.** ``search="full"`` (default) builds the whole meta-game (``(R^k)^N`` profiles) and
 solves it; ``search="best-response"`` explores pure profiles only, confirming each candidate
 against every unilateral deviation (:mod:`egta_core.planning.exploration`) — linear in the team size, for
-teams whose full game is too large; ``search="auto"`` is ``full`` up to :data:`AUTO_FULL_LIMIT`
-profiles and ``best-response`` beyond. None of them takes a seed, so robots agree either way.
+teams whose full game is too large; ``search="explore"`` runs the exploration loop
+(:func:`~egta_core.exploring.double_oracle.double_oracle`: populations grown by exhaustive best
+responses, restricted games solved by its seed-free default meta-solver, stopped when no robot gains
+more than 1e-9 of the costs' scale — a certificate for the whole game, mixed equilibria included);
+``search="auto"`` is ``full`` up to :data:`AUTO_FULL_LIMIT` profiles and ``best-response`` beyond.
+None of them takes a seed, so robots agree either way.
 
 **Noise.** With a noisy simulator (:class:`~egta_core.contracts.Stochastic`) each robot estimates
 its meta-game from ``samples`` seeded noise realizations. ``sample_seeds="shared"`` (default) seeds
@@ -64,7 +68,7 @@ from egta_core.building.cache import MemoryCache
 from egta_core.contracts import MODES, Domain, Mode, Stochastic, implements
 from egta_core.errors import EgtaError
 from egta_core.games.metagame import MetaGame
-from egta_core.planning.exploration import ProfileOracle, explore
+from egta_core.planning.exploration import DEFAULT_TOLERANCE, ProfileOracle, explore
 from egta_core.planning.selection import select_equilibrium
 from egta_core.planning.utilities import (
     UTILITIES,
@@ -79,9 +83,10 @@ from egta_core.solving.contract import Solver
 from egta_core.solving.results import Equilibrium, SolverResult
 from egta_core.solving.running import run_solver
 
-#: How a planner finds its equilibrium: the whole meta-game, or best-response exploration.
-Search = Literal["full", "best-response", "auto"]
-SEARCHES: tuple[Search, ...] = ("full", "best-response", "auto")
+#: How a planner finds its equilibrium: the whole meta-game, best-response exploration of pure profiles, or
+#: the exploration loop (double oracle / PSRO, :mod:`egta_core.exploring`).
+Search = Literal["full", "best-response", "explore", "auto"]
+SEARCHES: tuple[Search, ...] = ("full", "best-response", "explore", "auto")
 #: ``search="auto"`` builds the full game up to this many profiles (8^4: four robots, two roles, k = 3).
 AUTO_FULL_LIMIT = 4096
 #: Where a noisy planner's samples come from.
@@ -178,9 +183,9 @@ class RecedingHorizonPlanner:
         Per-solve time limit in seconds.
     cache : MemoryCache, optional
         This robot's own profile cache (a new one by default).
-    search : {"full", "best-response", "auto"}
-        Build and solve the whole meta-game, or explore pure profiles (see the module docstring;
-        ``solver`` is then unused).
+    search : {"full", "best-response", "explore", "auto"}
+        Build and solve the whole meta-game, explore pure profiles, or run the exploration loop (see the
+        module docstring; ``solver`` is then unused).
     samples : int
         Noise realizations per replan with a noisy simulator (ignored otherwise).
     sample_seeds : {"shared", "own"}
@@ -244,9 +249,9 @@ class RecedingHorizonPlanner:
                     f"domain {self.domain.name!r} is deterministic with these parameters: every sample would be "
                     "the same, so samples must be 1"
                 )
-            if self.search == "best-response":
+            if self.search in ("best-response", "explore"):
                 raise EgtaError(
-                    "samples > 1 needs search='full': best-response exploration evaluates one noise realization"
+                    f"samples > 1 needs search='full': {self.search} search evaluates one noise realization"
                 )
 
     @property
@@ -273,10 +278,51 @@ class RecedingHorizonPlanner:
         size = len(self.roles)
         return [(strategy // size ** (self.k - 1 - d)) % size for d in range(self.k)]
 
+    def _explore_loop(self, state: np.ndarray, step: int, start: float) -> list[int]:
+        import itertools
+
+        from egta_core.exploring.double_oracle import double_oracle
+        from egta_core.exploring.tables import CostOracleTable
+
+        base = ProfileOracle(self.domain, state, k=self.k, steps_per_role=self.steps_per_role, cache=self.cache)
+        oracle = UtilityOracle(base, self.domain, self.utility, self._null)
+        table = CostOracleTable(oracle, players=list(self.domain.players))
+        first = tuple([0] * oracle.num_players)
+        scale = max(1e-300, float(np.abs(oracle.costs([first])).max()))
+        run = double_oracle(table, epsilon=DEFAULT_TOLERANCE * scale, max_iterations=200, seed=0)
+        strategies = run.strategies
+        supports = [np.flatnonzero(m > 0) for m in strategies]
+        profiles = [tuple(int(s) for s in p) for p in itertools.product(*supports)]
+        weights = np.array([math.prod(float(strategies[i][s]) for i, s in enumerate(p)) for p in profiles])
+        costs = weights @ oracle.costs(profiles)
+        gains = np.array(run.history[-1].gains)
+        selected = Equilibrium(
+            tuple(_frozen(m) for m in strategies),
+            _frozen(costs),
+            _frozen(gains),
+            float(gains.max()),
+            float(gains.max()) / max(1e-300, float(np.abs(costs).max())),
+        )
+        mixed = strategies[self.player]
+        if selected.is_pure:
+            strategy = int(np.argmax(mixed))
+        else:
+            strategy = int(np.random.default_rng([self.seed, step, self.player]).choice(len(mixed), p=mixed))
+        objective = float(weights @ oracle.objective(profiles))
+        self.history.append(
+            PlanRecord(
+                step, None, None, selected, strategy, time.perf_counter() - start, base.simulated, objective=objective
+            )
+        )
+        size = len(self.roles)
+        return [(strategy // size ** (self.k - 1 - d)) % size for d in range(self.k)]
+
     def _plan(self, state: np.ndarray, step: int) -> list[int]:
         start = time.perf_counter()
         if self.search == "best-response":
             return self._explore(state, step, start)
+        if self.search == "explore":
+            return self._explore_loop(state, step, start)
         if self._noise is None:
             source = domain_source(self.domain)
             self._noise = implements(source, Stochastic) and bool(source.is_stochastic)

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING
 import pluggy
 
 if TYPE_CHECKING:
-    from egta_core.plugins.registry import DomainRegistry, SolverRegistry
+    from egta_core.plugins.registry import DomainRegistry, OracleRegistry, SolverRegistry
 
 PROJECT = "egta"
 
@@ -59,4 +59,20 @@ def egta_register_domains(registry: DomainRegistry) -> None:
 
     Called once per plugin when plugins are loaded, with the same duplicate rule
     as :func:`egta_register_solvers`.
+    """
+
+
+@hookspec
+def egta_register_oracles(registry: OracleRegistry) -> None:
+    """Add best-response oracles for strategy exploration (``egta explore --oracle NAME``).
+
+    Parameters
+    ----------
+    registry : egta_core.plugins.registry.OracleRegistry
+        Call ``registry.add(name, factory, summary)`` for each oracle; ``factory`` is a callable or a
+        lazy ``"module:attr"`` string that builds, from keyword parameters, an object following
+        :class:`egta_core.exploring.contract.BestResponseOracle`.
+
+    Called once per plugin when plugins are loaded, with the same duplicate rule as
+    :func:`egta_register_solvers`.
     """

@@ -32,7 +32,7 @@ import pluggy
 from egta_core.contracts import Domain, implements, protocol_members
 from egta_core.errors import EgtaError, PluginBugError, PluginLoadError
 from egta_core.plugins import BLOCK_VARIABLE, ENTRY_POINT_GROUP, OWN_DISTRIBUTION, STRICT_VARIABLE, hookspecs
-from egta_core.plugins.registry import DomainRegistry, Registry, SolverRegistry
+from egta_core.plugins.registry import DomainRegistry, OracleRegistry, Registry, SolverRegistry
 from egta_core.solving.contract import Solver
 
 _T = TypeVar("_T")
@@ -72,6 +72,8 @@ class PluginHost:
     ----------
     solvers : SolverRegistry
     domains : DomainRegistry
+    oracles : OracleRegistry
+        Best-response oracles for strategy exploration.
     plugins : list of PluginInfo
         In load order (sorted by entry-point name).
     """
@@ -82,6 +84,7 @@ class PluginHost:
         self.manager.add_hookspecs(hookspecs)
         self.solvers = SolverRegistry()
         self.domains = DomainRegistry()
+        self.oracles = OracleRegistry()
         self.plugins: list[PluginInfo] = []
 
     # -- typed facade over pm.hook ----------------------------------------------------
@@ -111,6 +114,7 @@ class PluginHost:
         for hook, registry in (
             ("egta_register_solvers", self.solvers),
             ("egta_register_domains", self.domains),
+            ("egta_register_oracles", self.oracles),
         ):
             if hook not in info.hooks:
                 continue
@@ -129,7 +133,7 @@ class PluginHost:
     def _rollback(self, info: PluginInfo) -> None:
         for item in info.provides:
             kind, _, name = item.partition(":")
-            registry = self.solvers if kind == "solver" else self.domains
+            registry = {"solver": self.solvers, "domain": self.domains, "oracle": self.oracles}[kind]
             registry._entries.pop(name, None)
         info.provides = []
 
@@ -156,6 +160,13 @@ class PluginHost:
     def domain(self, name: str, **parameters: Any) -> Domain:
         """Build the domain registered as ``name``; it must follow :class:`~egta_core.contracts.Domain`."""
         return self._checked(self.domains, name, parameters, Domain)
+
+    def oracle(self, name: str, **parameters: Any) -> Any:
+        """Build the exploration oracle registered as ``name``; it must follow
+        :class:`~egta_core.exploring.contract.BestResponseOracle`."""
+        from egta_core.exploring.contract import BestResponseOracle
+
+        return self._checked(self.oracles, name, parameters, BestResponseOracle)
 
     def _checked(self, registry: Registry, name: str, parameters: dict[str, Any], protocol: type[_T]) -> _T:
         instance = registry.create(name, **parameters)

@@ -1,4 +1,4 @@
-"""Registries that plugins add solvers and domains to.
+"""Registries that plugins add solvers, domains and exploration oracles to.
 
 A plugin's hook receives a registry and calls :meth:`Registry.add`; the registry
 checks the name, remembers which plugin added it, and builds the object on demand
@@ -218,6 +218,13 @@ class SolverRegistry(Registry):
         super().__init__("solver")
 
 
+class OracleRegistry(Registry):
+    """The registry handed to ``egta_register_oracles``."""
+
+    def __init__(self) -> None:
+        super().__init__("oracle")
+
+
 class DomainRegistry(Registry):
     """The registry handed to ``egta_register_domains``.
 
@@ -267,6 +274,19 @@ class LazySolvers:
 
     @hookimpl
     def egta_register_solvers(self, registry: SolverRegistry) -> None:
+        """Add every entry, lazily."""
+        for entry in self.entries:
+            registry.add(entry.name, entry.factory, entry.summary, **entry.options)
+
+
+class LazyOracles:
+    """A plugin object registering exploration oracles by ``"module:attr"``; see :class:`LazySolvers`."""
+
+    def __init__(self, entries: Sequence[LazyEntry]) -> None:
+        self.entries = tuple(entries)
+
+    @hookimpl
+    def egta_register_oracles(self, registry: OracleRegistry) -> None:
         """Add every entry, lazily."""
         for entry in self.entries:
             registry.add(entry.name, entry.factory, entry.summary, **entry.options)

@@ -25,7 +25,7 @@ def hook_names():
 
 
 def test_there_are_hooks():
-    assert hook_names() == ["egta_register_domains", "egta_register_solvers"]
+    assert hook_names() == ["egta_register_domains", "egta_register_oracles", "egta_register_solvers"]
 
 
 @pytest.mark.parametrize("hook", hook_names())
