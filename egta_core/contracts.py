@@ -12,7 +12,9 @@ Required:
 - :class:`Domain` — what a domain plugin's factory returns;
 - :class:`~egta_core.solving.Solver` — what a solver plugin's factory returns
   (declared in :mod:`egta_core.solving`, with :class:`SolutionConcept` here);
-- :class:`ProfileCache` — where built profiles are kept (``MemoryCache``, ``SQLiteCache``).
+- :class:`ProfileCache` — where built profiles are kept (``MemoryCache``, ``SQLiteCache``);
+- :class:`~egta_core.exploring.contract.BestResponseOracle` — what an oracle plugin's factory returns
+  (declared in :mod:`egta_core.exploring.contract`, with the table the exploration loop reads).
 
 Optional members, each its own protocol:
 

@@ -8,7 +8,7 @@ Modules:
   game (one population per role), a cost function of parameter vectors (an open strategy set);
 - ``oracles``       built-in oracles: ``exhaustive`` (every strategy; a stop is a certificate) and
   ``parametric`` (a bounded ``scipy.optimize`` search over a strategy's parameters);
-- ``double_oracle`` the loop: a restricted game over the populations solved by any solver, each
+- ``loop``          the loop (:func:`double_oracle`): a restricted game over the populations solved by any solver, each
   player's proposal measured through the table, a stop certified by every gain being at most
   ``epsilon`` — or a budget, and which of the two it was (double oracle for two players, PSRO with
   any meta-solver beyond).
@@ -24,12 +24,12 @@ _EXPORTS = {
     "DomainTable": "egta_core.exploring.tables",
     "ExhaustiveOracle": "egta_core.exploring.oracles",
     "ExplorableTable": "egta_core.exploring.contract",
-    "ExplorationRun": "egta_core.exploring.double_oracle",
-    "ExploreStep": "egta_core.exploring.double_oracle",
+    "ExplorationRun": "egta_core.exploring.loop",
+    "ExploreStep": "egta_core.exploring.loop",
     "FunctionTable": "egta_core.exploring.tables",
     "ParametricOracle": "egta_core.exploring.oracles",
     "RoleSymmetricTable": "egta_core.exploring.tables",
-    "double_oracle": "egta_core.exploring.double_oracle",
+    "double_oracle": "egta_core.exploring.loop",
 }
 __all__ = [
     "BestResponseOracle",
@@ -48,6 +48,6 @@ __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 if TYPE_CHECKING:
     from egta_core.exploring.contract import BestResponseOracle, ExplorableTable
-    from egta_core.exploring.double_oracle import ExplorationRun, ExploreStep, double_oracle
+    from egta_core.exploring.loop import ExplorationRun, ExploreStep, double_oracle
     from egta_core.exploring.oracles import ExhaustiveOracle, ParametricOracle
     from egta_core.exploring.tables import CountingTable, DomainTable, FunctionTable, RoleSymmetricTable

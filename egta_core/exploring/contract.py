@@ -1,6 +1,6 @@
 """The two contracts of the exploration loop: the table it reads and the oracle that proposes strategies.
 
-The loop (:func:`egta_core.exploring.double_oracle.double_oracle`) never reads a cost itself: it asks
+The loop (:func:`egta_core.exploring.loop.double_oracle`) never reads a cost itself: it asks
 an :class:`ExplorableTable` for the game restricted to the populations and for a player's expected cost
 of chosen strategies against the others' mixture, and it asks a :class:`BestResponseOracle` which
 strategy to try next. Whatever the oracle claims, the loop measures the proposed strategy's gain

@@ -34,7 +34,7 @@ seeded start, the paper's) lets two robots select different equilibria.
 solves it; ``search="best-response"`` explores pure profiles only, confirming each candidate
 against every unilateral deviation (:mod:`egta_core.planning.exploration`) — linear in the team size, for
 teams whose full game is too large; ``search="explore"`` runs the exploration loop
-(:func:`~egta_core.exploring.double_oracle.double_oracle`: populations grown by exhaustive best
+(:func:`~egta_core.exploring.loop.double_oracle`: populations grown by exhaustive best
 responses, restricted games solved by its seed-free default meta-solver, stopped when no robot gains
 more than 1e-9 of the costs' scale — a certificate for the whole game, mixed equilibria included);
 ``search="auto"`` is ``full`` up to :data:`AUTO_FULL_LIMIT` profiles and ``best-response`` beyond.
@@ -281,7 +281,7 @@ class RecedingHorizonPlanner:
     def _explore_loop(self, state: np.ndarray, step: int, start: float) -> list[int]:
         import itertools
 
-        from egta_core.exploring.double_oracle import double_oracle
+        from egta_core.exploring.loop import double_oracle
         from egta_core.exploring.tables import CostOracleTable
 
         base = ProfileOracle(self.domain, state, k=self.k, steps_per_role=self.steps_per_role, cache=self.cache)

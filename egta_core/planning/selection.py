@@ -3,7 +3,7 @@
 Pure before mixed, then the least team objective (rounded to 1e-9 of its scale so that
 floating-point noise cannot split robots), then the lexicographically smallest profile. The
 planner (:mod:`egta_core.planning.planner`) and the exploration loop
-(:mod:`egta_core.exploring.double_oracle`) both select with it.
+(:mod:`egta_core.exploring.loop`) both select with it.
 """
 
 from __future__ import annotations
