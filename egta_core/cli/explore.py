@@ -38,7 +38,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         "DOMAIN's role-sequence game from its start state (--k, --steps-per-role, --param as for 'egta game'; "
         "each profile simulated when the loop first reads it, through the profile cache): each "
         "iteration solves the game restricted to the players' populations (--solver; default: pure equilibria "
-        "where the restricted game has one, else Lemke-Howson for two players, replicator dynamics beyond), "
+        "where the restricted game has one, else Lemke-Howson for two players, small-support search beyond), "
         "asks an oracle (--oracle; default: exhaustive, every strategy) for each player's best response to it, "
         "measures its gain through the table, and adds those that gain more than "
         "--eps. It stops when no player gains more than --eps — with an exhaustive oracle a certificate: the "

@@ -181,7 +181,7 @@ def double_oracle(
     solver : Solver, optional
         The meta-solver for the restricted games (default: ``pure-or-least-regret`` where the
         restricted game has a pure equilibrium, else ``lemke-howson`` for two players and
-        ``replicator-dynamics`` beyond — the planner's own choice, :func:`default_meta_solver`).
+        ``support-search`` beyond — :func:`default_meta_solver`).
     oracle : BestResponseOracle, optional
         Proposes each player's next strategy (default: :class:`ExhaustiveOracle`, every strategy of the
         table). Its proposal's gain is measured through the table; a stop certifies an equilibrium of the
@@ -346,7 +346,10 @@ def _extended(restricted: Sequence[np.ndarray], populations: Sequence[Sequence[i
 
 def default_meta_solver(restricted: MetaGame) -> Any:
     """The meta-solver when none is given: pure equilibria where the restricted game has one, else an
-    exact mixed solver for two players (``lemke-howson``), replicator dynamics beyond."""
+    exact mixed solver for two players (``lemke-howson``), small-support search beyond (``support-search``:
+    exact on supports of two strategies for up to three mixing players, else replicator dynamics refined by
+    Newton's method). A role-symmetric restricted game: ``replicator-dynamics`` (its answers are role
+    mixtures)."""
     from egta_core.api import default_host
 
     host = default_host()
@@ -358,4 +361,4 @@ def default_meta_solver(restricted: MetaGame) -> Any:
         return host.solver("pure-or-least-regret")
     if restricted.num_players == 2:
         return host.solver("lemke-howson")
-    return host.solver("replicator-dynamics")
+    return host.solver("support-search")
