@@ -64,7 +64,7 @@ class ParametricOracle:
     Parameters
     ----------
     bounds : sequence of (low, high), or one such sequence per player
-        The box each parameter is searched in.
+        The box each parameter is searched in (required before a search: a continuous game has no default).
     restarts : int
         Seeded uniform random starts besides the population's best strategy.
     seed : int
@@ -80,7 +80,7 @@ class ParametricOracle:
 
     def __init__(
         self,
-        bounds: Sequence[Any],
+        bounds: Sequence[Any] | None = None,
         *,
         restarts: int = 3,
         seed: int = 0,
@@ -93,6 +93,8 @@ class ParametricOracle:
         self.restarts, self.seed, self.method, self.tolerance = int(restarts), int(seed), method, float(tolerance)
 
     def _bounds(self, player: int) -> np.ndarray:
+        if self.bounds is None:
+            raise EgtaError("the parametric oracle needs bounds: a (low, high) pair per parameter")
         array = np.asarray(self.bounds, dtype=float)
         if array.ndim == 3:
             array = array[player]
@@ -108,7 +110,8 @@ class ParametricOracle:
 
         if not (hasattr(table, "add") and hasattr(table, "evaluate")):
             raise EgtaError(
-                "the parametric oracle needs a table with an open strategy set (a FunctionTable: add and evaluate)"
+                "the parametric oracle needs a table with an open strategy set (a FunctionTable: add and evaluate), "
+                "built in Python (docs/howto_explore.md); a game file or a domain has a fixed strategy set"
             )
         bounds = self._bounds(player)
         supports = [np.flatnonzero(np.asarray(m) > 0) for m in mixed]

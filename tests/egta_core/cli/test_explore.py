@@ -105,3 +105,35 @@ def test_an_evaluation_solver_reports_its_own_answer_beside_the_loops(tmp_path):
     assert set(evaluation["equilibrium"]["P1"]) == {"R", "P", "S"}
     plain = run_egta("explore", str(_rps(tmp_path)), "--eps", "1e-9", "-o", str(tmp_path / "p"))
     assert plain.returncode == 0 and json.loads((tmp_path / "p" / "result.json").read_text())["evaluation"] is None
+
+
+def test_explore_a_role_symmetric_game_file_has_one_population_per_role(tmp_path):
+    from egta_core.games.role_symmetric import RoleSymmetricGame
+
+    payoff = np.array([[0, -1, 1], [1, 0, -1], [-1, 1, 0]], dtype=float)
+    game = RoleSymmetricGame.from_metagame(MetaGame(np.stack([-payoff, -payoff.T], -1)))
+    save_game(game, tmp_path / "rps.json")
+    done = run_egta("explore", str(tmp_path / "rps.json"), "--eps", "1e-6", "-o", str(tmp_path / "run"))
+    assert done.stdout.startswith("converged: every gain <= 1e-06, an eps-equilibrium of the whole game")
+    result = json.loads((tmp_path / "run" / "result.json").read_text())
+    assert list(result["population"]) == ["all"] and result["oracle"] == "exhaustive" and result["certified"]
+
+
+def test_explore_names_its_oracle_and_refuses_one_that_cannot_search_a_file(tmp_path):
+    assert "parametric" in run_egta("oracles").stdout
+    done = run_egta(
+        "explore",
+        str(_rps(tmp_path)),
+        "--eps",
+        "1e-9",
+        "--oracle",
+        "parametric",
+        "-o",
+        str(tmp_path / "r"),
+        check=False,
+    )
+    assert done.returncode == 2 and "needs a table with an open strategy set" in done.stderr
+    done = run_egta(
+        "explore", str(_rps(tmp_path)), "--eps", "1e-9", "--oracle", "nope", "-o", str(tmp_path / "r2"), check=False
+    )
+    assert done.returncode == 2 and "unknown oracle 'nope'; known: exhaustive, parametric" in done.stderr

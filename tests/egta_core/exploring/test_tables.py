@@ -68,10 +68,11 @@ def _explore(domain, workers, **options):
     return run, table
 
 
-def test_one_or_two_workers_give_the_same_populations_and_costs_with_noise_too():
+@pytest.mark.parametrize("workers", [2, 4])
+def test_any_number_of_workers_gives_the_same_populations_and_costs_with_noise_too(workers):
     domain = _transport(human_noise="1.0")
     one, table_one = _explore(domain, 1, samples=3, seed=5)
-    two, _table_two = _explore(domain, 2, samples=3, seed=5)
+    two, _ = _explore(domain, workers, samples=3, seed=5)
     assert one.populations == two.populations and one.cells == two.cells
     assert [s.gains for s in one.history] == [s.gains for s in two.history]
     assert table_one.noise_bound > 0 and table_one.simulated == 3 * one.cells
