@@ -5,16 +5,18 @@ Stable forms (scripts depend on them)::
     egta plugins [--format table|json]
     egta solvers
     egta domains [--params DOMAIN]
+    egta oracles
     egta solve GAME [--solver NAME[:key=value,...]]... [--seed N] [--format table|csv|json] [--full GAME]
     egta convert IN OUT
     egta reduce GAME (--dpr N[,N...] | --hr N[,N...]) -o OUT [--needed]
-    egta explore GAME --eps E [--solver NAME] [--start S/S/...] [--max-iterations N] -o RUN
+    egta explore GAME|DOMAIN --eps E [--oracle NAME] [--solver NAME] [--start S/S/...] [--max-iterations N] -o RUN
     egta game DOMAIN [--k K] [--steps-per-role S] [--param name=value]... -o GAME
     egta plan DOMAIN [--mode open-loop|closed-loop|random] [--solver NAME[:key=value,...]] [--k K]
               [--steps-per-role S] [--horizon T] [--seed N] [--search auto|full|best-response]
               [--param name=value]... --out DIR
     egta reproduce [DOMAIN] [--out DIR] [--seeds N] [--scenarios M] [--workers N] [--no-gif] [--robots N,...] [--force]
     egta cache info|clear [PATH]
+    egta report PATH -o HTML [--graph-limit N]
 
 Exit status: 0 success; 1 the command ran but its result is incomplete (profiles failed
 for good in ``egta game``; no requested solver produced a profile in ``egta solve``);
@@ -37,7 +39,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from egta_core import __version__
-from egta_core.cli import cache, convert, explore, game, listing, plan, reduce, reproduce, solve
+from egta_core.cli import cache, convert, explore, game, listing, plan, reduce, report, reproduce, solve
 from egta_core.cli.common import EXIT_OK, EXIT_PLUGIN_BUG, EXIT_USER_ERROR, FORMATTER, Parser
 from egta_core.errors import EgtaError, PluginBugError
 
@@ -52,6 +54,7 @@ _PARSERS = (
     plan.add_parser,
     cache.add_parser,
     reproduce.add_parser,
+    report.add_parser,
 )
 
 

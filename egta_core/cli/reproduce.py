@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -154,8 +155,9 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
         if accepted is not None and "world_draws" not in accepted:
             raise EgtaError(f"domain {name!r}'s experiment runs no other worlds: --world-draws does not apply")
         options["world_draws"] = args.world_draws
+    started = time.perf_counter()
     experiment.reproduce(make_solver, out, seeds=args.seeds, gif=not args.no_gif, **options)
-    write_manifest(out, kept, args)
+    write_manifest(out, kept, args, seconds=time.perf_counter() - started, settings={"domain": name, **options})
     table = out / "costs.md"
     if table.exists():
         print(table.read_text(encoding="utf-8"))
@@ -190,10 +192,11 @@ def _teams(host: PluginHost, domain: object, name: str, args: argparse.Namespace
         if accepted is not None and "world_draws" not in accepted:
             raise EgtaError(f"domain {name!r}'s team run runs no other worlds: --world-draws does not apply")
         options["world_draws"] = args.world_draws
-    domain.reproduce_teams(
-        out, robots=robots, scenarios=args.scenarios, workers=args.workers or default_workers(), **options
-    )
-    write_manifest(out, kept, args)
+    started = time.perf_counter()
+    workers = args.workers or default_workers()
+    domain.reproduce_teams(out, robots=robots, scenarios=args.scenarios, workers=workers, **options)
+    settings = {"domain": name, "robots": list(robots), "scenarios": args.scenarios, "workers": workers, **options}
+    write_manifest(out, kept, args, seconds=time.perf_counter() - started, settings=settings)
     table = out / "teams.md"
     if table.exists():
         print(table.read_text(encoding="utf-8"))
@@ -238,11 +241,35 @@ def claim_folder(out: Path, *, force: bool) -> set[str]:
     return _files(out)
 
 
-def write_manifest(out: Path, kept: set[str], args: argparse.Namespace) -> None:
-    """Record the files this run wrote in ``out`` (:data:`MANIFEST`), atomically."""
+def write_manifest(
+    out: Path,
+    kept: set[str],
+    args: argparse.Namespace,
+    *,
+    seconds: float | None = None,
+    settings: dict[str, Any] | None = None,
+) -> None:
+    """Record the files this run wrote in ``out`` (:data:`MANIFEST`), atomically, with the command, its
+    settings, its wall time and where it ran (for ``egta report``)."""
+    import datetime
+    import os
+    import platform
+
+    from egta_core import __version__
     from egta_core.atomic import write_text_atomic
 
     written = sorted(_files(out) - kept - {MANIFEST})
     command = ["egta", *sys.argv[1:]] if sys.argv and sys.argv[0].endswith("egta") else ["egta", "reproduce"]
-    record = {"command": command, "files": written}
+    record: dict[str, Any] = {"command": command, "files": written}
+    if settings is not None:
+        record["settings"] = {"seeds": getattr(args, "seeds", None), **settings}
+    if seconds is not None:
+        record["seconds"] = round(seconds, 3)
+    record["finished"] = datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds")
+    record["machine"] = {
+        "egtakit": __version__,
+        "python": platform.python_version(),
+        "cores": os.cpu_count(),
+        "platform": platform.platform(terse=True),
+    }
     write_text_atomic(out / MANIFEST, json.dumps(record, indent=1) + "\n")
