@@ -48,29 +48,32 @@ def leaving_row(tableau, column, lex_start, lex_count, tolerance):  # pragma: no
 
     Ratios of the last column (right-hand side) to ``column``; ties broken by the columns
     ``lex_start .. lex_start + lex_count - 1`` (the basis inverse's), entries and differences at or below
-    ``tolerance`` counting as zero. Shared with vertex enumeration's walk.
+    ``tolerance`` counting as zero. Shared with vertex enumeration's walk. The best row's ratio is kept,
+    not recomputed for every candidate.
     """
     rows, width = tableau.shape
     rhs = width - 1
     best = -1
+    best_ratio = 0.0
     for r in range(rows):
         t = tableau[r, column]
         if t <= tolerance:
             continue
+        ratio = tableau[r, rhs] / t
         if best < 0:
-            best = r
+            best, best_ratio = r, ratio
             continue
-        b = tableau[best, column]
-        difference = tableau[r, rhs] / t - tableau[best, rhs] / b
+        difference = ratio - best_ratio
         if difference < -tolerance:
-            best = r
+            best, best_ratio = r, ratio
             continue
         if difference > tolerance:
             continue
+        b = tableau[best, column]
         for k in range(lex_start, lex_start + lex_count):
             difference = tableau[r, k] / t - tableau[best, k] / b
             if difference < -tolerance:
-                best = r
+                best, best_ratio = r, ratio
                 break
             if difference > tolerance:
                 break
@@ -78,19 +81,25 @@ def leaving_row(tableau, column, lex_start, lex_count, tolerance):  # pragma: no
 
 
 @njit(cache=True)
-def _pivot(tableau, basis, row, column):  # pragma: no cover - compiled
-    """Pivot ``column`` into the basis at ``row``; returns the label that left."""
+def _pivot(tableau, basis, row, column, buffer):  # pragma: no cover - compiled
+    """Pivot ``column`` into the basis at ``row``; returns the label that left.
+
+    The normalised pivot row is copied to ``buffer`` first: the update then reads one array while it
+    writes the other, so the compiler may vectorise the inner loop (no aliasing between them).
+    """
     rows, width = tableau.shape
     scale = tableau[row, column]
     for k in range(width):
-        tableau[row, k] /= scale
+        value = tableau[row, k] / scale
+        buffer[k] = value
+        tableau[row, k] = value
     for r in range(rows):
         if r == row:
             continue
         factor = tableau[r, column]
         if factor != 0.0:
             for k in range(width):
-                tableau[r, k] -= factor * tableau[row, k]
+                tableau[r, k] -= factor * buffer[k]
     leaving = basis[row]
     basis[row] = column
     return leaving
@@ -119,6 +128,7 @@ def _walk(A, B, label, max_pivots, tolerance):  # pragma: no cover - compiled
     q_basis = np.empty(m, dtype=np.int64)
     for i in range(m):
         q_basis[i] = i
+    buffer = np.empty(total + 1)
     entering = label
     in_p = label < m
     pivots = 0
@@ -130,12 +140,12 @@ def _walk(A, B, label, max_pivots, tolerance):  # pragma: no cover - compiled
             row = leaving_row(p_tableau, entering, m, n, tolerance)
             if row < 0:
                 return x, y, -1
-            leaving = _pivot(p_tableau, p_basis, row, entering)
+            leaving = _pivot(p_tableau, p_basis, row, entering, buffer)
         else:
             row = leaving_row(q_tableau, entering, 0, m, tolerance)
             if row < 0:
                 return x, y, -1
-            leaving = _pivot(q_tableau, q_basis, row, entering)
+            leaving = _pivot(q_tableau, q_basis, row, entering, buffer)
         if leaving == label:
             for r in range(n):
                 if p_basis[r] < m:

@@ -229,7 +229,7 @@ def central_markdown(rows: Sequence[Mapping[str, Any]]) -> str:
 TEAM_FINDING_METHODS = (
     "egta best-response",
     "egta best-response, team utility",
-    "egta best-response, team utility, rollout, four roles",
+    "egta explore, team utility, rollout, four roles",
     "central optimum (J)",
 )
 #: The decentralized design whose share of the gap to the central optimum ``teams.md`` reports.

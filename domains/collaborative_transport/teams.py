@@ -16,9 +16,11 @@ Methods, each on the same scenarios (the evaluation suite's, with ``robots = N``
   tells every robot its role;
 - ``egta best-response, team utility`` — the exploring planner with every robot charged the team
   objective ``J`` (:mod:`egta_core.planning.utilities`);
-- ``egta best-response, team utility, rollout, four roles`` — the same with the four-role library
-  (``leader,follower,yield,detour``: 64 strategies a robot) and the rollout cost-to-go, where
-  N <= :data:`FOUR_ROLE_TEAM_LIMIT` (the suite's four-role planner, for teams);
+- ``egta explore, team utility, rollout, four roles`` — every robot charged ``J``, with the four-role
+  library (``leader,follower,yield,detour``: 64 strategies a robot) and the rollout cost-to-go,
+  searching by the exploration loop (``search="explore"``: the double oracle / PSRO of
+  :mod:`egta_core.exploring`, certified against every strategy; half the profiles best-response
+  search simulates here), at every N;
 - ``central optimum (J)`` — the profile of least ``J`` over the whole look-ahead table at every
   replan (where the table has at most :data:`FULL_GAME_LIMIT` profiles: N <= 4), the team optimum
   of the look-ahead; computed by every robot alike with the ``team`` utility, it needs the whole
@@ -67,9 +69,9 @@ FULL_GAME_LIMIT = 4096
 DEFAULT_ROBOTS = (2, 4, 6, 8, 10)
 #: Scenarios per team size by default (the suite's first ones).
 DEFAULT_TEAM_SCENARIOS = 20
-#: The four-role planner runs up to this team size ((64)^4 = 1.7e7 profiles; beyond, its rollouts
-#: make a team run minutes longer).
-FOUR_ROLE_TEAM_LIMIT = 4
+#: The four-role planner runs up to this team size (every default size: with the exploration loop a replan
+#: simulates about N * 63 profiles of the (64)^N).
+FOUR_ROLE_TEAM_LIMIT = 10
 
 METHODS = (
     "egta best-response",
@@ -77,7 +79,7 @@ METHODS = (
     "egta best-response, k = 2",
     "egta full game, k = 2",
     "egta best-response, team utility",
-    "egta best-response, team utility, rollout, four roles",
+    "egta explore, team utility, rollout, four roles",
     "central optimum (J)",
     "central search (J)",
     "assignment (oracle)",
@@ -355,11 +357,11 @@ def run_team_scenario(
             return domain_class(**four)
 
         domain = four_factory()
-        planners = _planners(four_factory, "best-response", seed, utility="team")
+        planners = _planners(four_factory, "explore", seed, utility="team")
         episode = run_episode(domain, planners, horizon=HORIZON, steps_per_role=STEPS_PER_ROLE)
         rows.append(
             _planned_row(
-                scenario, robots, "egta best-response, team utility, rollout, four roles", domain, episode, planners
+                scenario, robots, "egta explore, team utility, rollout, four roles", domain, episode, planners
             )
         )
     if (2**K) ** robots <= FULL_GAME_LIMIT:  # the team optimum of J over the whole look-ahead table

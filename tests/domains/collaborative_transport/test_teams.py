@@ -97,7 +97,7 @@ def test_a_team_scenario_runs_every_method_and_compares_with_the_full_game(tmp_p
         "egta best-response",
         "egta full game",
         "egta best-response, team utility",
-        "egta best-response, team utility, rollout, four roles",
+        "egta explore, team utility, rollout, four roles",
         "central optimum (J)",
         "assignment (oracle)",
         "assignment (oracle), free",
