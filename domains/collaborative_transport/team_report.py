@@ -229,31 +229,52 @@ def central_markdown(rows: Sequence[Mapping[str, Any]]) -> str:
 TEAM_FINDING_METHODS = (
     "egta best-response",
     "egta best-response, team utility",
+    "egta best-response, marginal utility",
     "egta explore, team utility, rollout, four roles",
     "central optimum (J)",
 )
-#: The decentralized design whose share of the gap to the central optimum ``teams.md`` reports.
-ALIGNED_TEAM_METHOD = "egta best-response, team utility"
+#: The decentralized designs whose share of the gap to the central optimum ``teams.md`` reports.
+ALIGNED_TEAM_METHODS = (
+    "egta best-response, team utility",
+    "egta best-response, marginal utility",
+    "egta explore, team utility, rollout, four roles",
+)
 
 
 def gap_lines(summary: Sequence[Mapping[str, Any]], reference: str = TEAM_REFERENCE) -> list[str]:
     """Per N where the central optimum ran: how much of the gap in mean J between ``reference`` and the
-    central optimum the aligned decentralized planner closes (:func:`~.findings.gap_closed`)."""
+    central optimum each aligned decentralized design closes (:func:`~.findings.gap_closed`; above 100 %: it
+    beats the two-role optimum, as roles the optimum does not have can)."""
     means = {(int(s["robots"]), s["method"]): float(s["team_objective"]) for s in summary}
     out = []
     for n in sorted({int(s["robots"]) for s in summary}):
-        optimum, base, aligned = (means.get((n, m)) for m in ("central optimum (J)", reference, ALIGNED_TEAM_METHOD))
-        if optimum is None or base is None or aligned is None:
+        optimum, base = means.get((n, "central optimum (J)")), means.get((n, reference))
+        if optimum is None or base is None:
             continue
-        share = gap_closed(aligned, base, optimum)
-        if share is None:
+        for method in ALIGNED_TEAM_METHODS:
+            aligned = means.get((n, method))
+            if aligned is None:
+                continue
+            share = gap_closed(aligned, base, optimum)
+            if share is None:
+                out.append(
+                    f"N = {n}: the central optimum's mean J ({optimum:.1f}) is no lower than {reference}' "
+                    f"({base:.1f}): there is no gap to close."
+                )
+                break
+            if share > 1.0:
+                why = (
+                    "the optimum is over the leader and follower roles only, which this design is not limited to"
+                    if "four roles" in method
+                    else "the optimum is each replan's least J over its look-ahead, not the whole episode's"
+                )
+                out.append(
+                    f"N = {n}: {method} ends below the central optimum: mean J {aligned:.1f} against its "
+                    f"{optimum:.1f} ({reference}: {base:.1f}) — {why}."
+                )
+                continue
             out.append(
-                f"N = {n}: the central optimum's mean J ({optimum:.1f}) is no lower than {reference}' ({base:.1f}): "
-                "there is no gap to close."
-            )
-        else:
-            out.append(
-                f"N = {n}: {ALIGNED_TEAM_METHOD} closes {share:.0%} of the gap in mean J between {reference} "
+                f"N = {n}: {method} closes {share:.0%} of the gap in mean J between {reference} "
                 f"({base:.1f}) and the central optimum ({optimum:.1f}), at {aligned:.1f}."
             )
     return out

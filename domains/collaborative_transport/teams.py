@@ -16,11 +16,13 @@ Methods, each on the same scenarios (the evaluation suite's, with ``robots = N``
   tells every robot its role;
 - ``egta best-response, team utility`` — the exploring planner with every robot charged the team
   objective ``J`` (:mod:`egta_core.planning.utilities`);
+- ``egta best-response, marginal utility`` — the same with every robot charged its marginal contribution
+  to ``J`` (against its all-follow null strategy), where N <= :data:`MARGINAL_TEAM_LIMIT`;
 - ``egta explore, team utility, rollout, four roles`` — every robot charged ``J``, with the four-role
   library (``leader,follower,yield,detour``: 64 strategies a robot) and the rollout cost-to-go,
   searching by the exploration loop (``search="explore"``: the double oracle / PSRO of
   :mod:`egta_core.exploring`, certified against every strategy; half the profiles best-response
-  search simulates here), at every N;
+  search simulates here), where N <= :data:`FOUR_ROLE_TEAM_LIMIT`;
 - ``central optimum (J)`` — the profile of least ``J`` over the whole look-ahead table at every
   replan (where the table has at most :data:`FULL_GAME_LIMIT` profiles: N <= 4), the team optimum
   of the look-ahead; computed by every robot alike with the ``team`` utility, it needs the whole
@@ -68,10 +70,14 @@ FULL_GAME_LIMIT = 4096
 #: Team sizes ``egta reproduce --robots`` uses by default.
 DEFAULT_ROBOTS = (2, 4, 6, 8, 10)
 #: Scenarios per team size by default (the suite's first ones).
-DEFAULT_TEAM_SCENARIOS = 20
-#: The four-role planner runs up to this team size (every default size: with the exploration loop a replan
-#: simulates about N * 63 profiles of the (64)^N).
-FOUR_ROLE_TEAM_LIMIT = 10
+DEFAULT_TEAM_SCENARIOS = 50
+#: The four-role planner runs up to this team size: with the exploration loop a replan simulates about
+#: 1,200 of the (64)^6 = 6.9e10 profiles at N = 6 (33 ms); at N = 10, 2,600 profiles and 137 ms a replan
+#: would make a team run minutes longer (benchmarks/README.md).
+FOUR_ROLE_TEAM_LIMIT = 6
+#: The marginal-utility planner runs up to this team size: each profile it explores needs every robot's
+#: null-substituted profile too (N more), which at N = 10 made the team run several minutes longer.
+MARGINAL_TEAM_LIMIT = 6
 
 METHODS = (
     "egta best-response",
@@ -79,6 +85,7 @@ METHODS = (
     "egta best-response, k = 2",
     "egta full game, k = 2",
     "egta best-response, team utility",
+    "egta best-response, marginal utility",
     "egta explore, team utility, rollout, four roles",
     "central optimum (J)",
     "central search (J)",
@@ -348,6 +355,11 @@ def run_team_scenario(
     planners = _planners(factory, "best-response", seed, utility="team")
     episode = run_episode(domain, planners, horizon=HORIZON, steps_per_role=STEPS_PER_ROLE)
     rows.append(_planned_row(scenario, robots, "egta best-response, team utility", domain, episode, planners))
+    if robots <= MARGINAL_TEAM_LIMIT:
+        domain = factory()
+        planners = _planners(factory, "best-response", seed, utility="marginal")
+        episode = run_episode(domain, planners, horizon=HORIZON, steps_per_role=STEPS_PER_ROLE)
+        rows.append(_planned_row(scenario, robots, "egta best-response, marginal utility", domain, episode, planners))
     if robots <= FOUR_ROLE_TEAM_LIMIT:
         from .experiment import FOUR_ROLES
 
@@ -360,9 +372,7 @@ def run_team_scenario(
         planners = _planners(four_factory, "explore", seed, utility="team")
         episode = run_episode(domain, planners, horizon=HORIZON, steps_per_role=STEPS_PER_ROLE)
         rows.append(
-            _planned_row(
-                scenario, robots, "egta explore, team utility, rollout, four roles", domain, episode, planners
-            )
+            _planned_row(scenario, robots, "egta explore, team utility, rollout, four roles", domain, episode, planners)
         )
     if (2**K) ** robots <= FULL_GAME_LIMIT:  # the team optimum of J over the whole look-ahead table
         domain = factory()

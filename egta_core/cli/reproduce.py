@@ -113,7 +113,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     reproduce.add_argument(
         "--robots",
         metavar="N[,N...]",
-        help="run the team experiment instead: every method on --scenarios M scenarios (default: the domain's, 20 "
+        help="run the team experiment instead: every method on --scenarios M scenarios (default: the domain's, 50 "
         "for the case study) for each team size N (DIR/teams.md, teams.csv, team_cost.png, replan_time.png)",
     )
     reproduce.set_defaults(run=run, plugins=True)

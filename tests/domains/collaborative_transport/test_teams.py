@@ -97,6 +97,7 @@ def test_a_team_scenario_runs_every_method_and_compares_with_the_full_game(tmp_p
         "egta best-response",
         "egta full game",
         "egta best-response, team utility",
+        "egta best-response, marginal utility",
         "egta explore, team utility, rollout, four roles",
         "central optimum (J)",
         "assignment (oracle)",
@@ -113,7 +114,7 @@ def test_a_team_scenario_runs_every_method_and_compares_with_the_full_game(tmp_p
     import pandas as pd
 
     frame = pd.read_csv(tmp_path / "teams.csv")
-    assert len(frame) == 10 and set(frame["robots"]) == {3}
+    assert len(frame) == 11 and set(frame["robots"]) == {3}
     assert summarize_teams(rows)[0]["scenarios"] == 1
 
 
