@@ -115,7 +115,7 @@ def replicator_rows() -> list[str]:
         if openspiel:
             from open_spiel.python.egt import dynamics
 
-            single = dynamics.SinglePopulationDynamics(payoff[None], dynamics.replicator)
+            single = dynamics.SinglePopulationDynamics(np.stack([payoff, payoff.T]), dynamics.replicator)
             single(x)
             peers.append(("OpenSpiel", median_call(lambda single=single, x=x: single(x), 2000)))
         text = ", ".join(f"{name} {t * 1e6:.1f} µs ({t / mine:.1f}×)" for name, t in peers) or "peers not installed"
@@ -238,13 +238,13 @@ def main() -> int:
     args = parser.parse_args()
     print("| work | egtakit | peer | peer ÷ egtakit | check |")
     print("|---|---|---|---|---|")
-    for rows in (
-        lemke_howson_rows(args.repeats, args.games),
-        replicator_rows(),
-        overhead_rows(args.repeats),
-        startup_rows(max(3, args.repeats // 3)),
+    for part in (
+        lambda: lemke_howson_rows(args.repeats, args.games),
+        replicator_rows,
+        lambda: overhead_rows(args.repeats),
+        lambda: startup_rows(max(3, args.repeats // 3)),
     ):
-        for row in rows:
+        for row in part():
             print(row, flush=True)
     return 0
 

@@ -35,6 +35,7 @@ import numpy as np
 from egta_core.games.convention import positive_payoffs
 from egta_core.games.metagame import MetaGame, deviation_costs
 from egta_core.games.role_symmetric import RoleSymmetricGame
+from egta_core.jit import njit
 from egta_core.solving.contract import SolverOutput
 from egta_core.solving.iterative import IterativeSolver
 
@@ -155,10 +156,35 @@ def one_population_step(matrix: np.ndarray, mixes: np.ndarray, floor: float = 0.
     """One replicator step of one population: ``x <- x * (M x) / (x · M x)`` for each row of ``mixes``.
 
     ``matrix`` ``(S, S)`` positive payoffs (``M[s, t]``: ``s`` against ``t``); ``mixes`` ``(B, S)``, a
-    batch of mixtures (or one, ``(S,)``).
+    batch of mixtures (or one, ``(S,)``). A compiled loop once compiled code is on (:mod:`egta_core.jit`).
     """
-    weights = mixes * (mixes @ matrix.T)
-    if floor:
-        np.maximum(weights, floor, out=weights)
-    weights /= weights.sum(axis=-1, keepdims=True)
-    return weights
+    if mixes.ndim == 1:
+        return _step_one(matrix, mixes, float(floor))
+    return _step_batch(matrix, mixes, float(floor))
+
+
+@njit(cache=True)
+def _step_one(matrix, x, floor):  # pragma: no cover - compiled
+    size = x.shape[0]
+    out = np.empty(size)
+    total = 0.0
+    for s in range(size):
+        fitness = 0.0
+        for t in range(size):
+            fitness += matrix[s, t] * x[t]
+        weight = x[s] * fitness
+        if weight < floor:
+            weight = floor
+        out[s] = weight
+        total += weight
+    for s in range(size):
+        out[s] /= total
+    return out
+
+
+@njit(cache=True)
+def _step_batch(matrix, mixes, floor):  # pragma: no cover - compiled
+    out = np.empty_like(mixes)
+    for b in range(mixes.shape[0]):
+        out[b] = _step_one(matrix, mixes[b], floor)
+    return out

@@ -24,6 +24,7 @@ from egta_core.games.metagame import MetaGame
 from egta_core.games.protocol import is_normal_form, is_role_symmetric
 from egta_core.games.pure_profiles import OUT_OF_RANGE, SCORED, in_range, score_rows
 from egta_core.games.role_symmetric import RoleSymmetricGame
+from egta_core.jit import njit
 from egta_core.solving.concepts import NASH
 from egta_core.solving.contract import DEDUPLICATION_DISTANCE, Solver, SolverOutput, Status
 from egta_core.solving.results import Equilibrium, SolverResult
@@ -523,6 +524,24 @@ def judge(
     confidence: float,
 ) -> SolverResult:
     """Validate, score and de-duplicate one solver output: the core's verdict (see :func:`run_solver`)."""
+    if full_game is None and concept is NASH:
+        quick = _one_two_player_answer(game, output)
+        if quick is not None:
+            return _verdict(
+                solver,
+                game,
+                output,
+                quick,
+                [],
+                seconds=seconds,
+                start=start,
+                concept=concept,
+                time_limit=time_limit,
+                tolerance=tolerance,
+                seed=seed,
+                bootstrap=bootstrap,
+                confidence=confidence,
+            )
 
     role_symmetric = is_role_symmetric(game)
     invalid: list[str] = []
@@ -598,6 +617,109 @@ def judge(
         )
     except InvalidProfileError as error:
         return failed_result(solver, concept, "error", seconds, f"{solver.name} returned an invalid profile: {error}")
+    return _verdict(
+        solver,
+        game,
+        output,
+        equilibria,
+        invalid,
+        seconds=seconds,
+        start=start,
+        concept=concept,
+        time_limit=time_limit,
+        tolerance=tolerance,
+        seed=seed,
+        bootstrap=bootstrap,
+        confidence=confidence,
+    )
+
+
+@njit(cache=True)
+def _score_two_players(costs, x, y):  # pragma: no cover - compiled
+    """``[valid, cost 1, cost 2, regret 1, regret 2]`` of the mixed profile ``(x, y)``; ``valid`` is 1 only for
+    two exact distributions (no negative entry, each summing to 1.0 exactly)."""
+    m, n = x.shape[0], y.shape[0]
+    out = np.zeros(5)
+    lowest, sum_x, sum_y = 0.0, 0.0, 0.0
+    for i in range(m):
+        lowest = min(lowest, x[i])
+        sum_x += x[i]
+    for j in range(n):
+        lowest = min(lowest, y[j])
+        sum_y += y[j]
+    if lowest < 0.0 or sum_x != 1.0 or sum_y != 1.0:
+        return out
+    own_1, best_1 = 0.0, np.inf
+    for i in range(m):
+        value = 0.0
+        for j in range(n):
+            value += costs[i, j, 0] * y[j]
+        own_1 += value * x[i]
+        best_1 = min(best_1, value)
+    own_2, best_2 = 0.0, np.inf
+    for j in range(n):
+        value = 0.0
+        for i in range(m):
+            value += x[i] * costs[i, j, 1]
+        own_2 += value * y[j]
+        best_2 = min(best_2, value)
+    out[0] = 1.0
+    out[1], out[2] = own_1, own_2
+    out[3], out[4] = max(own_1 - best_1, 0.0), max(own_2 - best_2, 0.0)
+    return out
+
+
+def _one_two_player_answer(game: MetaGame | RoleSymmetricGame, output: SolverOutput) -> list[Equilibrium] | None:
+    """The common case scored in a handful of calls: one mixed answer of a two-player normal-form game,
+    already a distribution to the last bit. Anything else (None) takes the general path, which says what
+    is wrong with an answer it refuses."""
+    if (
+        len(output.profiles) != 1
+        or (output.pure is not None and len(output.pure))
+        or output.joint
+        or output.count_profiles
+        or not isinstance(game, MetaGame)
+        or game.num_players != 2
+    ):
+        return None
+    profile = output.profiles[0]
+    if len(profile) != 2:
+        return None
+    x, y = profile
+    m, n = game.shape
+    if not (type(x) is np.ndarray and type(y) is np.ndarray and x.shape == (m,) and y.shape == (n,)):
+        return None
+    if x.dtype != np.float64 or y.dtype != np.float64:
+        return None
+    scored = _score_two_players(game.costs, x, y)
+    if scored[0] != 1.0:
+        return None  # clipping, renormalising or refusing: the general path's work
+    scored.flags.writeable = False  # its views below are read-only too
+    own, regrets = scored[1:3], scored[3:5]
+    both = np.concatenate((x, y))  # the answer's own copy of the profile, read-only
+    both.flags.writeable = False
+    x, y = both[:m], both[m:]
+    worst = float(max(scored[3], scored[4]))
+    return [_scored((x, y), own, regrets, worst, worst / game.cost_scale)]
+
+
+def _verdict(
+    solver: Solver,
+    game: MetaGame | RoleSymmetricGame,
+    output: SolverOutput,
+    equilibria: list[Equilibrium],
+    invalid: list[str],
+    *,
+    seconds: float,
+    start: float,
+    concept: SolutionConcept,
+    time_limit: float | None,
+    tolerance: float,
+    seed: int,
+    bootstrap: int | None,
+    confidence: float,
+) -> SolverResult:
+    """The result of scored answers: converged or not (by the concept's gap), the notes, the confidence."""
     converged = bool(output.converged) and all(e.concept_gap <= tolerance for e in equilibria)
     notes = list(output.notes)
     if invalid:
