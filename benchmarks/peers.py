@@ -5,8 +5,8 @@
 1. **Lemke–Howson** on seeded random and zero-sum n × n games, n = 8, 20, 50, 100: egtakit's
    ``lemke_howson`` (the compiled path, warmed up) against QuantEcon's ``lemke_howson`` (the same
    initial label, 0), each on the same games; the time is the median over games of each game's median
-   of R calls; every answer's regret (relative to the cost range) is checked by egtakit's one regret
-   function.
+   of R calls, the two solvers' calls alternating; every answer's regret (relative to the cost range) is
+   checked by egtakit's one regret function.
 2. **One replicator step** of one population on seeded symmetric 8 × 8 and 20 × 20 games:
    egtakit's ``one_population_step`` against egttools' ``replicator_equation`` and OpenSpiel's
    ``SinglePopulationDynamics`` (each computes the step's change for one mixture; ours the new
@@ -77,12 +77,18 @@ def lemke_howson_rows(repeats: int, count: int) -> list[str]:
                 answer = lemke_howson(game)
                 assert answer is not None
                 worst = max(worst, game.regret(answer[0]) / game.cost_scale)
-                ours.append(median_call(lambda game=game: lemke_howson(game), repeats))
-                if quantecon:
-                    payoffs = -costs
-                    g = NormalFormGame((Player(payoffs[:, :, 0]), Player(payoffs[:, :, 1].T)))
-                    qe_lemke_howson(g, init_pivot=0)
-                    theirs.append(median_call(lambda g=g: qe_lemke_howson(g, init_pivot=0), repeats))
+                if not quantecon:
+                    ours.append(median_call(lambda game=game: lemke_howson(game), repeats))
+                    continue
+                payoffs = -costs
+                g = NormalFormGame((Player(payoffs[:, :, 0]), Player(payoffs[:, :, 1].T)))
+                qe_lemke_howson(g, init_pivot=0)
+                mine_times, their_times = [], []
+                for _ in range(repeats):  # alternating, so a slow spell of the machine falls on both
+                    mine_times.append(median_call(lambda game=game: lemke_howson(game), 1))
+                    their_times.append(median_call(lambda g=g: qe_lemke_howson(g, init_pivot=0), 1))
+                ours.append(statistics.median(mine_times))
+                theirs.append(statistics.median(their_times))
             mine = statistics.median(ours)
             if quantecon:
                 peer = statistics.median(theirs)

@@ -106,22 +106,24 @@ def _pivot(tableau, basis, row, column, buffer):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _walk(A, B, label, max_pivots, tolerance):  # pragma: no cover - compiled
-    """The Lemke–Howson path from ``label``; returns ``(x, y, pivots)``, ``pivots = -1`` on failure."""
-    m, n = A.shape
+def _walk(costs, label, max_pivots, tolerance):  # pragma: no cover - compiled
+    """The Lemke–Howson path from ``label``; returns ``(x, y, pivots)``, ``pivots = -1`` on failure.
+
+    The tableaux are filled from the costs directly (the payoffs of :func:`_payoffs`, never stored)."""
+    m, n = costs.shape[0], costs.shape[1]
+    high_1, high_2, scale = _ranges(costs)
     total = m + n
     p_tableau = np.zeros((n, total + 1))
     q_tableau = np.zeros((m, total + 1))
-    for j in range(n):
-        for i in range(m):
-            p_tableau[j, i] = B[i, j]
-        p_tableau[j, m + j] = 1.0
-        p_tableau[j, total] = 1.0
     for i in range(m):
         q_tableau[i, i] = 1.0
         for j in range(n):
-            q_tableau[i, m + j] = A[i, j]
+            q_tableau[i, m + j] = (high_1 - costs[i, j, 0]) * scale + 1.0
+            p_tableau[j, i] = (high_2 - costs[i, j, 1]) * scale + 1.0
         q_tableau[i, total] = 1.0
+    for j in range(n):
+        p_tableau[j, m + j] = 1.0
+        p_tableau[j, total] = 1.0
     p_basis = np.empty(n, dtype=np.int64)
     for j in range(n):
         p_basis[j] = m + j
@@ -160,31 +162,64 @@ def _walk(A, B, label, max_pivots, tolerance):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _payoffs(costs):  # pragma: no cover - compiled
-    """Positive payoff matrices of a cost game ``(m, n, 2)`` (the one place this solver turns costs into
-    payoffs), divided by the cost range so the tableau's entries are O(1) whatever the cost units."""
-    c1 = costs[:, :, 0]
-    c2 = costs[:, :, 1]
-    span = max(c1.max() - c1.min(), c2.max() - c2.min())
+def _ranges(costs):  # pragma: no cover - compiled
+    """``(highest cost 1, highest cost 2, 1 / cost range)`` of a cost game ``(m, n, 2)``, in one pass."""
+    m, n = costs.shape[0], costs.shape[1]
+    high_1, low_1, high_2, low_2 = costs[0, 0, 0], costs[0, 0, 0], costs[0, 0, 1], costs[0, 0, 1]
+    for i in range(m):
+        for j in range(n):
+            c1, c2 = costs[i, j, 0], costs[i, j, 1]
+            high_1, low_1 = max(high_1, c1), min(low_1, c1)
+            high_2, low_2 = max(high_2, c2), min(low_2, c2)
+    span = max(high_1 - low_1, high_2 - low_2)
     if span <= 0.0:
         span = 1.0
-    return (c1.max() - c1) / span + 1.0, (c2.max() - c2) / span + 1.0
+    return high_1, high_2, 1.0 / span
+
+
+@njit(cache=True)
+def _payoffs(costs):  # pragma: no cover - compiled
+    """Positive payoff matrices of a cost game ``(m, n, 2)`` (the one place this solver turns costs into
+    payoffs: ``(highest - cost) / range + 1``, every entry in [1, 2] whatever the cost units)."""
+    high_1, high_2, scale = _ranges(costs)
+    m, n = costs.shape[0], costs.shape[1]
+    A = np.empty((m, n))
+    B = np.empty((m, n))
+    for i in range(m):
+        for j in range(n):
+            A[i, j] = (high_1 - costs[i, j, 0]) * scale + 1.0
+            B[i, j] = (high_2 - costs[i, j, 1]) * scale + 1.0
+    return A, B
 
 
 @njit(cache=True)
 def _solve_from(costs, label, max_pivots, tolerance):  # pragma: no cover - compiled
-    """Payoffs, the path from ``label``, the normalised pair and its regret (payoff units, range 1)."""
-    A, B = _payoffs(costs)
-    x, y, pivots = _walk(A, B, label, max_pivots, tolerance)
+    """The path from ``label``, the normalised pair and its regret (payoff units, range 1)."""
+    x, y, pivots = _walk(costs, label, max_pivots, tolerance)
     if pivots < 0 or x.sum() <= 0.0 or y.sum() <= 0.0:
         return x, y, -1, np.inf
     x = np.maximum(x, 0.0)
     y = np.maximum(y, 0.0)
     x /= x.sum()
     y /= y.sum()
-    row = A @ y
-    column = x @ B
-    regret = max(row.max() - x @ row, column.max() - column @ y)
+    # the regret in payoff units (range 1): a shift of the costs changes no difference, so from the costs
+    scale = _ranges(costs)[2]
+    m, n = costs.shape[0], costs.shape[1]
+    best_1, own_1 = np.inf, 0.0
+    for i in range(m):
+        value = 0.0
+        for j in range(n):
+            value += costs[i, j, 0] * y[j]
+        best_1 = min(best_1, value)
+        own_1 += value * x[i]
+    best_2, own_2 = np.inf, 0.0
+    for j in range(n):
+        value = 0.0
+        for i in range(m):
+            value += x[i] * costs[i, j, 1]
+        best_2 = min(best_2, value)
+        own_2 += value * y[j]
+    regret = max(own_1 - best_1, own_2 - best_2) * scale
     return x, y, pivots, regret
 
 
