@@ -6,7 +6,7 @@ from importlib import metadata
 
 from egta_core.plugins.host import load_plugins
 
-HEAVY = '''
+HEAVY = """
 import sys
 
 sys.modules[__name__].imported = True  # a marker standing in for a slow import (scipy.optimize, say)
@@ -17,12 +17,12 @@ from egtakit_solvers.pure_equilibria import PureEquilibria
 class Slow(PureEquilibria):
     name = "slow-solver"
     summary = "a solver whose module is slow to import"
-'''
-LIGHT = '''
+"""
+LIGHT = """
 from egta_core.plugins.registry import LazyEntry, LazySolvers
 
 solvers = LazySolvers([LazyEntry("slow-solver", "lazy_demo_heavy:Slow", "a solver whose module is slow to import")])
-'''
+"""
 
 
 def test_a_light_registration_lists_a_solver_without_importing_its_module(tmp_path, monkeypatch):
