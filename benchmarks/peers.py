@@ -30,24 +30,15 @@ import subprocess
 import sys
 import tempfile
 import textwrap
-import time
 from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from benchmarks.timing import median_time
 from egta_core.games.metagame import MetaGame
 from egta_core.solving.running import run_solver
-
-
-def median_call(call, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        call()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def games(kind: str, n: int, count: int) -> list[np.ndarray]:
@@ -78,15 +69,15 @@ def lemke_howson_rows(repeats: int, count: int) -> list[str]:
                 assert answer is not None
                 worst = max(worst, game.regret(answer[0]) / game.cost_scale)
                 if not quantecon:
-                    ours.append(median_call(lambda game=game: lemke_howson(game), repeats))
+                    ours.append(median_time(lambda game=game: lemke_howson(game), repeats))
                     continue
                 payoffs = -costs
                 g = NormalFormGame((Player(payoffs[:, :, 0]), Player(payoffs[:, :, 1].T)))
                 qe_lemke_howson(g, init_pivot=0)
                 mine_times, their_times = [], []
                 for _ in range(repeats):  # alternating, so a slow spell of the machine falls on both
-                    mine_times.append(median_call(lambda game=game: lemke_howson(game), 1))
-                    their_times.append(median_call(lambda g=g: qe_lemke_howson(g, init_pivot=0), 1))
+                    mine_times.append(median_time(lambda game=game: lemke_howson(game), 1))
+                    their_times.append(median_time(lambda g=g: qe_lemke_howson(g, init_pivot=0), 1))
                 ours.append(statistics.median(mine_times))
                 theirs.append(statistics.median(their_times))
             mine = statistics.median(ours)
@@ -111,19 +102,19 @@ def replicator_rows() -> list[str]:
         payoff = np.random.default_rng(n).uniform(0.05, 1.05, (n, n))
         x = np.random.default_rng(n + 1).dirichlet(np.ones(n))
         one_population_step(payoff, x)
-        mine = median_call(lambda payoff=payoff, x=x: one_population_step(payoff, x), 2000)
+        mine = median_time(lambda payoff=payoff, x=x: one_population_step(payoff, x), 2000)
         peers = []
         if egttools:
             from egttools.analytical import replicator_equation
 
             replicator_equation(x, payoff)
-            peers.append(("egttools", median_call(lambda x=x, payoff=payoff: replicator_equation(x, payoff), 2000)))
+            peers.append(("egttools", median_time(lambda x=x, payoff=payoff: replicator_equation(x, payoff), 2000)))
         if openspiel:
             from open_spiel.python.egt import dynamics
 
             single = dynamics.SinglePopulationDynamics(np.stack([payoff, payoff.T]), dynamics.replicator)
             single(x)
-            peers.append(("OpenSpiel", median_call(lambda single=single, x=x: single(x), 2000)))
+            peers.append(("OpenSpiel", median_time(lambda single=single, x=x: single(x), 2000)))
         text = ", ".join(f"{name} {t * 1e6:.1f} µs ({t / mine:.1f}×)" for name, t in peers) or "peers not installed"
         rows.append(f"| replicator step, one population, {n}×{n} | {mine * 1e6:.1f} µs | {text} | | |")
     return rows
@@ -141,8 +132,8 @@ def overhead_rows(repeats: int) -> list[str]:
     for seed in range(10):
         game = MetaGame(np.random.default_rng(seed).standard_normal((8, 8, 2)))
         run_solver(lh, game)
-        raw = median_call(lambda game=game: lh.solve(game, seed=0, deadline=None), repeats)
-        full = median_call(lambda game=game: run_solver(lh, game, seed=0, bootstrap=0), repeats)
+        raw = median_time(lambda game=game: lh.solve(game, seed=0, deadline=None), repeats)
+        full = median_time(lambda game=game: run_solver(lh, game, seed=0, bootstrap=0), repeats)
         added.append(full - raw)
     rows.append(
         f"| run_solver around Lemke–Howson, random 8×8 | +{statistics.median(added) * 1e6:.1f} µs over the raw solve "
@@ -153,8 +144,8 @@ def overhead_rows(repeats: int) -> list[str]:
         domain = host.domain("collaborative-transport", robots=str(robots))
         game = build_domain_metagame(domain, domain.initial_state(), k=3, steps_per_role=5)
         run_solver(pure, game)
-        raw = median_call(lambda game=game: pure.solve(game, seed=0, deadline=None), repeats)
-        full = median_call(lambda game=game: run_solver(pure, game, seed=0, bootstrap=0), repeats)
+        raw = median_time(lambda game=game: pure.solve(game, seed=0, deadline=None), repeats)
+        full = median_time(lambda game=game: run_solver(pure, game, seed=0, bootstrap=0), repeats)
         rows.append(
             f"| run_solver around pure equilibria, transport {robots} robots ({game.num_profiles:,} profiles) | "
             f"+{(full - raw) * 1e6:.1f} µs over the raw solve ({raw * 1e6:.0f} µs) | goal ≤ 100 µs | | |"
@@ -226,7 +217,7 @@ def startup_rows(repeats: int) -> list[str]:
         ):
             command = [sys.executable, str(launcher), value, "solvers"]
             subprocess.run(command, cwd=root, check=True, capture_output=True)
-            seconds = median_call(
+            seconds = median_time(
                 lambda command=command: subprocess.run(command, cwd=root, check=True, capture_output=True), repeats
             )
             listed = "slow-plugin-solver" in subprocess.run(command, cwd=root, capture_output=True, text=True).stdout

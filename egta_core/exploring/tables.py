@@ -79,6 +79,32 @@ class _NormalFormTable:
         return _expected_costs(block, player, others)
 
 
+class _ReadAsSimulated(_NormalFormTable):
+    """A fixed strategy set read profile by profile: the labels, the shape and the largest cost read so far."""
+
+    _shape: tuple[int, ...]
+    _strategies: tuple[tuple[str, ...], ...]
+    _largest: float
+
+    @property
+    def strategies(self) -> tuple[tuple[str, ...], ...]:
+        return self._strategies
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return self._shape
+
+    @property
+    def total_cells(self) -> int:
+        """Profiles of the whole game."""
+        return math.prod(self._shape)
+
+    @property
+    def scale(self) -> float:
+        """The largest absolute cost read so far (ties are relative to it)."""
+        return max(self._largest, 1e-300)
+
+
 class CountingTable(_NormalFormTable):
     """A complete game's cost table read block by block, each distinct cell counted once.
 
@@ -136,7 +162,7 @@ class CountingTable(_NormalFormTable):
         return float(self.game.regret(list(mixed)))
 
 
-class DomainTable(_NormalFormTable):
+class DomainTable(_ReadAsSimulated):
     """A domain's role-sequence game from a state, simulated cell by cell as the loop reads it.
 
     Cells are evaluated by the one profile-evaluation engine (through
@@ -209,24 +235,6 @@ class DomainTable(_NormalFormTable):
         self._high = np.full(len(self._shape), -np.inf)
 
     @property
-    def strategies(self) -> tuple[tuple[str, ...], ...]:
-        return self._strategies
-
-    @property
-    def shape(self) -> tuple[int, ...]:
-        return self._shape
-
-    @property
-    def total_cells(self) -> int:
-        """Profiles of the whole game."""
-        return math.prod(self._shape)
-
-    @property
-    def scale(self) -> float:
-        """The largest absolute cost read so far (ties are relative to it)."""
-        return max(self._largest, 1e-300)
-
-    @property
     def noise_bound(self) -> float:
         """With noise: Hoeffding's bound on every mean's error at ``confidence``, from the range of the samples
         read so far and a union bound over every cell of the whole game; 0 for a deterministic simulator."""
@@ -274,7 +282,7 @@ class DomainTable(_NormalFormTable):
         return float(game.regret(list(mixed)))
 
 
-class CostOracleTable(_NormalFormTable):
+class CostOracleTable(_ReadAsSimulated):
     """Any cost oracle of pure profiles as a table — the planner's view of a domain through a utility design.
 
     ``oracle`` follows :class:`~egta_core.planning.exploration.CostOracle` (``costs(profiles) -> (P, N)``,
@@ -289,22 +297,6 @@ class CostOracleTable(_NormalFormTable):
         self.players = tuple(players) if players is not None else tuple(f"P{i + 1}" for i in range(len(self._shape)))
         self._strategies = tuple(tuple(str(s) for s in range(size)) for size in self._shape)
         self._largest = 0.0
-
-    @property
-    def strategies(self) -> tuple[tuple[str, ...], ...]:
-        return self._strategies
-
-    @property
-    def shape(self) -> tuple[int, ...]:
-        return self._shape
-
-    @property
-    def total_cells(self) -> int:
-        return math.prod(self._shape)
-
-    @property
-    def scale(self) -> float:
-        return max(self._largest, 1e-300)
 
     @property
     def cells(self) -> int:
