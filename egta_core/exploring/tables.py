@@ -43,6 +43,15 @@ def _expected_costs(block: np.ndarray, player: int, others: Sequence[np.ndarray]
     return values
 
 
+def _sampling_bound(game: Any, confidence: float) -> float:
+    """Hoeffding's bound on every mean cost's error of a sampled game (0 for a game without samples)."""
+    if getattr(game, "samples", None) is None:
+        return 0.0
+    from egta_core.games.samples import hoeffding_epsilon
+
+    return hoeffding_epsilon(game, confidence=confidence)
+
+
 class _NormalFormTable:
     """What every normal-form table shares: restricted games and deviation values from :meth:`block`."""
 
@@ -120,11 +129,7 @@ class CountingTable(_NormalFormTable):
         self.seen = np.zeros(game.shape, dtype=bool)
         self.players = tuple(game.players)
         self._strategies = tuple(tuple(s) for s in game.strategies)
-        self._bound = 0.0
-        if game.samples is not None:
-            from egta_core.games.samples import hoeffding_epsilon
-
-            self._bound = hoeffding_epsilon(game, confidence=confidence)
+        self._bound = _sampling_bound(game, confidence)
 
     @property
     def strategies(self) -> tuple[tuple[str, ...], ...]:
@@ -335,11 +340,7 @@ class RoleSymmetricTable:
         self._strategies = tuple(tuple(s) for s in game.strategies)
         self._counts = np.asarray(game.counts)
         self.seen = np.zeros(len(self._counts), dtype=bool)
-        self._bound = 0.0
-        if getattr(game, "samples", None) is not None:
-            from egta_core.games.samples import hoeffding_epsilon
-
-            self._bound = hoeffding_epsilon(game, confidence=confidence)
+        self._bound = _sampling_bound(game, confidence)
 
     @property
     def strategies(self) -> tuple[tuple[str, ...], ...]:

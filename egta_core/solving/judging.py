@@ -524,25 +524,79 @@ def judge(
     confidence: float,
 ) -> SolverResult:
     """Validate, score and de-duplicate one solver output: the core's verdict (see :func:`run_solver`)."""
-    if full_game is None and concept is NASH:
-        quick = _one_two_player_answer(game, output)
-        if quick is not None:
-            return _verdict(
-                solver,
-                game,
-                output,
-                quick,
-                [],
-                seconds=seconds,
-                start=start,
-                concept=concept,
-                time_limit=time_limit,
-                tolerance=tolerance,
-                seed=seed,
-                bootstrap=bootstrap,
-                confidence=confidence,
-            )
+    quick = _one_two_player_answer(game, output) if full_game is None and concept is NASH else None
+    invalid: list[str] = []
+    if quick is not None:
+        equilibria = quick
+    else:
+        scored = _score_answers(solver, game, output, seconds, start, concept, time_limit, full_game)
+        if isinstance(scored, SolverResult):
+            return scored  # refused: the reason is in it
+        equilibria, invalid = scored
+    return _verdict(
+        solver,
+        game,
+        output,
+        equilibria,
+        invalid,
+        seconds=seconds,
+        start=start,
+        concept=concept,
+        time_limit=time_limit,
+        tolerance=tolerance,
+        seed=seed,
+        bootstrap=bootstrap,
+        confidence=confidence,
+    )
 
+
+@njit(cache=True)
+def _score_two_players(costs, x, y):  # pragma: no cover - compiled
+    """``[valid, cost 1, cost 2, regret 1, regret 2]`` of the mixed profile ``(x, y)``; ``valid`` is 1 only for
+    two exact distributions (no negative entry, each summing to 1.0 exactly)."""
+    m, n = x.shape[0], y.shape[0]
+    out = np.zeros(5)
+    lowest, sum_x, sum_y = 0.0, 0.0, 0.0
+    for i in range(m):
+        lowest = min(lowest, x[i])
+        sum_x += x[i]
+    for j in range(n):
+        lowest = min(lowest, y[j])
+        sum_y += y[j]
+    if lowest < 0.0 or sum_x != 1.0 or sum_y != 1.0:
+        return out
+    own_1, best_1 = 0.0, np.inf
+    for i in range(m):
+        value = 0.0
+        for j in range(n):
+            value += costs[i, j, 0] * y[j]
+        own_1 += value * x[i]
+        best_1 = min(best_1, value)
+    own_2, best_2 = 0.0, np.inf
+    for j in range(n):
+        value = 0.0
+        for i in range(m):
+            value += x[i] * costs[i, j, 1]
+        own_2 += value * y[j]
+        best_2 = min(best_2, value)
+    out[0] = 1.0
+    out[1], out[2] = own_1, own_2
+    out[3], out[4] = max(own_1 - best_1, 0.0), max(own_2 - best_2, 0.0)
+    return out
+
+
+def _score_answers(
+    solver: Solver,
+    game: MetaGame | RoleSymmetricGame,
+    output: SolverOutput,
+    seconds: float,
+    start: float,
+    concept: SolutionConcept,
+    time_limit: float | None,
+    full_game: RoleSymmetricGame | None,
+) -> tuple[list[Equilibrium], list[str]] | SolverResult:
+    """Every answer validated, scored and de-duplicated — ``(equilibria, reasons for the invalid ones)`` — or
+    the failed result that refuses the output."""
     role_symmetric = is_role_symmetric(game)
     invalid: list[str] = []
     stacked: list[np.ndarray] | None = None
@@ -617,56 +671,7 @@ def judge(
         )
     except InvalidProfileError as error:
         return failed_result(solver, concept, "error", seconds, f"{solver.name} returned an invalid profile: {error}")
-    return _verdict(
-        solver,
-        game,
-        output,
-        equilibria,
-        invalid,
-        seconds=seconds,
-        start=start,
-        concept=concept,
-        time_limit=time_limit,
-        tolerance=tolerance,
-        seed=seed,
-        bootstrap=bootstrap,
-        confidence=confidence,
-    )
-
-
-@njit(cache=True)
-def _score_two_players(costs, x, y):  # pragma: no cover - compiled
-    """``[valid, cost 1, cost 2, regret 1, regret 2]`` of the mixed profile ``(x, y)``; ``valid`` is 1 only for
-    two exact distributions (no negative entry, each summing to 1.0 exactly)."""
-    m, n = x.shape[0], y.shape[0]
-    out = np.zeros(5)
-    lowest, sum_x, sum_y = 0.0, 0.0, 0.0
-    for i in range(m):
-        lowest = min(lowest, x[i])
-        sum_x += x[i]
-    for j in range(n):
-        lowest = min(lowest, y[j])
-        sum_y += y[j]
-    if lowest < 0.0 or sum_x != 1.0 or sum_y != 1.0:
-        return out
-    own_1, best_1 = 0.0, np.inf
-    for i in range(m):
-        value = 0.0
-        for j in range(n):
-            value += costs[i, j, 0] * y[j]
-        own_1 += value * x[i]
-        best_1 = min(best_1, value)
-    own_2, best_2 = 0.0, np.inf
-    for j in range(n):
-        value = 0.0
-        for i in range(m):
-            value += x[i] * costs[i, j, 1]
-        own_2 += value * y[j]
-        best_2 = min(best_2, value)
-    out[0] = 1.0
-    out[1], out[2] = own_1, own_2
-    out[3], out[4] = max(own_1 - best_1, 0.0), max(own_2 - best_2, 0.0)
-    return out
+    return equilibria, invalid
 
 
 def _one_two_player_answer(game: MetaGame | RoleSymmetricGame, output: SolverOutput) -> list[Equilibrium] | None:
