@@ -157,7 +157,8 @@ def run(args: argparse.Namespace, host: PluginHost) -> int:
         options["world_draws"] = args.world_draws
     started = time.perf_counter()
     experiment.reproduce(make_solver, out, seeds=args.seeds, gif=not args.no_gif, **options)
-    write_manifest(out, kept, args, seconds=time.perf_counter() - started, settings={"domain": name, **options})
+    settings = {"domain": name, "seeds": args.seeds, **options}
+    write_manifest(out, kept, args, seconds=time.perf_counter() - started, settings=settings)
     table = out / "costs.md"
     if table.exists():
         print(table.read_text(encoding="utf-8"))
@@ -195,7 +196,8 @@ def _teams(host: PluginHost, domain: object, name: str, args: argparse.Namespace
     started = time.perf_counter()
     workers = args.workers or default_workers()
     domain.reproduce_teams(out, robots=robots, scenarios=args.scenarios, workers=workers, **options)
-    settings = {"domain": name, "robots": list(robots), "scenarios": args.scenarios, "workers": workers, **options}
+    scenarios = args.scenarios if args.scenarios is not None else "the domain's default"
+    settings = {"domain": name, "robots": list(robots), "scenarios": scenarios, "workers": workers, **options}
     write_manifest(out, kept, args, seconds=time.perf_counter() - started, settings=settings)
     table = out / "teams.md"
     if table.exists():
@@ -262,7 +264,7 @@ def write_manifest(
     command = ["egta", *sys.argv[1:]] if sys.argv and sys.argv[0].endswith("egta") else ["egta", "reproduce"]
     record: dict[str, Any] = {"command": command, "files": written}
     if settings is not None:
-        record["settings"] = {"seeds": getattr(args, "seeds", None), **settings}
+        record["settings"] = dict(settings)
     if seconds is not None:
         record["seconds"] = round(seconds, 3)
     record["finished"] = datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds")

@@ -412,6 +412,9 @@ def test_reproduce_into_its_own_earlier_folder_removes_that_runs_files_and_only_
     assert cli.main(["reproduce", "one-experiment", "--seeds", "3", "--out", str(out)]) == 0
     manifest = json.loads((out / "egta-run.json").read_text())
     assert manifest["files"] == ["costs.md"]
+    # what egta report shows of the run: its settings, wall time and machine
+    assert manifest["settings"] == {"domain": "one-experiment", "seeds": 3}
+    assert manifest["seconds"] >= 0 and manifest["machine"]["cores"] >= 1 and "finished" in manifest
     # an earlier, longer run's extra files (as if it had written them), and a file of the user's
     (out / "random-seed19").mkdir()
     (out / "random-seed19" / "summary.json").write_text("{}")
