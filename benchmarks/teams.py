@@ -12,6 +12,8 @@ times one replan of:
 - ``best-response, team utility, four roles`` — the aligned design with the four-role library
   (``leader,follower,yield,detour``: 64 strategies a robot, (64)^N profiles) and the rollout
   cost-to-go, as the suite runs it, where N <= 4;
+- ``explore, team utility, four roles`` — the same searched by the exploration loop
+  (``search="explore"``), as the team run runs it, where N <= 6;
 - ``assignment (oracle)`` — the central linear-sum-assignment baseline.
 
 Each time is the median over states of the median of ``--repeats`` calls, with no cache (a new
@@ -45,6 +47,8 @@ from egtakit_domains.collaborative_transport.teams import CentralAssignment
 TEAMS = (2, 3, 4, 6, 8, 10)
 #: The four-role design is timed up to this team size ((64)^4 = 1.7e7 profiles in its full game).
 FOUR_ROLE_LIMIT = 4
+#: The four-role design searched by the exploration loop, up to the team run's limit.
+EXPLORE_FOUR_ROLE_LIMIT = 6
 
 
 def states_of(robots: int, count: int) -> list[np.ndarray]:
@@ -98,6 +102,15 @@ def main() -> int:
                 return explore(oracle, objective=oracle.objective), oracle.simulated
 
             approaches["best-response, team utility, four roles"] = four_roles
+        if n <= EXPLORE_FOUR_ROLE_LIMIT:
+            explored = CollaborativeTransport(robots=n, roles=FOUR_ROLES, cost_to_go_rollout=100, cost_to_go=0)
+
+            def explore_four(state, domain=explored):
+                planner = RecedingHorizonPlanner(domain, 0, k=3, steps_per_role=5, search="explore", utility="team")
+                planner.role(state, 0)
+                return None, planner.history[-1].profiles_simulated
+
+            approaches["explore, team utility, four roles"] = explore_four
 
         def assignment(state, domain=domain):
             central = CentralAssignment(lambda: domain)
