@@ -14,15 +14,12 @@ from egta_core.formats import load_game
 from egta_core.games.metagame import MetaGame
 from egta_core.games.role_symmetric import RoleSymmetricGame
 
-GAMES = Path(__file__).resolve().parents[4] / "shared" / "games" / "gameanalysis"
+GAMES = Path(__file__).resolve().parents[2] / "data" / "gameanalysis"  # gameanalysis' reference games, in the repo
 
 
 @pytest.mark.parametrize("name", ["rs_4p3s_3p2s", "rs_5p2s_5p3s"])
 def test_role_populations_reach_an_equilibrium_of_the_whole_role_symmetric_game(name):
-    path = GAMES / f"{name}.json"
-    if not path.exists():
-        pytest.skip(f"{path} (gameanalysis' reference games) is not here")
-    game = load_game(path)
+    game = load_game(GAMES / f"{name}.json")
     run = double_oracle(game, epsilon=1e-6)
     assert run.certified and run.regret <= 1e-6  # the regret is the whole game's (gameanalysis-checked code)
     assert run.cells < game.num_profiles == run.total_cells
