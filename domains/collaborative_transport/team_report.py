@@ -337,6 +337,11 @@ def plot(summary: Sequence[Mapping[str, Any]], out: Path) -> list[str]:
         "#e377c2", "#7f7f7f", "#bcbd22", "#17becf", "#aec7e8", "#ffbb78",
     )  # fmt: skip
     colours = {method: palette[k % len(palette)] for k, method in enumerate(METHODS)}
+    # the baselines dashed with open markers, the planners solid: no two methods look alike
+    baseline = ("assignment", "random", "static")
+    styles = {
+        method: {"ls": "--", "mfc": "white"} if method.startswith(baseline) else {"ls": "-"} for method in METHODS
+    }
     written = []
     fig, axes = plt.subplots(1, 2, figsize=(11.0, 4.6), dpi=120, constrained_layout=True)
     for ax, key, label in (
@@ -350,7 +355,9 @@ def plot(summary: Sequence[Mapping[str, Any]], out: Path) -> list[str]:
             x = np.array([s["robots"] for s in rows], dtype=float) + (k - len(METHODS) / 2) * 0.05
             y = np.array([s[key] for s in rows])
             error = np.array([[s[key] - s[f"{key}_low"] for s in rows], [s[f"{key}_high"] - s[key] for s in rows]])
-            ax.errorbar(x, y, yerr=error, marker="o", ms=3, capsize=2, color=colours[method], label=method)
+            ax.errorbar(
+                x, y, yerr=error, marker="o", ms=3, capsize=2, color=colours[method], label=method, **styles[method]
+            )
         ax.set_xlabel("robots N")
         ax.set_yscale("log")  # a team that fails to arrive costs ten times one that does
         ax.set_ylabel("mean over scenarios, 95 % CI (log)")
@@ -371,9 +378,10 @@ def plot(summary: Sequence[Mapping[str, Any]], out: Path) -> list[str]:
             ax.plot(
                 [s["robots"] for s in rows],
                 [s["median_replan_ms"] for s in rows],
-                "o-",
+                marker="o",
                 color=colours[method],
                 label=method,
+                **styles[method],
             )
     ax.axhline(50, color="black", lw=0.8, ls="--", label="50 ms (goal at N = 10)")
     ax.set_xscale("log")
