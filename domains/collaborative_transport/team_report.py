@@ -339,7 +339,7 @@ def plot(summary: Sequence[Mapping[str, Any]], out: Path) -> list[str]:
     colours = {method: palette[k % len(palette)] for k, method in enumerate(METHODS)}
     # the baselines dashed with open markers, the planners solid: no two methods look alike
     baseline = ("assignment", "random", "static")
-    styles = {
+    styles: dict[str, dict[str, Any]] = {
         method: {"ls": "--", "mfc": "white"} if method.startswith(baseline) else {"ls": "-"} for method in METHODS
     }
     written = []
