@@ -42,6 +42,11 @@ class ExplorableTable(Protocol):
         ...
 
     @property
+    def total_cells(self) -> int:
+        """Profiles of the largest game the table can evaluate (an open table: over the strategies so far)."""
+        ...
+
+    @property
     def cells(self) -> int:
         """Distinct profiles read so far (each one a simulation, or a cache hit)."""
         ...

@@ -307,7 +307,7 @@ def double_oracle(
     # after a budget stop the populations may have grown past the last solve: the answer stays the last
     # solved restricted equilibrium, whose gains the history's last row holds
     cells = table.cells
-    total = int(getattr(table, "total_cells", math.prod(table.shape)))
+    total = int(table.total_cells)
     strategies = [np.pad(m, (0, size - len(m))) for m, size in zip(strategies, table.shape, strict=True)]
     evaluation = None
     if evaluation_solver is not None:
